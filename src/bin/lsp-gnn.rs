@@ -1,0 +1,182 @@
+//! The lsp-gnn command line: evaluate planners over seeds, render trials, export maps.
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use lsp_gnn::env::map_json::{self, Encoding};
+use lsp_gnn::env::EnvKind;
+use lsp_gnn::eval::{run_trial, summarise, TrialRecord, WorldSource};
+use lsp_gnn::plan::PlannerKind;
+use lsp_gnn::render::render_trial;
+use lsp_gnn::sim::SimConfig;
+use lsp_gnn::trial::Trial;
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "lsp-gnn", version, about = "Navigation under uncertainty with Learning over Subgoals (LSP-GNN)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every (seed, planner) trial and report costs (a table, or one JSON object).
+    Eval {
+        /// Environment: jintersection or hallway.
+        #[arg(long, default_value = "jintersection")]
+        env: String,
+        /// A JSON map to use instead of the generator (the same map for every seed).
+        #[arg(long)]
+        map: Option<PathBuf>,
+        /// Comma-separated planners: known, optimistic.
+        #[arg(long, default_value = "known,optimistic")]
+        planners: String,
+        /// Half-open seed range A..B.
+        #[arg(long, default_value = "0..10")]
+        seeds: String,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Draw one trial: the true map, what the robot observed, its trajectory.
+    Render {
+        /// Environment: jintersection or hallway.
+        #[arg(long, default_value = "jintersection")]
+        env: String,
+        /// A JSON map to use instead of the generator.
+        #[arg(long)]
+        map: Option<PathBuf>,
+        /// Map seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Planner: known or optimistic.
+        #[arg(long, default_value = "optimistic")]
+        planner: String,
+        /// Pixels per cell.
+        #[arg(long, default_value_t = 4)]
+        scale: usize,
+        /// Output PNG file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Export a generated world in the JSON map format.
+    Map {
+        /// Environment: jintersection or hallway.
+        #[arg(long, default_value = "jintersection")]
+        env: String,
+        /// Map seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Write rows run-length encoded.
+        #[arg(long)]
+        rle: bool,
+        /// Output JSON file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+fn parse_seeds(text: &str) -> Result<[u64; 2]> {
+    let (a, b) = text.split_once("..").with_context(|| format!("--seeds {text:?}: expected A..B, e.g. 0..40"))?;
+    let a: u64 = a.trim().parse().with_context(|| format!("--seeds {text:?}: {a:?} is not a seed"))?;
+    let b: u64 = b.trim().parse().with_context(|| format!("--seeds {text:?}: {b:?} is not a seed"))?;
+    if b <= a {
+        bail!("--seeds {text:?}: the range is empty (the end is exclusive)");
+    }
+    Ok([a, b])
+}
+
+fn world_source(env: &str, map: Option<&PathBuf>, config: &SimConfig) -> Result<(String, WorldSource)> {
+    if let Some(path) = map {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let world = map_json::from_json(&text, config.inflation_m).with_context(|| format!("loading {}", path.display()))?;
+        return Ok((path.display().to_string(), WorldSource::Fixed(world)));
+    }
+    let kind = EnvKind::parse(env)?;
+    Ok((kind.name().to_string(), WorldSource::Generated(kind)))
+}
+
+fn parse_planners(text: &str) -> Result<Vec<PlannerKind>> {
+    let planners: Vec<PlannerKind> = text
+        .split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| PlannerKind::parse(s).map_err(anyhow::Error::msg))
+        .collect::<Result<_>>()?;
+    if planners.is_empty() {
+        bail!("--planners is empty: give at least one of known, optimistic");
+    }
+    Ok(planners)
+}
+
+fn eval(env: &str, map: Option<&PathBuf>, planners: &str, seeds: &str, json: bool, threads: Option<usize>) -> Result<()> {
+    let config = SimConfig::default();
+    let (env_name, source) = world_source(env, map, &config)?;
+    let planners = parse_planners(planners)?;
+    let [a, b] = parse_seeds(seeds)?;
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
+    }
+    let jobs: Vec<(u64, PlannerKind)> = (a..b).flat_map(|s| planners.iter().map(move |&p| (s, p))).collect();
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
+    let records: Vec<TrialRecord> = jobs
+        .par_iter()
+        .map(|&(seed, planner)| {
+            let r = run_trial(&source, seed, planner, config).with_context(|| format!("seed {seed}, planner {}", planner.name()));
+            bar.inc(1);
+            r
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    let report = summarise(&env_name, [a, b], &records);
+    if json {
+        println!("{}", serde_json::to_string(&report)?);
+        return Ok(());
+    }
+    println!("{env_name}, seeds {a}..{b}");
+    println!("{:<12} {:>7} {:>10} {:>16} {:>14}", "planner", "trials", "successes", "avg cost (cells)", "avg cost (m)");
+    for p in &planners {
+        let s = &report.planners[p.name()];
+        println!("{:<12} {:>7} {:>10} {:>16.2} {:>14.2}", p.name(), s.trials, s.successes, s.avg_cost_cells, s.avg_cost_m);
+        for (seed, reason) in &s.failures {
+            println!("  seed {seed} failed: {reason}");
+        }
+    }
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Eval { env, map, planners, seeds, json, threads } => eval(&env, map.as_ref(), &planners, &seeds, json, threads),
+        Command::Render { env, map, seed, planner, scale, out } => {
+            let config = SimConfig::default();
+            let (_, source) = world_source(&env, map.as_ref(), &config)?;
+            let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
+            let mut trial = Trial::new(source.world(seed), planner, config)?;
+            let stats = trial.run();
+            let image = render_trial(trial.world(), &trial.partial().grid, trial.trajectory(), scale);
+            std::fs::write(&out, image.to_png()?).with_context(|| format!("writing {}", out.display()))?;
+            eprintln!(
+                "{}: {} after {} steps, cost {:.2} cells ({:.2} m) -> {}",
+                planner.name(),
+                if stats.success { "reached the goal" } else { "failed" },
+                stats.steps,
+                stats.cost_cells,
+                stats.cost_m,
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Map { env, seed, rle, out } => {
+            let world = EnvKind::parse(&env)?.generate(seed);
+            let encoding = if rle { Encoding::Rle } else { Encoding::Rows };
+            std::fs::write(&out, map_json::to_json(&world, encoding)).with_context(|| format!("writing {}", out.display()))?;
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,161 @@
+//! ONNX models through tract: load from bytes once, optimise once with symbolic sizes, run on any
+//! input size. The same code runs natively and in wasm (no file system, no threads).
+
+use std::io::Cursor;
+use thiserror::Error;
+use tract_onnx::prelude::*;
+
+/// Largest model accepted, bytes.
+pub const MAX_MODEL_BYTES: usize = 64 * 1024 * 1024;
+
+/// Why a model could not be loaded or run.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// The bytes are not a model tract can load.
+    #[error("model: cannot load ONNX bytes ({0})")]
+    Load(String),
+    /// The model has an unexpected interface.
+    #[error("model: {0}")]
+    Interface(String),
+    /// Running the model failed.
+    #[error("model: inference failed ({0})")]
+    Run(String),
+    /// The model produced NaN or infinite values.
+    #[error("model: output {output} contains a non-finite value at position {position}")]
+    NonFinite {
+        /// Output index.
+        output: usize,
+        /// Flat position of the first bad value.
+        position: usize,
+    },
+}
+
+type Runnable = std::sync::Arc<TypedSimplePlan>;
+
+/// A loaded, optimised ONNX model with float inputs and outputs.
+pub struct OnnxModel {
+    plan: Runnable,
+    input_names: Vec<String>,
+    output_names: Vec<String>,
+}
+
+impl std::fmt::Debug for OnnxModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OnnxModel").field("inputs", &self.input_names).field("outputs", &self.output_names).finish()
+    }
+}
+
+/// A float tensor: its shape and row-major values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloatTensor {
+    /// Dimensions.
+    pub shape: Vec<usize>,
+    /// Values, row-major.
+    pub values: Vec<f32>,
+}
+
+impl OnnxModel {
+    /// Loads and optimises the ONNX model in `bytes` (weights must be embedded).
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, ModelError> {
+        if bytes.is_empty() {
+            return Err(ModelError::Load("the byte buffer is empty".into()));
+        }
+        if bytes.len() > MAX_MODEL_BYTES {
+            return Err(ModelError::Load(format!("{} bytes is over the {MAX_MODEL_BYTES}-byte limit", bytes.len())));
+        }
+        let model = tract_onnx::onnx()
+            .model_for_read(&mut Cursor::new(bytes))
+            .map_err(|e| ModelError::Load(format!("{e:#}")))?;
+        let input_names = model.input_outlets().map_err(|e| ModelError::Load(e.to_string()))?
+            .iter()
+            .map(|o| model.node(o.node).name.clone())
+            .collect();
+        let output_names = model.output_outlets().map_err(|e| ModelError::Load(e.to_string()))?
+            .iter()
+            .map(|o| model.node(o.node).name.clone())
+            .collect();
+        let plan = model
+            .into_optimized()
+            .and_then(|m| m.into_runnable())
+            .map_err(|e| ModelError::Load(format!("{e:#}")))?;
+        Ok(Self { plan, input_names, output_names })
+    }
+
+    /// Names of the model's inputs, in order.
+    pub fn input_names(&self) -> &[String] {
+        &self.input_names
+    }
+
+    /// Names of the model's outputs, in order.
+    pub fn output_names(&self) -> &[String] {
+        &self.output_names
+    }
+
+    /// Runs the model on `inputs` (one per model input, in order); every output must be finite.
+    pub fn run(&self, inputs: &[FloatTensor]) -> Result<Vec<FloatTensor>, ModelError> {
+        if inputs.len() != self.input_names.len() {
+            return Err(ModelError::Interface(format!(
+                "expected {} inputs ({}), got {}",
+                self.input_names.len(),
+                self.input_names.join(", "),
+                inputs.len()
+            )));
+        }
+        let mut values = TVec::new();
+        for (input, name) in inputs.iter().zip(&self.input_names) {
+            let tensor = Tensor::from_shape(&input.shape, &input.values)
+                .map_err(|e| ModelError::Interface(format!("input {name}: {e}")))?;
+            values.push(tensor.into_tvalue());
+        }
+        let outputs = self.plan.run(values).map_err(|e| ModelError::Run(format!("{e:#}")))?;
+        let mut result = Vec::with_capacity(outputs.len());
+        for (k, output) in outputs.iter().enumerate() {
+            let view = output
+                .to_plain_array_view::<f32>()
+                .map_err(|e| ModelError::Interface(format!("output {k} is not f32: {e}")))?;
+            let values: Vec<f32> = view.iter().copied().collect();
+            if let Some(position) = values.iter().position(|v| !v.is_finite()) {
+                return Err(ModelError::NonFinite { output: k, position });
+            }
+            result.push(FloatTensor { shape: view.shape().to_vec(), values });
+        }
+        Ok(result)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const AFFINE: &[u8] = include_bytes!("../../tests/fixtures/affine.onnx");
+
+    #[test]
+    fn affine_model_runs_on_any_row_count() {
+        let model = OnnxModel::from_bytes(AFFINE).unwrap();
+        assert_eq!(model.input_names(), ["x"]);
+        for n in [1usize, 5, 40] {
+            let values: Vec<f32> = (0..n * 3).map(|i| i as f32 - 4.0).collect();
+            let out = model.run(&[FloatTensor { shape: vec![n, 3], values: values.clone() }]).unwrap();
+            assert_eq!(out[0].shape, vec![n, 3]);
+            let expected: Vec<f32> = values.iter().map(|v| 2.0 * v + 1.0).collect();
+            assert_eq!(out[0].values, expected);
+        }
+    }
+
+    #[test]
+    fn corrupt_and_truncated_models_are_errors() {
+        assert!(OnnxModel::from_bytes(&[]).unwrap_err().to_string().contains("empty"));
+        assert!(matches!(OnnxModel::from_bytes(b"not a model at all"), Err(ModelError::Load(_))));
+        assert!(matches!(OnnxModel::from_bytes(&AFFINE[..AFFINE.len() / 2]), Err(ModelError::Load(_))));
+    }
+
+    #[test]
+    fn wrong_inputs_and_nan_outputs_are_errors() {
+        let model = OnnxModel::from_bytes(AFFINE).unwrap();
+        assert!(matches!(model.run(&[]), Err(ModelError::Interface(_))));
+        let bad_shape = FloatTensor { shape: vec![2, 3], values: vec![0.0; 5] };
+        assert!(matches!(model.run(&[bad_shape]), Err(ModelError::Interface(_))));
+        let nan = FloatTensor { shape: vec![1, 3], values: vec![0.0, f32::NAN, 0.0] };
+        assert_eq!(model.run(&[nan]), Err(ModelError::NonFinite { output: 0, position: 1 }));
+    }
+}

@@ -1,0 +1,114 @@
+//! Evaluation: run planners over ranges of seeds and summarise their costs as the paper's tables.
+
+use crate::env::{EnvKind, World};
+use crate::plan::PlannerKind;
+use crate::sim::SimConfig;
+use crate::trial::{Trial, TrialError};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Where the worlds of an evaluation come from.
+#[derive(Clone, Debug)]
+pub enum WorldSource {
+    /// A generator: the trial's seed picks the map.
+    Generated(EnvKind),
+    /// One fixed map for every seed.
+    Fixed(World),
+}
+
+impl WorldSource {
+    /// The world of `seed`.
+    pub fn world(&self, seed: u64) -> World {
+        match self {
+            WorldSource::Generated(kind) => kind.generate(seed),
+            WorldSource::Fixed(world) => world.clone(),
+        }
+    }
+}
+
+/// The result of one (seed, planner) trial.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// The map seed.
+    pub seed: u64,
+    /// Planner name.
+    pub planner: String,
+    /// Reached the goal.
+    pub success: bool,
+    /// Distance travelled, cells.
+    pub cost_cells: f64,
+    /// Distance travelled, metres.
+    pub cost_m: f64,
+    /// Steps taken.
+    pub steps: u32,
+    /// The failure, if any.
+    pub failure: Option<String>,
+}
+
+/// Runs one trial to the end.
+pub fn run_trial(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig) -> Result<TrialRecord, TrialError> {
+    let mut trial = Trial::new(source.world(seed), planner, config)?;
+    let stats = trial.run();
+    Ok(TrialRecord {
+        seed,
+        planner: planner.name().to_string(),
+        success: stats.success,
+        cost_cells: stats.cost_cells,
+        cost_m: stats.cost_m,
+        steps: stats.steps,
+        failure: stats.failure,
+    })
+}
+
+/// One planner's results over the seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlannerSummary {
+    /// Trials run.
+    pub trials: usize,
+    /// Trials that reached the goal.
+    pub successes: usize,
+    /// Mean cost over all trials, cells (a failed trial counts what it travelled).
+    pub avg_cost_cells: f64,
+    /// Mean cost over all trials, metres.
+    pub avg_cost_m: f64,
+    /// Cost of each trial in seed order, cells.
+    pub costs_cells: Vec<f64>,
+    /// Seeds and reasons of failed trials.
+    pub failures: Vec<(u64, String)>,
+}
+
+/// The `eval --json` object.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalReport {
+    /// Environment name (or the map file).
+    pub env: String,
+    /// Half-open seed range `[A, B)`.
+    pub seeds: [u64; 2],
+    /// Per planner, keyed by the name as given.
+    pub planners: BTreeMap<String, PlannerSummary>,
+}
+
+/// Summarises `records` (any order) by planner, costs in seed order.
+pub fn summarise(env: &str, seeds: [u64; 2], records: &[TrialRecord]) -> EvalReport {
+    let mut planners: BTreeMap<String, Vec<&TrialRecord>> = BTreeMap::new();
+    for r in records {
+        planners.entry(r.planner.clone()).or_default().push(r);
+    }
+    let planners = planners
+        .into_iter()
+        .map(|(name, mut rs)| {
+            rs.sort_by_key(|r| r.seed);
+            let n = rs.len().max(1) as f64;
+            let summary = PlannerSummary {
+                trials: rs.len(),
+                successes: rs.iter().filter(|r| r.success).count(),
+                avg_cost_cells: rs.iter().map(|r| r.cost_cells).sum::<f64>() / n,
+                avg_cost_m: rs.iter().map(|r| r.cost_m).sum::<f64>() / n,
+                costs_cells: rs.iter().map(|r| r.cost_cells).collect(),
+                failures: rs.iter().filter_map(|r| r.failure.clone().map(|f| (r.seed, f))).collect(),
+            };
+            (name, summary)
+        })
+        .collect();
+    EvalReport { env: env.to_string(), seeds, planners }
+}

@@ -1,0 +1,313 @@
+//! Shortest 8-connected travel distances on a grid (Dijkstra with a bucket queue), and the
+//! descent that turns a distance field into a path.
+//!
+//! Costs are integers: a straight move costs [`STRAIGHT`], a diagonal [`DIAGONAL`]
+//! (99/70 = 1.41429 ≈ √2, relative error 5e-5). Integer costs make a circular bucket queue
+//! exact (Dial's algorithm: O(cells + distance/STRAIGHT·buckets)) and make results
+//! bit-identical natively and in wasm. A diagonal move is allowed only when both cells it
+//! cuts past are passable, so paths never squeeze between two diagonal obstacles.
+
+/// Cost of a move to a 4-neighbour.
+pub const STRAIGHT: u32 = 70;
+/// Cost of a move to a diagonal neighbour.
+pub const DIAGONAL: u32 = 99;
+/// Distance of a cell no source can reach.
+pub const UNREACHABLE: u32 = u32::MAX;
+
+/// Converts an integer distance to cells.
+pub fn to_cells(distance: u32) -> f64 {
+    distance as f64 / STRAIGHT as f64
+}
+
+const BUCKETS: usize = DIAGONAL as usize + 1;
+
+/// The 8 moves as (dx, dy, cost); the 4 straight ones first.
+pub const MOVES: [(i64, i64, u32); 8] = [
+    (1, 0, STRAIGHT),
+    (-1, 0, STRAIGHT),
+    (0, 1, STRAIGHT),
+    (0, -1, STRAIGHT),
+    (1, 1, DIAGONAL),
+    (-1, 1, DIAGONAL),
+    (1, -1, DIAGONAL),
+    (-1, -1, DIAGONAL),
+];
+
+/// Reusable buffers for repeated distance fields on grids of one size.
+#[derive(Clone, Debug, Default)]
+pub struct DistanceMapper {
+    distance: Vec<u32>,
+    buckets: Vec<Vec<u32>>,
+}
+
+impl DistanceMapper {
+    /// A mapper with empty buffers; they grow to the grid size on first use.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Distances from the nearest of `sources` to every cell of a `width × height` grid whose
+    /// cells are passable where `passable(index)` holds.
+    ///
+    /// - `sources`: row-major indices; a source is reached at distance 0 even if it is not
+    ///   passable itself (so a robot standing in an inflated zone can still leave it).
+    ///   Out-of-range sources are ignored.
+    ///
+    /// Returns the field (row-major, [`UNREACHABLE`] where no source connects). The slice is
+    /// valid until the next call.
+    ///
+    /// ```
+    /// use lsp_gnn::grid::distance::{DistanceMapper, STRAIGHT, DIAGONAL, UNREACHABLE};
+    /// // 3×3 open grid, source in the top-left corner: the far corner is two diagonals away.
+    /// let mut mapper = DistanceMapper::new();
+    /// let field = mapper.distance_field(3, 3, |_| true, &[0]);
+    /// assert_eq!(field[8], 2 * DIAGONAL);
+    /// assert_eq!(field[2], 2 * STRAIGHT);
+    /// // A wall column in the middle separates the two sides.
+    /// let field = mapper.distance_field(3, 3, |i| i % 3 != 1, &[0]);
+    /// assert_eq!(field[2], UNREACHABLE);
+    /// ```
+    pub fn distance_field(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: impl Fn(usize) -> bool,
+        sources: &[usize],
+    ) -> &[u32] {
+        self.run(width, height, &passable, sources, UNREACHABLE);
+        &self.distance
+    }
+
+    /// Like [`distance_field`](Self::distance_field) but stops expanding beyond `limit`:
+    /// cells farther than `limit` keep [`UNREACHABLE`].
+    pub fn distance_field_within(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: impl Fn(usize) -> bool,
+        sources: &[usize],
+        limit: u32,
+    ) -> &[u32] {
+        self.run(width, height, &passable, sources, limit);
+        &self.distance
+    }
+
+    fn run<F: Fn(usize) -> bool>(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: &F,
+        sources: &[usize],
+        limit: u32,
+    ) {
+        let n = width * height;
+        self.distance.clear();
+        self.distance.resize(n, UNREACHABLE);
+        if self.buckets.len() != BUCKETS {
+            self.buckets = vec![Vec::new(); BUCKETS];
+        }
+        for bucket in &mut self.buckets {
+            bucket.clear();
+        }
+        let mut queued = 0usize;
+        for &s in sources {
+            if s < n && self.distance[s] != 0 {
+                self.distance[s] = 0;
+                self.buckets[0].push(s as u32);
+                queued += 1;
+            }
+        }
+        let mut current = 0u32;
+        while queued > 0 {
+            let slot = current as usize % BUCKETS;
+            while let Some(cell) = self.buckets[slot].pop() {
+                queued -= 1;
+                let cell = cell as usize;
+                if self.distance[cell] != current {
+                    continue; // stale entry: a shorter distance was found after it was queued
+                }
+                let (x, y) = ((cell % width) as i64, (cell / width) as i64);
+                for &(dx, dy, cost) in &MOVES {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+                        continue;
+                    }
+                    let next = ny as usize * width + nx as usize;
+                    if !passable(next) {
+                        continue;
+                    }
+                    if dx != 0
+                        && dy != 0
+                        && !(passable(y as usize * width + nx as usize)
+                            && passable(ny as usize * width + x as usize))
+                    {
+                        continue;
+                    }
+                    let candidate = current + cost;
+                    if candidate < self.distance[next] && candidate <= limit {
+                        self.distance[next] = candidate;
+                        self.buckets[candidate as usize % BUCKETS].push(next as u32);
+                        queued += 1;
+                    }
+                }
+            }
+            current += 1;
+        }
+    }
+}
+
+/// The path that descends `field` from `from` to a cell at distance 0, as row-major indices
+/// starting with `from`.
+///
+/// - `field`: a distance field of a `width × height` grid (from [`DistanceMapper`]);
+/// - `passable`: the same passability the field was computed with.
+///
+/// Each step goes to the neighbour that minimises `field[next] + move cost` (ties: first in
+/// [`MOVES`] order), so the path's length equals `field[from]`. Returns `None` when `from` is
+/// unreachable or outside the grid.
+///
+/// ```
+/// use lsp_gnn::grid::distance::{descend, DistanceMapper};
+/// let mut mapper = DistanceMapper::new();
+/// let field = mapper.distance_field(4, 1, |_| true, &[0]).to_vec();
+/// assert_eq!(descend(&field, 4, 1, |_| true, 3), Some(vec![3, 2, 1, 0]));
+/// ```
+pub fn descend(
+    field: &[u32],
+    width: usize,
+    height: usize,
+    passable: impl Fn(usize) -> bool,
+    from: usize,
+) -> Option<Vec<usize>> {
+    if from >= field.len() || field[from] == UNREACHABLE || field.len() != width * height {
+        return None;
+    }
+    let mut path = vec![from];
+    let mut cell = from;
+    while field[cell] != 0 {
+        let (x, y) = ((cell % width) as i64, (cell / width) as i64);
+        let mut best: Option<(u32, usize)> = None;
+        for &(dx, dy, cost) in &MOVES {
+            let (nx, ny) = (x + dx, y + dy);
+            if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+                continue;
+            }
+            let next = ny as usize * width + nx as usize;
+            if field[next] == UNREACHABLE {
+                continue;
+            }
+            if dx != 0
+                && dy != 0
+                && !(passable(y as usize * width + nx as usize)
+                    && passable(ny as usize * width + x as usize))
+            {
+                continue;
+            }
+            let total = field[next].saturating_add(cost);
+            if best.is_none_or(|(b, _)| total < b) {
+                best = Some((total, next));
+            }
+        }
+        let (_, next) = best?;
+        if field[next] >= field[cell] {
+            return None; // not a descent: the field does not belong to this passability
+        }
+        path.push(next);
+        cell = next;
+    }
+    Some(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Brute-force reference: Bellman-Ford relaxation until nothing changes.
+    fn bellman_ford(width: usize, height: usize, passable: &dyn Fn(usize) -> bool, source: usize) -> Vec<u32> {
+        let n = width * height;
+        let mut d = vec![UNREACHABLE; n];
+        d[source] = 0;
+        loop {
+            let mut changed = false;
+            for c in 0..n {
+                if d[c] == UNREACHABLE {
+                    continue;
+                }
+                let (x, y) = ((c % width) as i64, (c / width) as i64);
+                for &(dx, dy, cost) in &MOVES {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+                        continue;
+                    }
+                    let m = ny as usize * width + nx as usize;
+                    if !passable(m) {
+                        continue;
+                    }
+                    if dx != 0 && dy != 0 && !(passable(y as usize * width + nx as usize) && passable(ny as usize * width + x as usize)) {
+                        continue;
+                    }
+                    if d[c] + cost < d[m] {
+                        d[m] = d[c] + cost;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return d;
+            }
+        }
+    }
+
+    #[test]
+    fn matches_brute_force_on_random_grids() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut mapper = DistanceMapper::new();
+        for _ in 0..50 {
+            let (w, h) = (rng.random_range(1..12), rng.random_range(1..12));
+            let walls: Vec<bool> = (0..w * h).map(|_| rng.random_bool(0.3)).collect();
+            let passable = |i: usize| !walls[i];
+            let source = rng.random_range(0..w * h);
+            let expected = bellman_ford(w, h, &passable, source);
+            let field = mapper.distance_field(w, h, passable, &[source]).to_vec();
+            assert_eq!(field, expected);
+            for (cell, &d) in field.iter().enumerate() {
+                if d == UNREACHABLE || !passable(cell) {
+                    continue;
+                }
+                let path = descend(&field, w, h, passable, cell).expect("reachable cell has a path");
+                let length: u32 = path.windows(2).map(|p| {
+                    let (a, b) = ((p[0] % w, p[0] / w), (p[1] % w, p[1] / w));
+                    if a.0 != b.0 && a.1 != b.1 { DIAGONAL } else { STRAIGHT }
+                }).sum();
+                assert_eq!(length, d);
+                assert_eq!(*path.last().unwrap(), source);
+            }
+        }
+    }
+
+    #[test]
+    fn no_corner_cutting_between_diagonal_walls() {
+        // . #
+        // # .   the two free cells touch only at a corner: unreachable.
+        let walls = [false, true, true, false];
+        let mut mapper = DistanceMapper::new();
+        let field = mapper.distance_field(2, 2, |i| !walls[i], &[0]);
+        assert_eq!(field[3], UNREACHABLE);
+    }
+
+    #[test]
+    fn limit_stops_expansion() {
+        let mut mapper = DistanceMapper::new();
+        let field = mapper.distance_field_within(10, 1, |_| true, &[0], 3 * STRAIGHT);
+        assert_eq!(field[3], 3 * STRAIGHT);
+        assert_eq!(field[4], UNREACHABLE);
+    }
+
+    #[test]
+    fn impassable_source_still_expands() {
+        let mut mapper = DistanceMapper::new();
+        let field = mapper.distance_field(3, 1, |i| i != 0, &[0]);
+        assert_eq!(field[2], 2 * STRAIGHT);
+    }
+}

@@ -1,0 +1,104 @@
+//! Planners: what the robot does next, given what it has seen. Every planner answers the same
+//! question through [`Planner::plan`]: a path of grid cells from the robot's cell onward.
+
+pub mod known;
+pub mod optimistic;
+pub mod route;
+
+use crate::env::World;
+use crate::sim::{PartialMap, SimConfig};
+use crate::env::Pose;
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// What a planner sees at a step.
+#[derive(Clone, Copy, Debug)]
+pub struct Observation<'a> {
+    /// The robot's partial map (cells as observed).
+    pub partial: &'a PartialMap,
+    /// Where the robot is.
+    pub robot: Pose,
+    /// Where it must go (cell units).
+    pub goal: Vec2,
+    /// Metres per cell.
+    pub resolution: f32,
+}
+
+/// A planner's answer: the cells to follow, starting with the robot's own cell.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Row-major cell indices, first the robot's cell, last the cell the plan heads for.
+    pub path: Vec<usize>,
+}
+
+/// Why a planner could not plan.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum PlanError {
+    /// Nothing the planner believes reachable leads to the goal.
+    #[error("no path from the robot at ({x:.1}, {y:.1}) to the goal in what the {planner} planner knows")]
+    NoPath {
+        /// The planner's name.
+        planner: &'static str,
+        /// Robot column.
+        x: f32,
+        /// Robot row.
+        y: f32,
+    },
+    /// The robot is not on the map.
+    #[error("the robot at ({x}, {y}) is outside the map")]
+    RobotOutside {
+        /// Robot column.
+        x: f32,
+        /// Robot row.
+        y: f32,
+    },
+}
+
+/// Decides where the robot goes next.
+pub trait Planner: Send {
+    /// The planner's name as the CLI and the wasm API spell it.
+    fn name(&self) -> &'static str;
+    /// The path to follow from the robot's cell, replanned every step.
+    fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError>;
+}
+
+/// The planners this build provides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlannerKind {
+    /// Plans on the true map: the lower bound on cost.
+    Known,
+    /// Treats unknown space as free: the paper's non-learned baseline.
+    Optimistic,
+}
+
+impl PlannerKind {
+    /// Every planner kind.
+    pub const ALL: [PlannerKind; 2] = [PlannerKind::Known, PlannerKind::Optimistic];
+
+    /// The name used by the CLI and the wasm API.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Known => "known",
+            PlannerKind::Optimistic => "optimistic",
+        }
+    }
+
+    /// Parses a name as given by [`PlannerKind::name`].
+    pub fn parse(name: &str) -> Result<PlannerKind, String> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "known" => Ok(PlannerKind::Known),
+            "optimistic" => Ok(PlannerKind::Optimistic),
+            other => Err(format!("unknown planner {other:?} (expected one of: known, optimistic)")),
+        }
+    }
+
+    /// A planner of this kind for `world` (Known reads the true map; the others only observations).
+    pub fn build(self, world: &World, config: &SimConfig) -> Box<dyn Planner> {
+        match self {
+            PlannerKind::Known => Box::new(known::KnownPlanner::new(world, config)),
+            PlannerKind::Optimistic => Box::new(optimistic::OptimisticPlanner::new(world, config)),
+        }
+    }
+}

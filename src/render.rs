@@ -1,0 +1,125 @@
+//! Pictures of trials: the true map in its semantic colours (faint where the robot never looked),
+//! what the robot observed, its trajectory, start and goal — as RGBA pixels or a PNG file.
+
+use crate::env::{Cell, SemanticClass, World};
+use crate::grid::Grid;
+use glam::Vec2;
+
+/// The display colour of a cell (RGB), shared with the page's palette in `www/`.
+pub fn cell_colour(cell: Cell) -> [u8; 3] {
+    match cell {
+        Cell::Unknown => [24, 24, 30],
+        Cell::Wall => [60, 60, 70],
+        Cell::Free(SemanticClass::Hallway) => [236, 236, 228],
+        Cell::Free(SemanticClass::Room) => [214, 200, 160],
+        Cell::Free(SemanticClass::Red) => [226, 92, 80],
+        Cell::Free(SemanticClass::Blue) => [82, 128, 226],
+    }
+}
+
+/// An RGBA image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// RGBA bytes, row-major.
+    pub rgba: Vec<u8>,
+}
+
+impl Image {
+    fn put(&mut self, x: i64, y: i64, rgb: [u8; 3]) {
+        if x >= 0 && y >= 0 && (x as usize) < self.width && (y as usize) < self.height {
+            let i = 4 * (y as usize * self.width + x as usize);
+            self.rgba[i..i + 3].copy_from_slice(&rgb);
+            self.rgba[i + 3] = 255;
+        }
+    }
+
+    fn disc(&mut self, centre: Vec2, radius: f32, rgb: [u8; 3]) {
+        let r = radius.ceil() as i64;
+        let (cx, cy) = (centre.x.floor() as i64, centre.y.floor() as i64);
+        for dy in -r..=r {
+            for dx in -r..=r {
+                if ((dx * dx + dy * dy) as f32) <= radius * radius {
+                    self.put(cx + dx, cy + dy, rgb);
+                }
+            }
+        }
+    }
+
+    /// Encodes the image as PNG bytes.
+    pub fn to_png(&self) -> Result<Vec<u8>, png::EncodingError> {
+        let mut out = Vec::new();
+        {
+            let mut encoder = png::Encoder::new(&mut out, self.width as u32, self.height as u32);
+            encoder.set_color(png::ColorType::Rgba);
+            encoder.set_depth(png::BitDepth::Eight);
+            let mut writer = encoder.write_header()?;
+            writer.write_image_data(&self.rgba)?;
+        }
+        Ok(out)
+    }
+}
+
+fn faint(rgb: [u8; 3]) -> [u8; 3] {
+    rgb.map(|c| ((c as u16 + 2 * 150) / 3) as u8)
+}
+
+/// Draws `world` at `scale` pixels per cell: observed cells (those known in `partial`) in full
+/// colour, the rest faint; then the `trajectory` (cell units), the start and the goal.
+pub fn render_trial(world: &World, partial: &Grid<Cell>, trajectory: &[Vec2], scale: usize) -> Image {
+    let scale = scale.clamp(1, 32);
+    let (w, h) = (world.grid.width() * scale, world.grid.height() * scale);
+    let mut image = Image { width: w, height: h, rgba: vec![0; 4 * w * h] };
+    for y in 0..world.grid.height() {
+        for x in 0..world.grid.width() {
+            let i = y * world.grid.width() + x;
+            let truth = cell_colour(world.grid[i]);
+            let rgb = if partial.cells().get(i).is_some_and(|c| c.is_known()) { truth } else { faint(truth) };
+            for py in 0..scale {
+                for px in 0..scale {
+                    image.put((x * scale + px) as i64, (y * scale + py) as i64, rgb);
+                }
+            }
+        }
+    }
+    let s = scale as f32;
+    let path_colour = [20, 140, 60];
+    for pair in trajectory.windows(2) {
+        let (a, b) = (pair[0] * s, pair[1] * s);
+        let n = (a.distance(b).ceil() as usize).max(1);
+        for k in 0..=n {
+            image.disc(a + (b - a) * (k as f32 / n as f32), s * 0.35, path_colour);
+        }
+    }
+    image.disc(world.start.position * s, s * 1.2, [30, 170, 80]);
+    image.disc(world.goal * s, s * 1.2, [200, 40, 200]);
+    image
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::EnvKind;
+
+    #[test]
+    fn observed_cells_are_full_colour_and_png_decodes() {
+        let world = EnvKind::JIntersection.generate(0);
+        let mut partial = Grid::new(world.grid.width(), world.grid.height(), Cell::Unknown);
+        let (x, y) = (20usize, 10usize); // a corridor cell
+        partial[y * world.grid.width() + x] = world.grid[y * world.grid.width() + x];
+        let image = render_trial(&world, &partial, &[], 2);
+        let pixel = |px: usize, py: usize| {
+            let i = 4 * (py * image.width + px);
+            [image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]]
+        };
+        assert_eq!(pixel(2 * x, 2 * y), cell_colour(world.grid[y * world.grid.width() + x]));
+        assert_eq!(pixel(2 * (x + 1), 2 * y), faint(cell_colour(world.grid[y * world.grid.width() + x + 1])));
+        let png = image.to_png().unwrap();
+        let decoder = png::Decoder::new(std::io::Cursor::new(png));
+        let reader = decoder.read_info().unwrap();
+        assert_eq!(reader.info().width as usize, image.width);
+    }
+}

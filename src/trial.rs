@@ -1,0 +1,253 @@
+//! One trial: a planner drives the simulated robot from start to goal. Each step the robot
+//! plans on what it has seen, moves a fixed distance along the plan, and observes.
+
+use crate::env::{Cell, Pose, World, WorldError};
+use crate::plan::{Observation, Plan, PlanError, Planner, PlannerKind};
+use crate::sim::{PartialMap, SimConfig};
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Where a trial stands.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "status", content = "reason")]
+pub enum TrialStatus {
+    /// Still going.
+    Running,
+    /// Reached the goal.
+    Succeeded,
+    /// Stopped without reaching the goal; the reason says why.
+    Failed(String),
+}
+
+/// Why a trial could not start.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum TrialError {
+    /// The world is not valid for this robot.
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// A configuration field is out of range.
+    #[error("configuration: {0}")]
+    Config(String),
+}
+
+/// Summary numbers of a trial so far.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialStats {
+    /// Steps taken.
+    pub steps: u32,
+    /// Distance travelled, cells.
+    pub cost_cells: f64,
+    /// Distance travelled, metres.
+    pub cost_m: f64,
+    /// True once the trial has ended (success or failure).
+    pub done: bool,
+    /// True if the goal was reached.
+    pub success: bool,
+    /// Why the trial failed, if it did.
+    pub failure: Option<String>,
+    /// The known shortest path, cells (the budget is a multiple of it).
+    pub shortest_path_cells: f64,
+}
+
+/// A running trial.
+pub struct Trial {
+    world: World,
+    config: SimConfig,
+    planner: Box<dyn Planner>,
+    partial: PartialMap,
+    pose: Pose,
+    trajectory: Vec<Vec2>,
+    cost_cells: f64,
+    steps: u32,
+    status: TrialStatus,
+    shortest_path_cells: f64,
+    last_plan: Plan,
+}
+
+impl Trial {
+    /// Validates `world` for the robot, builds the planner and takes the first observation.
+    pub fn new(world: World, kind: PlannerKind, config: SimConfig) -> Result<Trial, TrialError> {
+        let planner = kind.build(&world, &config);
+        Self::with_planner(world, planner, config)
+    }
+
+    /// Like [`Trial::new`] with a planner built by the caller.
+    pub fn with_planner(world: World, planner: Box<dyn Planner>, config: SimConfig) -> Result<Trial, TrialError> {
+        config.validate().map_err(TrialError::Config)?;
+        let shortest_path_cells = world.validate(config.inflation_m)?;
+        let mut partial = PartialMap::new(&world);
+        partial.observe(&world, world.start.position, &config);
+        Ok(Trial {
+            pose: world.start,
+            trajectory: vec![world.start.position],
+            world,
+            config,
+            planner,
+            partial,
+            cost_cells: 0.0,
+            steps: 0,
+            status: TrialStatus::Running,
+            shortest_path_cells,
+            last_plan: Plan::default(),
+        })
+    }
+
+    /// The true map.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+    /// What the robot has seen.
+    pub fn partial(&self) -> &PartialMap {
+        &self.partial
+    }
+    /// The robot's pose.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+    /// Positions visited, the start first.
+    pub fn trajectory(&self) -> &[Vec2] {
+        &self.trajectory
+    }
+    /// The plan of the last step.
+    pub fn last_plan(&self) -> &Plan {
+        &self.last_plan
+    }
+    /// The planner's name.
+    pub fn planner_name(&self) -> &'static str {
+        self.planner.name()
+    }
+    /// Where the trial stands.
+    pub fn status(&self) -> &TrialStatus {
+        &self.status
+    }
+    /// The configuration.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Summary numbers so far.
+    pub fn stats(&self) -> TrialStats {
+        TrialStats {
+            steps: self.steps,
+            cost_cells: self.cost_cells,
+            cost_m: self.cost_cells * self.world.resolution as f64,
+            done: self.status != TrialStatus::Running,
+            success: self.status == TrialStatus::Succeeded,
+            failure: match &self.status {
+                TrialStatus::Failed(reason) => Some(reason.clone()),
+                _ => None,
+            },
+            shortest_path_cells: self.shortest_path_cells,
+        }
+    }
+
+    fn step_cells(&self) -> f32 {
+        self.config.step_m / self.world.resolution
+    }
+
+    fn budget_cells(&self) -> f64 {
+        self.config.budget_factor * self.shortest_path_cells.max(1.0)
+    }
+
+    /// Plans, moves one step and observes. Does nothing once the trial has ended.
+    pub fn step(&mut self) -> &TrialStatus {
+        if self.status != TrialStatus::Running {
+            return &self.status;
+        }
+        let step = self.step_cells();
+        let position = self.pose.position;
+        if position.distance(self.world.goal) <= step && self.segment_is_free(position, self.world.goal) {
+            self.move_to(self.world.goal);
+            self.steps += 1;
+            self.status = TrialStatus::Succeeded;
+            return &self.status;
+        }
+        let observation = Observation {
+            partial: &self.partial,
+            robot: self.pose,
+            goal: self.world.goal,
+            resolution: self.world.resolution,
+        };
+        match self.planner.plan(&observation) {
+            Ok(plan) => self.last_plan = plan,
+            Err(e @ (PlanError::NoPath { .. } | PlanError::RobotOutside { .. })) => {
+                self.status = TrialStatus::Failed(e.to_string());
+                return &self.status;
+            }
+        }
+        let moved = self.follow_plan(step);
+        self.steps += 1;
+        self.partial.observe(&self.world, self.pose.position, &self.config);
+        if !moved {
+            self.status = TrialStatus::Failed(format!(
+                "the {} planner gave no move at ({:.1}, {:.1})",
+                self.planner.name(),
+                self.pose.position.x,
+                self.pose.position.y
+            ));
+        } else if self.steps as f64 > 2.0 * self.budget_cells() / step as f64 + 100.0 {
+            self.status = TrialStatus::Failed(format!("step limit exceeded after {} steps", self.steps));
+        } else if self.cost_cells > self.budget_cells() {
+            self.status = TrialStatus::Failed(format!(
+                "travel budget exceeded: {:.1} cells travelled, budget {:.1} ({}× the shortest path {:.1})",
+                self.cost_cells,
+                self.budget_cells(),
+                self.config.budget_factor,
+                self.shortest_path_cells
+            ));
+        }
+        &self.status
+    }
+
+    /// Steps until the trial ends; returns the final stats.
+    pub fn run(&mut self) -> TrialStats {
+        while self.status == TrialStatus::Running {
+            self.step();
+        }
+        self.stats()
+    }
+
+    /// Moves up to `distance` cells along the last plan's cell centres. False if it could not move.
+    fn follow_plan(&mut self, distance: f32) -> bool {
+        let mut remaining = distance;
+        let mut moved = false;
+        let waypoints: Vec<Vec2> = self.last_plan.path.iter().skip(1).map(|&c| self.world.grid.center(c)).collect();
+        for target in waypoints {
+            if remaining <= 1e-6 {
+                break;
+            }
+            let from = self.pose.position;
+            let gap = from.distance(target);
+            let to = if gap <= remaining { target } else { from + (target - from) * (remaining / gap) };
+            if !self.segment_is_free(from, to) {
+                break; // never drive through a true wall, whatever the planner believes
+            }
+            remaining -= from.distance(to);
+            moved |= to != from;
+            self.move_to(to);
+        }
+        moved
+    }
+
+    fn move_to(&mut self, to: Vec2) {
+        let from = self.pose.position;
+        let d = to - from;
+        if d != Vec2::ZERO {
+            self.pose.heading = libm::atan2f(d.y, d.x);
+        }
+        self.cost_cells += from.distance(to) as f64;
+        self.pose.position = to;
+        self.trajectory.push(to);
+    }
+
+    /// True when the straight segment crosses no wall of the true map (sampled every 0.1 cell).
+    fn segment_is_free(&self, from: Vec2, to: Vec2) -> bool {
+        let samples = ((from.distance(to) * 10.0).ceil() as usize).max(1);
+        (0..=samples).all(|k| {
+            let p = from + (to - from) * (k as f32 / samples as f32);
+            self.world.grid.index_of_point(p).is_some_and(|i| self.world.grid[i] != Cell::Wall)
+        })
+    }
+}
+

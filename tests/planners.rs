@@ -1,0 +1,86 @@
+//! Planners on many seeds of every environment: Known drives the shortest path, both planners
+//! always reach the goal, and the same seed gives the same trial.
+
+use lsp_gnn::env::EnvKind;
+use lsp_gnn::eval::{run_trial, WorldSource};
+use lsp_gnn::plan::PlannerKind;
+use lsp_gnn::sim::SimConfig;
+use lsp_gnn::trial::Trial;
+
+const SEEDS: u64 = 200;
+
+fn run_all(kind: EnvKind, planner: PlannerKind) -> Vec<(u64, f64, bool, Option<String>)> {
+    let source = WorldSource::Generated(kind);
+    let seeds: Vec<u64> = (0..SEEDS).collect();
+    std::thread::scope(|scope| {
+        let chunks: Vec<_> = seeds
+            .chunks(SEEDS as usize / 4)
+            .map(|chunk| {
+                let source = &source;
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|&seed| {
+                            let r = run_trial(source, seed, planner, SimConfig::default()).unwrap();
+                            (seed, r.cost_cells, r.success, r.failure)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        chunks.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    })
+}
+
+#[test]
+fn known_cost_equals_the_shortest_path_within_a_step() {
+    let config = SimConfig::default();
+    for kind in EnvKind::ALL {
+        for seed in 0..SEEDS {
+            let world = kind.generate(seed);
+            let shortest = world.validate(config.inflation_m).unwrap();
+            let mut trial = Trial::new(world.clone(), PlannerKind::Known, config).unwrap();
+            let stats = trial.run();
+            assert!(stats.success, "{kind:?} seed {seed}: {:?}", stats.failure);
+            let step = (config.step_m / world.resolution) as f64;
+            // The robot follows the grid path but may shortcut the last partial step straight
+            // to the goal: never longer than the path, never shorter by more than a step.
+            assert!(stats.cost_cells <= shortest + 1e-3, "{kind:?} seed {seed}: {} > {shortest}", stats.cost_cells);
+            assert!(stats.cost_cells >= shortest - step, "{kind:?} seed {seed}: {} < {shortest} - {step}", stats.cost_cells);
+        }
+    }
+}
+
+#[test]
+fn both_planners_always_succeed_and_optimistic_pays_for_not_knowing() {
+    let mut averages = std::collections::HashMap::new();
+    for kind in EnvKind::ALL {
+        for planner in PlannerKind::ALL {
+            let results = run_all(kind, planner);
+            for (seed, _, success, failure) in &results {
+                assert!(success, "{kind:?} {planner:?} seed {seed}: {failure:?}");
+            }
+            averages.insert((kind, planner), results.iter().map(|r| r.1).sum::<f64>() / results.len() as f64);
+        }
+    }
+    // Paper Table I (J-Intersection): Known 204.85, non-learned 303.03 (ratio 1.48).
+    let known = averages[&(EnvKind::JIntersection, PlannerKind::Known)];
+    let optimistic = averages[&(EnvKind::JIntersection, PlannerKind::Optimistic)];
+    assert!((195.0..215.0).contains(&known), "J-Intersection Known average {known}");
+    assert!(optimistic > 1.3 * known, "J-Intersection Optimistic {optimistic} vs Known {known}");
+    let known = averages[&(EnvKind::ParallelHallway, PlannerKind::Known)];
+    let optimistic = averages[&(EnvKind::ParallelHallway, PlannerKind::Optimistic)];
+    assert!(optimistic > 1.4 * known, "Parallel Hallway Optimistic {optimistic} vs Known {known}");
+}
+
+#[test]
+fn same_seed_same_trajectory() {
+    for kind in EnvKind::ALL {
+        let run = || {
+            let mut t = Trial::new(kind.generate(42), PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            t.run();
+            (t.trajectory().to_vec(), t.stats())
+        };
+        assert_eq!(run(), run());
+    }
+}
