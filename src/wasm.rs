@@ -1,0 +1,213 @@
+//! The WebAssembly boundary: a `Session` (one trial) for JavaScript. It converts values and turns
+//! every error into a JS `Error` with a message; all algorithms live in the core modules.
+
+use crate::env::map_json::{self, Encoding};
+use crate::env::{EnvKind, World};
+use crate::plan::PlannerKind;
+use crate::sim::SimConfig;
+use crate::trial::Trial;
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen(start)]
+fn start() {
+    console_error_panic_hook::set_once();
+}
+
+/// Seeds from JS numbers: non-negative integers up to 2^53 (exactly representable).
+fn seed_from(value: f64) -> Result<u64, JsError> {
+    if value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value <= 9_007_199_254_740_992.0 {
+        Ok(value as u64)
+    } else {
+        Err(JsError::new(&format!("seed {value} is not an integer between 0 and 2^53")))
+    }
+}
+
+fn config_from(value: JsValue) -> Result<SimConfig, JsError> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(SimConfig::default());
+    }
+    let config: SimConfig = serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("config: {e}")))?;
+    config.validate().map_err(|e| JsError::new(&format!("config: {e}")))?;
+    Ok(config)
+}
+
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Stats {
+    planner: &'static str,
+    steps: u32,
+    cost_cells: f64,
+    cost_m: f64,
+    done: bool,
+    success: bool,
+    failure: Option<String>,
+    shortest_path_cells: f64,
+}
+
+#[derive(Serialize)]
+struct Point {
+    x: f32,
+    y: f32,
+    heading: f32,
+}
+
+/// One trial of one planner on one world, stepped from JavaScript.
+#[wasm_bindgen]
+pub struct Session {
+    trial: Trial,
+}
+
+#[wasm_bindgen]
+impl Session {
+    /// A trial on the generated world `env` (`"jintersection"` or `"hallway"`) of `seed`, driven by
+    /// `planner` (`"known"` or `"optimistic"`); `config` (optional) overrides robot parameters:
+    /// `{ beams, range_m, step_m, inflation_m, budget_factor }`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(env: &str, seed: f64, planner: &str, config: JsValue) -> Result<Session, JsError> {
+        let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
+        Self::on_world(kind.generate(seed_from(seed)?), planner, config)
+    }
+
+    /// A trial on a map in the JSON map format (see the README).
+    #[wasm_bindgen(js_name = fromMap)]
+    pub fn from_map(map: &str, planner: &str, config: JsValue) -> Result<Session, JsError> {
+        let config_value = config_from(config)?;
+        let world = map_json::from_json(map, config_value.inflation_m).map_err(|e| JsError::new(&e.to_string()))?;
+        Self::on_world_with(world, planner, config_value)
+    }
+
+    fn on_world(world: World, planner: &str, config: JsValue) -> Result<Session, JsError> {
+        Self::on_world_with(world, planner, config_from(config)?)
+    }
+
+    fn on_world_with(world: World, planner: &str, config: SimConfig) -> Result<Session, JsError> {
+        let kind = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
+        let trial = Trial::new(world, kind, config).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Session { trial })
+    }
+
+    /// One step (plan, move, observe). Returns true once the trial has ended.
+    pub fn step(&mut self) -> bool {
+        self.trial.step();
+        self.trial.stats().done
+    }
+
+    /// Steps until the trial ends (or `max_steps` more steps, if given); returns the stats.
+    pub fn run(&mut self, max_steps: Option<u32>) -> Result<JsValue, JsError> {
+        let mut left = max_steps.unwrap_or(u32::MAX);
+        while !self.trial.stats().done && left > 0 {
+            self.trial.step();
+            left -= 1;
+        }
+        self.stats()
+    }
+
+    /// `{ planner, steps, costCells, costM, done, success, failure, shortestPathCells }`.
+    pub fn stats(&self) -> Result<JsValue, JsError> {
+        let s = self.trial.stats();
+        to_js(&Stats {
+            planner: self.trial.planner_name(),
+            steps: s.steps,
+            cost_cells: s.cost_cells,
+            cost_m: s.cost_m,
+            done: s.done,
+            success: s.success,
+            failure: s.failure,
+            shortest_path_cells: s.shortest_path_cells,
+        })
+    }
+
+    /// Grid columns.
+    #[wasm_bindgen(getter)]
+    pub fn width(&self) -> usize {
+        self.trial.world().grid.width()
+    }
+
+    /// Grid rows.
+    #[wasm_bindgen(getter)]
+    pub fn height(&self) -> usize {
+        self.trial.world().grid.height()
+    }
+
+    /// Metres per cell.
+    #[wasm_bindgen(getter)]
+    pub fn resolution(&self) -> f32 {
+        self.trial.world().resolution
+    }
+
+    /// The robot's partial map, one byte per cell row-major: 0 unknown, 1 wall, 2 hallway,
+    /// 3 room, 4 red, 5 blue.
+    #[wasm_bindgen(js_name = partialMap)]
+    pub fn partial_map(&self) -> Vec<u8> {
+        self.trial.partial().grid.cells().iter().map(|c| c.code()).collect()
+    }
+
+    /// The true map, coded as [`Session::partial_map`].
+    #[wasm_bindgen(js_name = trueMap)]
+    pub fn true_map(&self) -> Vec<u8> {
+        self.trial.world().grid.cells().iter().map(|c| c.code()).collect()
+    }
+
+    /// `{ x, y, heading }` of the robot (cell units, radians).
+    pub fn robot(&self) -> Result<JsValue, JsError> {
+        let p = self.trial.pose();
+        to_js(&Point { x: p.position.x, y: p.position.y, heading: p.heading })
+    }
+
+    /// The goal `{ x, y, heading: 0 }`.
+    pub fn goal(&self) -> Result<JsValue, JsError> {
+        let g = self.trial.world().goal;
+        to_js(&Point { x: g.x, y: g.y, heading: 0.0 })
+    }
+
+    /// Positions visited so far, flattened `[x0, y0, x1, y1, …]`.
+    pub fn trajectory(&self) -> Vec<f32> {
+        self.trial.trajectory().iter().flat_map(|p| [p.x, p.y]).collect()
+    }
+
+    /// Cell centres of the last plan, flattened `[x0, y0, …]`, starting at the robot's cell.
+    #[wasm_bindgen(js_name = plannedPath)]
+    pub fn planned_path(&self) -> Vec<f32> {
+        let grid = &self.trial.world().grid;
+        self.trial.last_plan().path.iter().flat_map(|&c| {
+            let p = grid.center(c);
+            [p.x, p.y]
+        }).collect()
+    }
+
+    /// The world in the JSON map format.
+    #[wasm_bindgen(js_name = mapJson)]
+    pub fn map_json(&self) -> String {
+        map_json::to_json(self.trial.world(), Encoding::Rle)
+    }
+}
+
+/// The generated world `env` of `seed` in the JSON map format (run-length rows).
+#[wasm_bindgen(js_name = generateMap)]
+pub fn generate_map(env: &str, seed: f64) -> Result<String, JsError> {
+    let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(map_json::to_json(&kind.generate(seed_from(seed)?), Encoding::Rle))
+}
+
+/// Checks a JSON map; returns nothing when it is valid, else throws the reason.
+#[wasm_bindgen(js_name = validateMap)]
+pub fn validate_map(map: &str) -> Result<(), JsError> {
+    map_json::from_json(map, SimConfig::default().inflation_m).map(|_| ()).map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// Names of the generators.
+#[wasm_bindgen]
+pub fn environments() -> Vec<String> {
+    EnvKind::ALL.iter().map(|k| k.name().to_string()).collect()
+}
+
+/// Names of the planners.
+#[wasm_bindgen]
+pub fn planners() -> Vec<String> {
+    PlannerKind::ALL.iter().map(|k| k.name().to_string()).collect()
+}

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what building and testing need, skipping whatever is already there:
+# the wasm32 target, wasm-pack and wasm-bindgen-cli (from crates.io, pinned to the crate's
+# wasm-bindgen so wasm-pack downloads nothing), node packages, and Debian's Chromium (tests).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+WASM_BINDGEN_VERSION=0.2.130
+
+if ! rustup target list --installed | grep -q '^wasm32-unknown-unknown$'; then
+  rustup target add wasm32-unknown-unknown
+fi
+if ! command -v wasm-pack >/dev/null; then
+  cargo install wasm-pack --locked
+fi
+if ! command -v wasm-bindgen >/dev/null || [[ "$(wasm-bindgen --version)" != "wasm-bindgen $WASM_BINDGEN_VERSION" ]]; then
+  # Not --locked: its lockfile wants a webpki-roots version the registry mirror lacks.
+  cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --force
+fi
+if [[ ! -d node_modules/vite || ! -d node_modules/playwright-core ]]; then
+  npm ci
+fi
+if [[ "${LSP_GNN_SKIP_CHROMIUM:-}" != 1 ]] && ! command -v chromium >/dev/null; then
+  if [[ "$(id -u)" == 0 ]]; then
+    apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium
+  else
+    echo "Chromium is needed for the browser tests: sudo apt-get install chromium (or set CHROMIUM_PATH)" >&2
+  fi
+fi

@@ -1,0 +1,62 @@
+// The built node package (pkg-node, from `npm run build:node`) runs trials from JavaScript and
+// reproduces the native results of tests/fixtures/parity.json exactly.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+
+const require = createRequire(import.meta.url);
+const lsp = require('../../pkg-node/lsp_gnn.js');
+const fixture = JSON.parse(readFileSync(new URL('../fixtures/parity.json', import.meta.url), 'utf8'));
+
+test('a trial runs to the goal with the native cost', () => {
+  for (const t of fixture.trials) {
+    const session = new lsp.Session(t.env, t.seed, t.planner, undefined);
+    const stats = session.run(undefined);
+    assert.equal(stats.success, t.success, `${t.env} ${t.seed} ${t.planner}`);
+    assert.equal(stats.steps, t.steps);
+    assert.equal(stats.costCells, t.cost_cells);
+    assert.equal(stats.planner, t.planner);
+    session.free();
+  }
+});
+
+test('maps, partial maps and trajectories have consistent shapes', () => {
+  const session = new lsp.Session('hallway', 4, 'optimistic', undefined);
+  const cells = session.width * session.height;
+  assert.equal(session.trueMap().length, cells);
+  const before = session.partialMap().filter((c) => c !== 0).length;
+  assert.ok(before > 0, 'the first scan reveals cells');
+  for (let i = 0; i < 20; i++) session.step();
+  const after = session.partialMap().filter((c) => c !== 0).length;
+  assert.ok(after > before, 'moving reveals more');
+  const trajectory = session.trajectory();
+  // One point per waypoint passed (at least one per step), the start first.
+  assert.ok(trajectory.length >= 2 * 21 && trajectory.length % 2 === 0);
+  let length = 0;
+  for (let i = 2; i < trajectory.length; i += 2) length += Math.hypot(trajectory[i] - trajectory[i - 2], trajectory[i + 1] - trajectory[i - 1]);
+  assert.ok(Math.abs(length - session.stats().costCells) < 1e-3, 'the trajectory is as long as the cost');
+  const robot = session.robot();
+  assert.equal(robot.x, trajectory[trajectory.length - 2]);
+  assert.ok(session.plannedPath().length >= 2);
+  // Revealed cells agree with the true map.
+  const partial = session.partialMap(), truth = session.trueMap();
+  for (let i = 0; i < cells; i++) if (partial[i] !== 0) assert.equal(partial[i], truth[i]);
+  session.free();
+});
+
+test('a map exported as JSON runs again; bad inputs throw readable errors', () => {
+  const json = lsp.generateMap('jintersection', 2);
+  const session = lsp.Session.fromMap(json, 'known', undefined);
+  assert.equal(session.run(undefined).success, true);
+  assert.throws(() => new lsp.Session('maze', 0, 'known', undefined), /unknown environment "maze"/);
+  assert.throws(() => new lsp.Session('hallway', -3, 'known', undefined), /seed -3/);
+  assert.throws(() => new lsp.Session('hallway', 0, 'teleport', undefined), /unknown planner "teleport"/);
+  assert.throws(() => lsp.Session.fromMap('{"rows": [', 'known', undefined), /map file/);
+  const map = JSON.parse(json);
+  map.goal = { x: 0.5, y: 0.5 };
+  assert.throws(() => lsp.validateMap(JSON.stringify(map)), /goal \(0.5, 0.5\) is inside a wall/);
+  assert.throws(() => new lsp.Session('hallway', 0, 'known', { step_m: -1 }), /step_m/);
+  assert.deepEqual(lsp.environments(), ['jintersection', 'hallway']);
+  assert.deepEqual(lsp.planners(), ['known', 'optimistic']);
+});

@@ -1,0 +1,43 @@
+//! In wasm (`wasm-pack test --node`): a Session driven to the goal reproduces the native cost
+//! and step count of the same seed, bit for bit (fixture written by `tests/parity.rs`).
+#![cfg(target_arch = "wasm32")]
+
+use lsp_gnn::wasm::{generate_map, Session};
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::*;
+
+const FIXTURE: &str = include_str!("fixtures/parity.json");
+
+#[wasm_bindgen_test]
+fn sessions_reproduce_native_costs() {
+    let fixture: serde_json::Value = serde_json::from_str(FIXTURE).unwrap();
+    let trials = fixture["trials"].as_array().unwrap();
+    assert!(trials.len() >= 8);
+    for t in trials {
+        let (env, seed, planner) = (t["env"].as_str().unwrap(), t["seed"].as_u64().unwrap(), t["planner"].as_str().unwrap());
+        let mut session = Session::new(env, seed as f64, planner, JsValue::UNDEFINED).unwrap();
+        let mut steps = 0u64;
+        while !session.step() {
+            steps += 1;
+        }
+        let stats: serde_json::Value = serde_wasm_bindgen::from_value(session.stats().unwrap()).unwrap();
+        assert_eq!(stats["success"], t["success"], "{env} {seed} {planner}");
+        assert_eq!(stats["steps"].as_u64(), t["steps"].as_u64(), "{env} {seed} {planner}");
+        assert_eq!(steps + 1, t["steps"].as_u64().unwrap());
+        assert_eq!(stats["costCells"].as_f64(), t["cost_cells"].as_f64(), "{env} {seed} {planner}: cost differs from native");
+    }
+}
+
+#[wasm_bindgen_test]
+fn bad_inputs_are_errors_not_panics() {
+    assert!(Session::new("maze", 0.0, "known", JsValue::UNDEFINED).is_err());
+    assert!(Session::new("hallway", -1.0, "known", JsValue::UNDEFINED).is_err());
+    assert!(Session::new("hallway", 0.5, "known", JsValue::UNDEFINED).is_err());
+    assert!(Session::new("hallway", f64::NAN, "known", JsValue::UNDEFINED).is_err());
+    assert!(Session::new("hallway", 0.0, "teleport", JsValue::UNDEFINED).is_err());
+    assert!(Session::from_map("{", "known", JsValue::UNDEFINED).is_err());
+    let map = generate_map("jintersection", 1.0).unwrap();
+    assert!(Session::from_map(&map, "known", JsValue::UNDEFINED).is_ok());
+    let walled = map.replace("\"x\": 75.0", "\"x\": 1.0");
+    assert!(Session::from_map(&walled, "known", JsValue::UNDEFINED).is_err());
+}

@@ -1,0 +1,209 @@
+// The page: a small state machine (loading → ready ⇄ running ⇄ paused → finished) driving one
+// wasm Session per planner, and one draw function per canvas layer.
+import init, { Session } from './pkg/lsp_gnn.js';
+
+const PLANNERS = [
+  { id: 'known', title: 'Known (full map)' },
+  { id: 'optimistic', title: 'Optimistic (non-learned)' },
+];
+// Cell codes → RGB, as src/render.rs: unknown, wall, hallway, room, red, blue.
+const PALETTE = [[24, 24, 30], [60, 60, 70], [236, 236, 228], [214, 200, 160], [226, 92, 80], [82, 128, 226]];
+const faint = (rgb) => rgb.map((c) => Math.round((c + 2 * 150) / 3));
+const SCALE = 4; // canvas pixels per cell for vector overlays
+
+const $ = (id) => document.getElementById(id);
+const ui = {
+  env: $('env'), seed: $('seed'), random: $('random'), play: $('play'), step: $('step'), reset: $('reset'),
+  speed: $('speed'), speedValue: $('speed-value'), showTruth: $('show-truth'), showPlan: $('show-plan'),
+  message: $('message'), panels: $('panels'),
+};
+
+const app = { state: 'loading', panels: [], lastTime: 0, pending: 0 };
+
+function setState(state) {
+  app.state = state;
+  document.body.dataset.state = state;
+  ui.play.textContent = state === 'running' ? '⏸ Pause' : '▶ Play';
+  ui.play.disabled = state === 'finished' || state === 'loading';
+  ui.step.disabled = state === 'finished' || state === 'loading' || state === 'running';
+}
+
+function showError(error) {
+  ui.message.textContent = error instanceof Error ? error.message : String(error);
+}
+
+function buildPanels() {
+  ui.panels.replaceChildren();
+  app.panels = PLANNERS.map((planner) => {
+    const section = document.createElement('section');
+    section.className = 'panel';
+    section.dataset.planner = planner.id;
+    section.innerHTML = `<h2><span>${planner.title}</span><span class="status"></span></h2>
+      <canvas></canvas>
+      <div class="stats"><span>steps <b class="steps">0</b></span>
+      <span>cost <b class="cost">0.0</b> cells (<b class="cost-m">0.0</b> m)</span>
+      <span class="relative"></span></div>`;
+    ui.panels.append(section);
+    return {
+      planner, section, session: null, canvas: section.querySelector('canvas'),
+      grid: document.createElement('canvas'), image: null,
+      status: section.querySelector('.status'), steps: section.querySelector('.steps'),
+      cost: section.querySelector('.cost'), costM: section.querySelector('.cost-m'),
+      relative: section.querySelector('.relative'),
+    };
+  });
+}
+
+function reset() {
+  ui.message.textContent = '';
+  for (const panel of app.panels) panel.session?.free();
+  const env = ui.env.value;
+  const seed = Number(ui.seed.value);
+  try {
+    for (const panel of app.panels) {
+      panel.session = new Session(env, seed, panel.planner.id, undefined);
+      const { width, height } = panel.session;
+      panel.grid.width = width;
+      panel.grid.height = height;
+      panel.image = new ImageData(width, height);
+      panel.truth = panel.session.trueMap();
+      panel.canvas.width = width * SCALE;
+      panel.canvas.height = height * SCALE;
+    }
+    setState('ready');
+  } catch (error) {
+    for (const panel of app.panels) panel.session = null;
+    showError(error);
+    setState('loading');
+  }
+  render();
+}
+
+// Layer 1+2: the true map (faint) under the robot's partial map.
+function drawMap(panel) {
+  const partial = panel.session.partialMap();
+  const data = panel.image.data;
+  const showTruth = ui.showTruth.checked;
+  for (let i = 0; i < partial.length; i++) {
+    const code = partial[i];
+    const rgb = code !== 0 ? PALETTE[code] : showTruth ? faint(PALETTE[panel.truth[i]]) : PALETTE[0];
+    data[4 * i] = rgb[0]; data[4 * i + 1] = rgb[1]; data[4 * i + 2] = rgb[2]; data[4 * i + 3] = 255;
+  }
+  panel.grid.getContext('2d').putImageData(panel.image, 0, 0);
+  const ctx = panel.canvas.getContext('2d');
+  ctx.imageSmoothingEnabled = false;
+  ctx.drawImage(panel.grid, 0, 0, panel.canvas.width, panel.canvas.height);
+}
+
+function polyline(ctx, flat, colour, width) {
+  if (flat.length < 4) return;
+  ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.lineJoin = 'round';
+  ctx.beginPath();
+  ctx.moveTo(flat[0] * SCALE, flat[1] * SCALE);
+  for (let i = 2; i < flat.length; i += 2) ctx.lineTo(flat[i] * SCALE, flat[i + 1] * SCALE);
+  ctx.stroke();
+}
+
+function disc(ctx, p, radius, colour) {
+  ctx.fillStyle = colour;
+  ctx.beginPath(); ctx.arc(p.x * SCALE, p.y * SCALE, radius, 0, 2 * Math.PI); ctx.fill();
+}
+
+// Layers 3–5: planned route, trajectory, robot and goal.
+function drawOverlay(panel) {
+  const ctx = panel.canvas.getContext('2d');
+  if (ui.showPlan.checked) {
+    ctx.setLineDash([6, 5]);
+    polyline(ctx, panel.session.plannedPath(), '#d07a00', 2);
+    ctx.setLineDash([]);
+  }
+  polyline(ctx, panel.session.trajectory(), '#148c3c', 3);
+  disc(ctx, panel.session.goal(), 7, '#c828c8');
+  const robot = panel.session.robot();
+  disc(ctx, robot, 6, '#0b5d2a');
+  ctx.strokeStyle = '#fff'; ctx.lineWidth = 2;
+  ctx.beginPath();
+  ctx.moveTo(robot.x * SCALE, robot.y * SCALE);
+  ctx.lineTo((robot.x + 2.5 * Math.cos(robot.heading)) * SCALE, (robot.y + 2.5 * Math.sin(robot.heading)) * SCALE);
+  ctx.stroke();
+}
+
+function drawStats(panel, knownCost) {
+  const s = panel.session.stats();
+  panel.steps.textContent = s.steps;
+  panel.cost.textContent = s.costCells.toFixed(1);
+  panel.costM.textContent = s.costM.toFixed(1);
+  const status = s.success ? 'succeeded' : s.done ? 'failed' : 'running';
+  panel.status.className = `status status-${status}`;
+  panel.status.textContent = s.success ? 'reached the goal' : s.done ? 'failed' : 'driving';
+  panel.status.title = s.failure ?? '';
+  panel.section.dataset.status = status;
+  panel.relative.textContent = s.done && knownCost > 0 ? `${(s.costCells / knownCost).toFixed(2)}× Known` : '';
+  return s;
+}
+
+function render() {
+  const known = app.panels.find((p) => p.planner.id === 'known')?.session?.stats();
+  const knownCost = known?.done ? known.costCells : 0;
+  for (const panel of app.panels) {
+    if (!panel.session) continue;
+    drawMap(panel);
+    drawOverlay(panel);
+    drawStats(panel, knownCost);
+  }
+}
+
+function stepAll() {
+  let allDone = true;
+  for (const panel of app.panels) {
+    if (!panel.session) continue;
+    allDone = panel.session.step() && allDone;
+  }
+  return allDone;
+}
+
+function frame(time) {
+  if (app.state !== 'running') return;
+  const elapsed = Math.min(250, time - (app.lastTime || time));
+  app.lastTime = time;
+  app.pending += (elapsed / 1000) * Number(ui.speed.value);
+  let done = false;
+  // Cap the work per frame so the page stays responsive at any speed.
+  for (let n = 0; app.pending >= 1 && n < 40 && !done; n++, app.pending -= 1) done = stepAll();
+  render();
+  if (done) setState('finished');
+  else requestAnimationFrame(frame);
+}
+
+function play() {
+  if (app.state === 'running') { setState('paused'); return; }
+  if (app.state !== 'ready' && app.state !== 'paused') return;
+  setState('running');
+  app.lastTime = 0;
+  app.pending = 1;
+  requestAnimationFrame(frame);
+}
+
+ui.play.addEventListener('click', play);
+ui.step.addEventListener('click', () => {
+  if (app.state !== 'ready' && app.state !== 'paused') return;
+  const done = stepAll();
+  render();
+  setState(done ? 'finished' : 'paused');
+});
+ui.reset.addEventListener('click', reset);
+ui.env.addEventListener('change', reset);
+ui.seed.addEventListener('change', reset);
+ui.random.addEventListener('click', () => { ui.seed.value = Math.floor(Math.random() * 1e6); reset(); });
+ui.speed.addEventListener('input', () => { ui.speedValue.textContent = ui.speed.value; });
+ui.showTruth.addEventListener('change', render);
+ui.showPlan.addEventListener('change', render);
+
+const params = new URLSearchParams(location.search);
+if (params.has('env')) ui.env.value = params.get('env');
+if (params.has('seed')) ui.seed.value = params.get('seed');
+if (params.has('speed')) { ui.speed.value = params.get('speed'); ui.speedValue.textContent = ui.speed.value; }
+
+await init();
+buildPanels();
+reset();
