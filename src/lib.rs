@@ -8,6 +8,7 @@
 pub mod env;
 pub mod estimate;
 pub mod eval;
+pub mod frontier;
 pub mod grid;
 pub mod plan;
 pub mod render;

@@ -1,0 +1,290 @@
+//! Frontiers and subgoals (paper §IV). A *frontier cell* is an unknown cell 8-adjacent to observed
+//! free space that the robot can reach; frontier cells within 2 cells of each other (Chebyshev)
+//! form one *frontier*, so 1–2 cell gaps do not split it; each frontier is one *subgoal*, placed at
+//! its reachable cell nearest the frontier's mean. Subgoals keep their id while their frontier
+//! persists.
+//!
+//! ```text
+//!   # # # # #      . free (observed)   ? unknown   # wall
+//!   # . . ? ?      the unknown cells (3,1), (3,2), (3,3) touch free space: one frontier,
+//!   # . . ? ?      whose subgoal is (3,2), the cell nearest the frontier's mean.
+//!   # . . ? ?
+//!   # # # # #
+//! ```
+
+use crate::env::Cell;
+use crate::grid::distance::{DIAGONAL, MOVES, STRAIGHT, UNREACHABLE};
+use crate::grid::Grid;
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// How far apart (Chebyshev, cells) two frontier cells may be and still join one frontier.
+pub const GROUPING_GAP: i64 = 2;
+
+/// One subgoal: a frontier the robot can leave known space through.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Subgoal {
+    /// Stable identity across steps while the frontier persists.
+    pub id: u32,
+    /// Row-major index of the representative cell.
+    pub cell: usize,
+    /// Centre of the representative cell (cell units).
+    pub point: Vec2,
+    /// Every frontier cell of the group, row-major.
+    pub cells: Vec<usize>,
+    /// Travel distance from the robot to the representative cell through known space (integer
+    /// distance units, see `grid::distance`).
+    pub robot_distance: u32,
+}
+
+/// Frontier cells of `partial`: unknown, with an observed free 8-neighbour.
+pub fn frontier_cells(partial: &Grid<Cell>) -> Vec<usize> {
+    let (w, h) = (partial.width() as i64, partial.height() as i64);
+    let mut out = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            if partial[i] != Cell::Unknown {
+                continue;
+            }
+            let touches_free = MOVES.iter().any(|&(dx, dy, _)| partial.get(x + dx, y + dy).is_some_and(|c| c.is_free()));
+            if touches_free {
+                out.push(i);
+            }
+        }
+    }
+    out
+}
+
+/// Distance from the robot into frontier cell `cell`: the best known-space neighbour's distance
+/// (`robot_field`, over passable known cells) plus the move into the cell.
+pub fn entry_distance(robot_field: &[u32], width: usize, height: usize, cell: usize) -> u32 {
+    let (x, y) = ((cell % width) as i64, (cell / width) as i64);
+    let mut best = UNREACHABLE;
+    for &(dx, dy, cost) in &MOVES {
+        let (nx, ny) = (x + dx, y + dy);
+        if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+            continue;
+        }
+        let d = robot_field[ny as usize * width + nx as usize];
+        if d != UNREACHABLE {
+            best = best.min(d + cost);
+        }
+    }
+    best
+}
+
+/// Tracks subgoals across steps, handing out stable ids.
+#[derive(Clone, Debug, Default)]
+pub struct SubgoalTracker {
+    previous: Vec<Subgoal>,
+    next_id: u32,
+}
+
+impl SubgoalTracker {
+    /// A tracker that has seen no subgoals.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The subgoals of `partial` for a robot whose known-space distance field is `robot_field`
+    /// (over the cells the robot may drive through). Groups none of whose cells can be entered
+    /// are dropped. Order: by id.
+    pub fn update(&mut self, partial: &Grid<Cell>, robot_field: &[u32]) -> Vec<Subgoal> {
+        let (w, h) = (partial.width(), partial.height());
+        let cells = frontier_cells(partial);
+        let groups = group(&cells, w, h);
+        let mut found: Vec<Subgoal> = Vec::new();
+        for group in groups {
+            let mean = group.iter().fold(Vec2::ZERO, |acc, &c| acc + partial.center(c)) / group.len() as f32;
+            let mut best: Option<(f32, usize, u32)> = None;
+            for &c in &group {
+                let d = entry_distance(robot_field, w, h, c);
+                if d == UNREACHABLE {
+                    continue;
+                }
+                let off = partial.center(c).distance_squared(mean);
+                if best.is_none_or(|(b, bc, _)| off < b || (off == b && c < bc)) {
+                    best = Some((off, c, d));
+                }
+            }
+            if let Some((_, cell, robot_distance)) = best {
+                found.push(Subgoal { id: 0, cell, point: partial.center(cell), cells: group, robot_distance });
+            }
+        }
+        self.assign_ids(&mut found);
+        found.sort_by_key(|s| s.id);
+        self.previous = found.clone();
+        found
+    }
+
+    /// Gives each new subgoal the id of the previous subgoal sharing most frontier cells with it
+    /// (or, failing that, the nearest previous one within 4 cells); others get fresh ids.
+    fn assign_ids(&mut self, found: &mut [Subgoal]) {
+        let mut taken = vec![false; self.previous.len()];
+        let mut candidates: Vec<(i64, usize, usize)> = Vec::new();
+        for (n, s) in found.iter().enumerate() {
+            for (p, old) in self.previous.iter().enumerate() {
+                let shared = count_shared(&s.cells, &old.cells);
+                if shared > 0 {
+                    candidates.push((-(shared as i64) * 1000, n, p));
+                } else {
+                    let d = s.point.distance(old.point);
+                    if d <= 4.0 {
+                        candidates.push(((d * 10.0) as i64, n, p));
+                    }
+                }
+            }
+        }
+        candidates.sort();
+        let mut assigned = vec![false; found.len()];
+        for (_, n, p) in candidates {
+            if !assigned[n] && !taken[p] {
+                found[n].id = self.previous[p].id;
+                assigned[n] = true;
+                taken[p] = true;
+            }
+        }
+        for (n, s) in found.iter_mut().enumerate() {
+            if !assigned[n] {
+                s.id = self.next_id;
+                self.next_id += 1;
+            }
+        }
+    }
+}
+
+fn count_shared(a: &[usize], b: &[usize]) -> usize {
+    // Both sorted ascending (cells come from a row-major scan).
+    let (mut i, mut j, mut n) = (0, 0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                n += 1;
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    n
+}
+
+/// Groups `cells` (row-major, ascending) into components whose members are within
+/// [`GROUPING_GAP`] cells (Chebyshev) of another member. Each group is sorted ascending.
+pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
+    let mut label = vec![u32::MAX; width * height];
+    let mut is_cell = vec![false; width * height];
+    for &c in cells {
+        is_cell[c] = true;
+    }
+    let mut groups = Vec::new();
+    let mut stack = Vec::new();
+    for &start in cells {
+        if label[start] != u32::MAX {
+            continue;
+        }
+        let id = groups.len() as u32;
+        let mut members = vec![];
+        label[start] = id;
+        stack.push(start);
+        while let Some(c) = stack.pop() {
+            members.push(c);
+            let (x, y) = ((c % width) as i64, (c / width) as i64);
+            for dy in -GROUPING_GAP..=GROUPING_GAP {
+                for dx in -GROUPING_GAP..=GROUPING_GAP {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+                        continue;
+                    }
+                    let n = ny as usize * width + nx as usize;
+                    if is_cell[n] && label[n] == u32::MAX {
+                        label[n] = id;
+                        stack.push(n);
+                    }
+                }
+            }
+        }
+        members.sort_unstable();
+        groups.push(members);
+    }
+    groups
+}
+
+/// Integer move cost between adjacent cells `a` and `b` (straight or diagonal).
+pub fn step_cost(a: usize, b: usize, width: usize) -> u32 {
+    if a % width != b % width && a / width != b / width {
+        DIAGONAL
+    } else {
+        STRAIGHT
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::map_json::char_cell;
+    use crate::grid::distance::DistanceMapper;
+
+    fn grid(rows: &[&str]) -> Grid<Cell> {
+        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
+    }
+
+    fn open_field(g: &Grid<Cell>, from: usize) -> Vec<u32> {
+        DistanceMapper::new().distance_field(g.width(), g.height(), |i| g[i].is_free(), &[from]).to_vec()
+    }
+
+    #[test]
+    fn the_doc_example() {
+        let g = grid(&["#####", "#..??", "#..??", "#..??", "#####"]);
+        assert_eq!(frontier_cells(&g), vec![8, 13, 18]);
+        let field = open_field(&g, 6);
+        let subgoals = SubgoalTracker::new().update(&g, &field);
+        assert_eq!(subgoals.len(), 1);
+        assert_eq!(subgoals[0].cell, g.index(3, 2).unwrap());
+        assert_eq!(subgoals[0].cells, vec![8, 13, 18]);
+        // From (1,1): two steps right-down-ish: (1,1)->(2,2)? no: (1,1)->(2,1)->(3,2) = 70 + 99.
+        assert_eq!(subgoals[0].robot_distance, STRAIGHT + DIAGONAL);
+    }
+
+    #[test]
+    fn two_frontiers_and_small_gaps() {
+        // Unknown on both ends of a corridor: two subgoals. A single wall cell inside one
+        // frontier (a 1-cell gap) does not split it.
+        let g = grid(&["#######", "?.....?", "#.....#", "?.....?", "#######"]);
+        let field = open_field(&g, g.index(3, 2).unwrap());
+        let subgoals = SubgoalTracker::new().update(&g, &field);
+        assert_eq!(subgoals.len(), 2, "{subgoals:?}");
+        assert!(subgoals.iter().all(|s| s.cells.len() == 2), "each end's two cells form one frontier");
+    }
+
+    #[test]
+    fn unreachable_frontiers_are_not_subgoals() {
+        // The right room's unknown cell touches free space the robot cannot reach.
+        let g = grid(&["#######", "#..#.?#", "#######"]);
+        let field = open_field(&g, g.index(1, 1).unwrap());
+        assert_eq!(frontier_cells(&g), vec![g.index(5, 1).unwrap()]);
+        assert!(SubgoalTracker::new().update(&g, &field).is_empty());
+    }
+
+    #[test]
+    fn ids_persist_while_the_frontier_persists() {
+        let mut tracker = SubgoalTracker::new();
+        let a = grid(&["#########", "#....????", "#....????", "#########"]);
+        let first = tracker.update(&a, &open_field(&a, a.index(1, 1).unwrap()));
+        // The robot saw one column further: the frontier moved by one cell.
+        let b = grid(&["#########", "#.....???", "#.....???", "#########"]);
+        let second = tracker.update(&b, &open_field(&b, b.index(1, 1).unwrap()));
+        assert_eq!(first.len(), 1);
+        assert_eq!(second.len(), 1);
+        assert_eq!(first[0].id, second[0].id);
+        // A new, separate frontier gets a new id.
+        let c = grid(&["##?######", "#.....???", "#.....???", "#########"]);
+        let third = tracker.update(&c, &open_field(&c, c.index(1, 1).unwrap()));
+        assert_eq!(third.len(), 2);
+        assert!(third.iter().any(|s| s.id == first[0].id));
+        assert!(third.iter().any(|s| s.id != first[0].id));
+    }
+}
