@@ -56,14 +56,23 @@ pub fn frontier_cells(partial: &Grid<Cell>) -> Vec<usize> {
     out
 }
 
-/// Distance from the robot into frontier cell `cell`: the best known-space neighbour's distance
-/// (`robot_field`, over passable known cells) plus the move into the cell.
-pub fn entry_distance(robot_field: &[u32], width: usize, height: usize, cell: usize) -> u32 {
+/// Distance from the robot into frontier cell `cell`: the best neighbour's distance in
+/// `robot_field` (computed over cells where `passable` holds) plus the move into the cell. A
+/// diagonal move needs both cells it cuts past passable (or `cell` itself), as in
+/// `grid::distance`, so the result equals a distance field that admits `cell` as a target.
+pub fn entry_distance(robot_field: &[u32], width: usize, height: usize, cell: usize, passable: impl Fn(usize) -> bool) -> u32 {
     let (x, y) = ((cell % width) as i64, (cell / width) as i64);
+    let open = |cx: i64, cy: i64| {
+        let i = cy as usize * width + cx as usize;
+        i == cell || passable(i)
+    };
     let mut best = UNREACHABLE;
     for &(dx, dy, cost) in &MOVES {
         let (nx, ny) = (x + dx, y + dy);
         if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+            continue;
+        }
+        if dx != 0 && dy != 0 && !(open(nx, y) && open(x, ny)) {
             continue;
         }
         let d = robot_field[ny as usize * width + nx as usize];
@@ -87,10 +96,10 @@ impl SubgoalTracker {
         Self::default()
     }
 
-    /// The subgoals of `partial` for a robot whose known-space distance field is `robot_field`
-    /// (over the cells the robot may drive through). Groups none of whose cells can be entered
-    /// are dropped. Order: by id.
-    pub fn update(&mut self, partial: &Grid<Cell>, robot_field: &[u32]) -> Vec<Subgoal> {
+    /// The subgoals of `partial` for a robot whose distance field `robot_field` was computed
+    /// over the cells where `passable` holds. Groups none of whose cells can be entered are
+    /// dropped. Order: by id.
+    pub fn update(&mut self, partial: &Grid<Cell>, robot_field: &[u32], passable: impl Fn(usize) -> bool) -> Vec<Subgoal> {
         let (w, h) = (partial.width(), partial.height());
         let cells = frontier_cells(partial);
         let groups = group(&cells, w, h);
@@ -99,7 +108,7 @@ impl SubgoalTracker {
             let mean = group.iter().fold(Vec2::ZERO, |acc, &c| acc + partial.center(c)) / group.len() as f32;
             let mut best: Option<(f32, usize, u32)> = None;
             for &c in &group {
-                let d = entry_distance(robot_field, w, h, c);
+                let d = entry_distance(robot_field, w, h, c, &passable);
                 if d == UNREACHABLE {
                     continue;
                 }
@@ -233,6 +242,7 @@ mod tests {
     }
 
     fn open_field(g: &Grid<Cell>, from: usize) -> Vec<u32> {
+        // (tests pass `|i| g[i].is_free()` as the passability to `update`)
         DistanceMapper::new().distance_field(g.width(), g.height(), |i| g[i].is_free(), &[from]).to_vec()
     }
 
@@ -241,7 +251,7 @@ mod tests {
         let g = grid(&["#####", "#..??", "#..??", "#..??", "#####"]);
         assert_eq!(frontier_cells(&g), vec![8, 13, 18]);
         let field = open_field(&g, 6);
-        let subgoals = SubgoalTracker::new().update(&g, &field);
+        let subgoals = SubgoalTracker::new().update(&g, &field, |i| g[i].is_free());
         assert_eq!(subgoals.len(), 1);
         assert_eq!(subgoals[0].cell, g.index(3, 2).unwrap());
         assert_eq!(subgoals[0].cells, vec![8, 13, 18]);
@@ -255,7 +265,7 @@ mod tests {
         // frontier (a 1-cell gap) does not split it.
         let g = grid(&["#######", "?.....?", "#.....#", "?.....?", "#######"]);
         let field = open_field(&g, g.index(3, 2).unwrap());
-        let subgoals = SubgoalTracker::new().update(&g, &field);
+        let subgoals = SubgoalTracker::new().update(&g, &field, |i| g[i].is_free());
         assert_eq!(subgoals.len(), 2, "{subgoals:?}");
         assert!(subgoals.iter().all(|s| s.cells.len() == 2), "each end's two cells form one frontier");
     }
@@ -266,23 +276,23 @@ mod tests {
         let g = grid(&["#######", "#..#.?#", "#######"]);
         let field = open_field(&g, g.index(1, 1).unwrap());
         assert_eq!(frontier_cells(&g), vec![g.index(5, 1).unwrap()]);
-        assert!(SubgoalTracker::new().update(&g, &field).is_empty());
+        assert!(SubgoalTracker::new().update(&g, &field, |i| g[i].is_free()).is_empty());
     }
 
     #[test]
     fn ids_persist_while_the_frontier_persists() {
         let mut tracker = SubgoalTracker::new();
         let a = grid(&["#########", "#....????", "#....????", "#########"]);
-        let first = tracker.update(&a, &open_field(&a, a.index(1, 1).unwrap()));
+        let first = tracker.update(&a, &open_field(&a, a.index(1, 1).unwrap()), |i| a[i].is_free());
         // The robot saw one column further: the frontier moved by one cell.
         let b = grid(&["#########", "#.....???", "#.....???", "#########"]);
-        let second = tracker.update(&b, &open_field(&b, b.index(1, 1).unwrap()));
+        let second = tracker.update(&b, &open_field(&b, b.index(1, 1).unwrap()), |i| b[i].is_free());
         assert_eq!(first.len(), 1);
         assert_eq!(second.len(), 1);
         assert_eq!(first[0].id, second[0].id);
         // A new, separate frontier gets a new id.
         let c = grid(&["##?######", "#.....???", "#.....???", "#########"]);
-        let third = tracker.update(&c, &open_field(&c, c.index(1, 1).unwrap()));
+        let third = tracker.update(&c, &open_field(&c, c.index(1, 1).unwrap()), |i| c[i].is_free());
         assert_eq!(third.len(), 2);
         assert!(third.iter().any(|s| s.id == first[0].id));
         assert!(third.iter().any(|s| s.id != first[0].id));

@@ -2,12 +2,17 @@
 //! question through [`Planner::plan`]: a path of grid cells from the robot's cell onward.
 
 pub mod known;
+pub mod lsp;
 pub mod optimistic;
+pub mod ordering;
 pub mod route;
 
 use crate::env::World;
 use crate::sim::{PartialMap, SimConfig};
 use crate::env::Pose;
+use crate::estimate::oracle::OracleEstimator;
+use crate::estimate::SubgoalProperties;
+use crate::frontier::Subgoal;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -55,12 +60,27 @@ pub enum PlanError {
     },
 }
 
+/// A subgoal as the last plan saw it: its estimate and its place in the chosen order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SubgoalView {
+    /// The subgoal.
+    pub subgoal: Subgoal,
+    /// Its estimated (validated) properties.
+    pub properties: SubgoalProperties,
+    /// Position in the best order (0 = the one the robot heads for); `None` if not searched.
+    pub order: Option<usize>,
+}
+
 /// Decides where the robot goes next.
 pub trait Planner: Send {
     /// The planner's name as the CLI and the wasm API spell it.
     fn name(&self) -> &'static str;
     /// The path to follow from the robot's cell, replanned every step.
     fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError>;
+    /// The subgoals of the last plan (empty for planners without subgoals).
+    fn subgoals(&self) -> &[SubgoalView] {
+        &[]
+    }
 }
 
 /// The planners this build provides.
@@ -71,17 +91,21 @@ pub enum PlannerKind {
     Known,
     /// Treats unknown space as free: the paper's non-learned baseline.
     Optimistic,
+    /// LSP with perfect subgoal properties from the true map.
+    #[serde(rename = "lsp-oracle")]
+    LspOracle,
 }
 
 impl PlannerKind {
     /// Every planner kind.
-    pub const ALL: [PlannerKind; 2] = [PlannerKind::Known, PlannerKind::Optimistic];
+    pub const ALL: [PlannerKind; 3] = [PlannerKind::Known, PlannerKind::Optimistic, PlannerKind::LspOracle];
 
     /// The name used by the CLI and the wasm API.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Known => "known",
             PlannerKind::Optimistic => "optimistic",
+            PlannerKind::LspOracle => "lsp-oracle",
         }
     }
 
@@ -90,7 +114,8 @@ impl PlannerKind {
         match name.trim().to_ascii_lowercase().as_str() {
             "known" => Ok(PlannerKind::Known),
             "optimistic" => Ok(PlannerKind::Optimistic),
-            other => Err(format!("unknown planner {other:?} (expected one of: known, optimistic)")),
+            "lsp-oracle" => Ok(PlannerKind::LspOracle),
+            other => Err(format!("unknown planner {other:?} (expected one of: known, optimistic, lsp-oracle)")),
         }
     }
 
@@ -99,6 +124,12 @@ impl PlannerKind {
         match self {
             PlannerKind::Known => Box::new(known::KnownPlanner::new(world, config)),
             PlannerKind::Optimistic => Box::new(optimistic::OptimisticPlanner::new(world, config)),
+            PlannerKind::LspOracle => Box::new(lsp::LspPlanner::new(
+                "lsp-oracle",
+                world,
+                config,
+                Box::new(OracleEstimator::new(world, config.inflation_m)),
+            )),
         }
     }
 }

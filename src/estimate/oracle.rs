@@ -1,0 +1,150 @@
+//! The oracle: subgoal properties read from the true map — the training labels of paper §IV-C,
+//! and an estimator with perfect predictions.
+//!
+//! For a subgoal, flood the true map from its frontier cells through cells the robot has *not*
+//! observed (inflated like the robot's planning map):
+//! - `ps` = 1 if the goal is reached this way (a path that leaves known space at this frontier),
+//!   else 0;
+//! - `rs` = that path's length, cells (0 when `ps` = 0);
+//! - `re` = twice the distance to the farthest unknown cell reached: the round trip it takes to
+//!   learn that the region beyond is a dead end.
+//!
+//! Classification weights ([`class_weights`]): the subgoals of one step are weighted so that
+//! positives and negatives carry equal total weight (each class's weight is
+//! `n / (2 · n_class)`), as LSP (Stein et al. 2018) balances its rare positive labels.
+
+use super::{EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties};
+use crate::env::{Cell, World};
+use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
+use crate::grid::inflate::Inflation;
+use crate::grid::Grid;
+
+/// Perfect subgoal properties from the true map.
+pub struct OracleEstimator {
+    truth: Grid<Cell>,
+    inflation: Inflation,
+    goal_cell: usize,
+    mapper: DistanceMapper,
+    invert: bool,
+}
+
+impl OracleEstimator {
+    /// The oracle of `world` for a robot of radius `inflation_m` metres.
+    pub fn new(world: &World, inflation_m: f32) -> Self {
+        Self {
+            truth: world.grid.clone(),
+            inflation: world.inflation(inflation_m),
+            goal_cell: world.grid.index_of_point(world.goal).unwrap_or(0),
+            mapper: DistanceMapper::new(),
+            invert: false,
+        }
+    }
+
+    /// An adversary: the oracle with `ps` flipped (1 exactly on dead ends, 0 on the way to the goal).
+    pub fn inverted(world: &World, inflation_m: f32) -> Self {
+        Self { invert: true, ..Self::new(world, inflation_m) }
+    }
+
+    /// The labels of every subgoal of `input` (see the module documentation).
+    pub fn labels(&mut self, input: &EstimatorInput) -> Vec<SubgoalProperties> {
+        let (w, h) = (self.truth.width(), self.truth.height());
+        let (truth, inflation, partial, goal) = (&self.truth, &self.inflation, input.partial, self.goal_cell);
+        let beyond = |i: usize| partial[i] == Cell::Unknown && truth[i].is_free() && (!inflation.is_blocked(i) || i == goal);
+        input
+            .subgoals
+            .iter()
+            .map(|s| {
+                let sources: Vec<usize> = s.cells.iter().copied().filter(|&c| truth[c].is_free()).collect();
+                let field = self.mapper.distance_field(w, h, beyond, &sources);
+                let farthest = field.iter().filter(|&&d| d != UNREACHABLE).max().copied().unwrap_or(0);
+                let to_goal = field[goal];
+                let reached = to_goal != UNREACHABLE && partial[goal] == Cell::Unknown;
+                SubgoalProperties {
+                    ps: if reached { 1.0 } else { 0.0 },
+                    rs: if reached { to_cells(to_goal) as f32 } else { 0.0 },
+                    re: 2.0 * to_cells(farthest) as f32,
+                }
+            })
+            .collect()
+    }
+}
+
+impl SubgoalEstimator for OracleEstimator {
+    fn name(&self) -> &'static str {
+        if self.invert { "inverted-oracle" } else { "oracle" }
+    }
+    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
+        let mut labels = self.labels(input);
+        if self.invert {
+            for l in &mut labels {
+                l.ps = 1.0 - l.ps;
+            }
+        }
+        Ok(labels)
+    }
+}
+
+/// Per-subgoal weights for the `ps` classification loss: positives and negatives of one step
+/// get equal total weight, each class `n / (2 · n_class)`; all 1 when one class is absent.
+///
+/// ```
+/// use lsp_gnn::estimate::oracle::class_weights;
+/// assert_eq!(class_weights(&[1.0, 0.0, 0.0, 0.0]), vec![2.0, 2.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0]);
+/// assert_eq!(class_weights(&[0.0, 0.0]), vec![1.0, 1.0]);
+/// ```
+pub fn class_weights(ps_labels: &[f32]) -> Vec<f32> {
+    let n = ps_labels.len() as f32;
+    let positives = ps_labels.iter().filter(|&&p| p >= 0.5).count() as f32;
+    let negatives = n - positives;
+    if positives == 0.0 || negatives == 0.0 {
+        return vec![1.0; ps_labels.len()];
+    }
+    ps_labels.iter().map(|&p| if p >= 0.5 { n / (2.0 * positives) } else { n / (2.0 * negatives) }).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::map_json::char_cell;
+    use crate::env::Pose;
+    use crate::frontier::SubgoalTracker;
+    use glam::Vec2;
+
+    fn grid(rows: &[&str]) -> Grid<Cell> {
+        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
+    }
+
+    #[test]
+    fn labels_of_a_corridor_with_a_dead_end_and_the_goal() {
+        // A 3-wide corridor, 21 long; the robot has seen the middle (columns 7..=13).
+        // Left of it a dead end 6 cells deep, right of it 7 cells to the goal at column 19.
+        let rows = ["#######################", "##.....................", "##.....................", "##.....................", "#######################"];
+        let truth = grid(&rows);
+        let world = World { grid: truth.clone(), resolution: 0.4, start: Pose::at(Vec2::new(10.5, 2.5)), goal: Vec2::new(19.5, 2.5) };
+        let mut partial = Grid::new(truth.width(), truth.height(), Cell::Unknown);
+        for y in 0..5 {
+            for x in 7..=13 {
+                partial[y * truth.width() + x] = truth[y * truth.width() + x];
+            }
+        }
+        let mut mapper = DistanceMapper::new();
+        let robot = partial.index(10, 2).unwrap();
+        let field = mapper.distance_field(partial.width(), partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
+        assert_eq!(subgoals.len(), 2);
+        let (left, right) = if subgoals[0].point.x < 10.0 { (0, 1) } else { (1, 0) };
+        // A robot of radius 0.3 m (0.75 cells) fits through the 3-wide corridor anywhere.
+        let mut oracle = OracleEstimator::new(&world, 0.3);
+        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4 };
+        let labels = oracle.labels(&input);
+        assert_eq!(labels[left].ps, 0.0);
+        // From the left frontier (column 6) the farthest unknown cell is column 2: 4 cells.
+        assert!((labels[left].re - 8.0).abs() < 1e-4, "{:?}", labels[left]);
+        assert_eq!(labels[right].ps, 1.0);
+        // From the right frontier (column 14, row 2) straight to the goal at column 19: 5 cells.
+        assert!((labels[right].rs - 5.0).abs() < 1e-4, "{:?}", labels[right]);
+        let flipped = OracleEstimator::inverted(&world, 0.3).estimate(&input).unwrap();
+        assert_eq!((flipped[left].ps, flipped[right].ps), (1.0, 0.0));
+    }
+}

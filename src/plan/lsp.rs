@@ -1,0 +1,204 @@
+//! The LSP planner (paper §IV, Eq. 2): plan over frontier subgoals with estimated properties.
+//!
+//! Each step: distances from the robot through known space; if the goal is in known space and
+//! reachable, drive to it. Otherwise find the subgoals, ask the estimator for `ps, rs, re`, keep
+//! the best `max_subgoals` (the two nearest, then the most promising by `ps`, never `ps = 0`
+//! unless nothing else is left), compute subgoal-to-subgoal distances through known space, find
+//! the order of least expected cost (exact branch and bound) and drive towards its first subgoal.
+//! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
+//! the map until the goal is known: that is the reliability guarantee.
+
+use super::ordering::{best_ordering, OrderingProblem};
+use super::route::route;
+use super::{Observation, Plan, PlanError, Planner, SubgoalView};
+use crate::env::{Cell, World};
+use crate::estimate::{validate, EstimatorInput, SubgoalEstimator, SubgoalProperties};
+use crate::frontier::{entry_distance, SubgoalTracker};
+use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
+use crate::grid::inflate::Inflation;
+use crate::sim::SimConfig;
+
+/// Default number of subgoals the ordering search considers.
+pub const DEFAULT_MAX_SUBGOALS: usize = 8;
+/// `ps` given to subgoals when every estimate is 0, so the robot still explores the cheapest.
+const FLOOR_PS: f32 = 1e-3;
+
+/// LSP over any estimator.
+pub struct LspPlanner {
+    name: &'static str,
+    estimator: Box<dyn SubgoalEstimator>,
+    tracker: SubgoalTracker,
+    width: usize,
+    height: usize,
+    radius: f32,
+    inflation: Inflation,
+    goal_cell: usize,
+    max_subgoals: usize,
+    robot_mapper: DistanceMapper,
+    subgoal_mapper: DistanceMapper,
+    scratch: DistanceMapper,
+    view: Vec<SubgoalView>,
+    last_estimate_error: Option<String>,
+}
+
+impl LspPlanner {
+    /// LSP for `world`'s size and goal with `estimator`; `name` is how trials report it.
+    pub fn new(name: &'static str, world: &World, config: &SimConfig, estimator: Box<dyn SubgoalEstimator>) -> Self {
+        let (width, height) = (world.grid.width(), world.grid.height());
+        let radius = config.inflation_m / world.resolution;
+        Self {
+            name,
+            estimator,
+            tracker: SubgoalTracker::new(),
+            width,
+            height,
+            radius,
+            inflation: Inflation::new(width, height, radius),
+            goal_cell: world.grid.index_of_point(world.goal).unwrap_or(0),
+            max_subgoals: DEFAULT_MAX_SUBGOALS,
+            robot_mapper: DistanceMapper::new(),
+            subgoal_mapper: DistanceMapper::new(),
+            scratch: DistanceMapper::new(),
+            view: Vec::new(),
+            last_estimate_error: None,
+        }
+    }
+
+    /// Sets how many subgoals the ordering search considers (at least 1).
+    pub fn with_max_subgoals(mut self, n: usize) -> Self {
+        self.max_subgoals = n.max(1);
+        self
+    }
+
+    /// The last estimator error, if the last estimate was unusable (then every subgoal was
+    /// planned with `ps = 0.5, rs = re = 0`: plain nearest-frontier exploration).
+    pub fn last_estimate_error(&self) -> Option<&str> {
+        self.last_estimate_error.as_deref()
+    }
+}
+
+impl Planner for LspPlanner {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn subgoals(&self) -> &[SubgoalView] {
+        &self.view
+    }
+
+    fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError> {
+        let partial = &observation.partial.grid;
+        let p = observation.robot.position;
+        let robot = partial.index_of_point(p).ok_or(PlanError::RobotOutside { x: p.x, y: p.y })?;
+        for &cell in &observation.partial.newly_revealed {
+            if partial[cell] == Cell::Wall {
+                self.inflation.add_obstacle(cell);
+            }
+        }
+        let (w, h, goal) = (self.width, self.height, self.goal_cell);
+        let inflation = &self.inflation;
+        let known = |i: usize| partial[i].is_free() && !inflation.is_blocked(i);
+        let is_wall = |i: usize| partial[i] == Cell::Wall;
+        self.view.clear();
+
+        // The goal in known space: go straight to it.
+        if partial[goal].is_free() {
+            let to_goal = |i: usize| known(i) || i == goal;
+            let field = self.subgoal_mapper.distance_field(w, h, to_goal, &[goal]);
+            if let Some(path) = route(field, w, h, to_goal, is_wall, robot, self.radius, &mut self.scratch) {
+                return Ok(Plan { path });
+            }
+        }
+
+        let robot_field = self.robot_mapper.distance_field(w, h, known, &[robot]);
+        let subgoals = self.tracker.update(partial, robot_field, known);
+        if subgoals.is_empty() {
+            return Err(PlanError::NoPath { planner: self.name, x: p.x, y: p.y });
+        }
+        let input = EstimatorInput { partial, robot: observation.robot, goal: observation.goal, subgoals: &subgoals, resolution: observation.resolution };
+        let name = self.estimator.name();
+        let properties = match self.estimator.estimate(&input).and_then(|e| validate(name, &subgoals, e)) {
+            Ok(p) => {
+                self.last_estimate_error = None;
+                p
+            }
+            Err(e) => {
+                self.last_estimate_error = Some(e.to_string());
+                vec![SubgoalProperties { ps: 0.5, rs: 0.0, re: 0.0 }; subgoals.len()]
+            }
+        };
+
+        let chosen = select(&subgoals.iter().map(|s| s.robot_distance).collect::<Vec<_>>(), &properties, self.max_subgoals);
+        let mut props: Vec<SubgoalProperties> = chosen.iter().map(|&i| properties[i]).collect();
+        if props.iter().all(|p| p.ps <= 0.0) {
+            for p in &mut props {
+                p.ps = FLOOR_PS;
+            }
+        }
+        let n = chosen.len();
+        let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
+        let mut between = vec![0.0; n * n];
+        for (a, &ia) in chosen.iter().enumerate() {
+            let source = subgoals[ia].cell;
+            let passable = |i: usize| known(i) || i == source;
+            let field = self.subgoal_mapper.distance_field(w, h, passable, &[source]);
+            for (b, &tb) in targets.iter().enumerate() {
+                if a != b {
+                    let d = entry_distance(field, w, h, tb, passable);
+                    between[a * n + b] = if d == UNREACHABLE { f64::INFINITY } else { to_cells(d) };
+                }
+            }
+        }
+        let problem = OrderingProblem {
+            robot_distance: chosen.iter().map(|&i| to_cells(subgoals[i].robot_distance)).collect(),
+            between,
+            properties: props,
+        };
+        let (_, order) = best_ordering(&problem);
+        let first = chosen[order[0]];
+        for (k, s) in subgoals.iter().enumerate() {
+            let rank = chosen.iter().position(|&c| c == k).and_then(|c| order.iter().position(|&o| o == c));
+            self.view.push(SubgoalView { subgoal: s.clone(), properties: properties[k], order: rank });
+        }
+
+        let target = subgoals[first].cell;
+        let passable = |i: usize| known(i) || i == target;
+        let field = self.subgoal_mapper.distance_field(w, h, passable, &[target]);
+        route(field, w, h, passable, is_wall, robot, self.radius, &mut self.scratch)
+            .map(|path| Plan { path })
+            .ok_or(PlanError::NoPath { planner: self.name, x: p.x, y: p.y })
+    }
+}
+
+/// Indices of the subgoals the search considers: the two nearest (by `robot_distance`), then
+/// the highest `ps` (ties: nearer first), at most `max` in all; subgoals with `ps = 0` only when
+/// no subgoal has `ps > 0`.
+pub fn select(robot_distance: &[u32], properties: &[SubgoalProperties], max: usize) -> Vec<usize> {
+    let any_hopeful = properties.iter().any(|p| p.ps > 0.0);
+    let mut pool: Vec<usize> = (0..properties.len()).filter(|&i| !any_hopeful || properties[i].ps > 0.0).collect();
+    pool.sort_by_key(|&i| (robot_distance[i], i));
+    let mut chosen: Vec<usize> = pool.iter().take(2.min(max)).copied().collect();
+    let mut rest: Vec<usize> = pool.iter().skip(chosen.len()).copied().collect();
+    rest.sort_by(|&a, &b| properties[b].ps.total_cmp(&properties[a].ps).then(robot_distance[a].cmp(&robot_distance[b])));
+    chosen.extend(rest.into_iter().take(max.saturating_sub(chosen.len())));
+    chosen
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn props(ps: &[f32]) -> Vec<SubgoalProperties> {
+        ps.iter().map(|&ps| SubgoalProperties { ps, rs: 1.0, re: 1.0 }).collect()
+    }
+
+    #[test]
+    fn select_keeps_the_nearest_then_the_most_promising() {
+        let d = [50, 10, 20, 30, 40];
+        assert_eq!(select(&d, &props(&[0.9, 0.1, 0.2, 0.3, 0.8]), 3), vec![1, 2, 0]);
+        // ps = 0 subgoals are left out while any other exists...
+        assert_eq!(select(&d, &props(&[0.0, 0.0, 0.5, 0.0, 0.1]), 8), vec![2, 4]);
+        // ...and all kept when none has hope, so the robot still has a move.
+        assert_eq!(select(&d, &props(&[0.0; 5]), 8).len(), 5);
+    }
+}

@@ -1,0 +1,200 @@
+//! The LSP expected cost of visiting subgoals in an order (paper Eq. 2) and the exact search for
+//! the cheapest order (branch and bound).
+//!
+//! Unrolled, Eq. 2 for the order s1, s2, …, sn is
+//!
+//! ```text
+//! Q = Σ_k  [Π_{j<k} (1 − ps_j)] · ( D_k + ps_k·rs_k + (1 − ps_k)·re_k )
+//! ```
+//! with `D_1 = D(robot, s1)` and `D_k = D(s_{k−1}, s_k)`: each term is paid only if every earlier
+//! subgoal failed.
+
+use crate::estimate::SubgoalProperties;
+
+/// An ordering problem: distances (cells) and properties of `n` subgoals.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrderingProblem {
+    /// `D(robot, s_i)`.
+    pub robot_distance: Vec<f64>,
+    /// `D(s_i, s_j)`, row-major `n × n`.
+    pub between: Vec<f64>,
+    /// `ps, rs, re` of each subgoal.
+    pub properties: Vec<SubgoalProperties>,
+}
+
+impl OrderingProblem {
+    /// Number of subgoals.
+    pub fn len(&self) -> usize {
+        self.robot_distance.len()
+    }
+    /// True without subgoals.
+    pub fn is_empty(&self) -> bool {
+        self.robot_distance.is_empty()
+    }
+
+    fn distance(&self, from: Option<usize>, to: usize) -> f64 {
+        match from {
+            None => self.robot_distance[to],
+            Some(i) => self.between[i * self.len() + to],
+        }
+    }
+
+    /// The cost of trying `to` next (after `from`, or from the robot), given it is reached.
+    fn term(&self, from: Option<usize>, to: usize) -> f64 {
+        let p = &self.properties[to];
+        let (ps, rs, re) = (p.ps as f64, p.rs as f64, p.re as f64);
+        self.distance(from, to) + ps * rs + (1.0 - ps) * re
+    }
+}
+
+/// Eq. 2 for `order` (indices into the problem).
+///
+/// ```
+/// use lsp_gnn::estimate::SubgoalProperties;
+/// use lsp_gnn::plan::ordering::{expected_cost, OrderingProblem};
+/// // Two subgoals 10 cells away from the robot and 20 from each other.
+/// let problem = OrderingProblem {
+///     robot_distance: vec![10.0, 10.0],
+///     between: vec![0.0, 20.0, 20.0, 0.0],
+///     properties: vec![
+///         SubgoalProperties { ps: 0.5, rs: 30.0, re: 8.0 },
+///         SubgoalProperties { ps: 1.0, rs: 50.0, re: 0.0 },
+///     ],
+/// };
+/// // 10 + 0.5·30 + 0.5·(8 + 20 + 50) = 64
+/// assert_eq!(expected_cost(&problem, &[0, 1]), 64.0);
+/// // 10 + 50: the sure subgoal first ends the search.
+/// assert_eq!(expected_cost(&problem, &[1, 0]), 60.0);
+/// ```
+pub fn expected_cost(problem: &OrderingProblem, order: &[usize]) -> f64 {
+    let mut cost = 0.0;
+    let mut reach = 1.0;
+    let mut last = None;
+    for &s in order {
+        cost += reach * problem.term(last, s);
+        reach *= 1.0 - problem.properties[s].ps as f64;
+        last = Some(s);
+    }
+    cost
+}
+
+/// The cheapest order of all subgoals and its cost, by exact branch and bound. Orders are
+/// extended cheapest next term first; a branch is cut when its cost so far plus the cheapest
+/// possible next term (weighted by the chance of getting there) cannot beat the best order found;
+/// once every remaining branch has zero probability the order is complete. Returns `(0, [])` for
+/// an empty problem. Ties go to the order found first.
+pub fn best_ordering(problem: &OrderingProblem) -> (f64, Vec<usize>) {
+    let n = problem.len();
+    if n == 0 {
+        return (0.0, Vec::new());
+    }
+    let mut search = Search { problem, best_cost: f64::INFINITY, best: Vec::new(), prefix: Vec::with_capacity(n), used: vec![false; n] };
+    search.extend(None, 0.0, 1.0);
+    (search.best_cost, search.best)
+}
+
+struct Search<'a> {
+    problem: &'a OrderingProblem,
+    best_cost: f64,
+    best: Vec<usize>,
+    prefix: Vec<usize>,
+    used: Vec<bool>,
+}
+
+impl Search<'_> {
+    fn extend(&mut self, last: Option<usize>, cost: f64, reach: f64) {
+        let n = self.problem.len();
+        if self.prefix.len() == n || reach <= 0.0 {
+            if cost < self.best_cost {
+                self.best_cost = cost;
+                self.best = self.prefix.clone();
+                // The rest of the order does not change the cost: append it for completeness.
+                self.best.extend((0..n).filter(|&s| !self.used[s]));
+            }
+            return;
+        }
+        let mut children: Vec<(f64, usize)> =
+            (0..n).filter(|&s| !self.used[s]).map(|s| (self.problem.term(last, s), s)).collect();
+        children.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if cost + reach * children[0].0 >= self.best_cost {
+            return;
+        }
+        for (term, s) in children {
+            let next_cost = cost + reach * term;
+            if next_cost >= self.best_cost {
+                break; // children are sorted: no later one is cheaper
+            }
+            self.used[s] = true;
+            self.prefix.push(s);
+            self.extend(Some(s), next_cost, reach * (1.0 - self.problem.properties[s].ps as f64));
+            self.prefix.pop();
+            self.used[s] = false;
+        }
+    }
+}
+
+/// The cheapest order by trying every permutation (for tests; `n!` work).
+pub fn brute_force(problem: &OrderingProblem) -> (f64, Vec<usize>) {
+    fn permute(problem: &OrderingProblem, order: &mut Vec<usize>, k: usize, best: &mut (f64, Vec<usize>)) {
+        if k == order.len() {
+            let c = expected_cost(problem, order);
+            if c < best.0 {
+                *best = (c, order.clone());
+            }
+            return;
+        }
+        for i in k..order.len() {
+            order.swap(k, i);
+            permute(problem, order, k + 1, best);
+            order.swap(k, i);
+        }
+    }
+    let mut order: Vec<usize> = (0..problem.len()).collect();
+    let mut best = (if order.is_empty() { 0.0 } else { f64::INFINITY }, Vec::new());
+    permute(problem, &mut order, 0, &mut best);
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    fn random_problem(rng: &mut impl Rng, n: usize) -> OrderingProblem {
+        // Subgoals at random points; distances Euclidean (a metric, as grid distances are).
+        let points: Vec<(f64, f64)> = (0..n).map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0))).collect();
+        let robot = (50.0, 50.0);
+        let d = |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
+        OrderingProblem {
+            robot_distance: points.iter().map(|&p| d(robot, p)).collect(),
+            between: points.iter().flat_map(|&a| points.iter().map(move |&b| d(a, b))).collect(),
+            properties: (0..n)
+                .map(|_| SubgoalProperties {
+                    ps: if rng.random_bool(0.2) { rng.random_range(0..2) as f32 } else { rng.random_range(0.0..1.0) },
+                    rs: rng.random_range(0.0..200.0),
+                    re: rng.random_range(0.0..100.0),
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn branch_and_bound_equals_brute_force_up_to_7_subgoals() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2024);
+        for trial in 0..400 {
+            let n = 1 + trial % 7;
+            let problem = random_problem(&mut rng, n);
+            let (bb_cost, bb_order) = best_ordering(&problem);
+            let (bf_cost, _) = brute_force(&problem);
+            assert!((bb_cost - bf_cost).abs() <= 1e-9 * bf_cost.max(1.0), "n={n}: {bb_cost} vs {bf_cost}");
+            assert_eq!(bb_order.len(), n);
+            assert!((expected_cost(&problem, &bb_order) - bb_cost).abs() <= 1e-9 * bb_cost.max(1.0));
+        }
+    }
+
+    #[test]
+    fn empty_problem_has_no_order() {
+        let p = OrderingProblem { robot_distance: vec![], between: vec![], properties: vec![] };
+        assert_eq!(best_ordering(&p), (0.0, vec![]));
+    }
+}
