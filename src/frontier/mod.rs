@@ -56,6 +56,65 @@ pub fn frontier_cells(partial: &Grid<Cell>) -> Vec<usize> {
     out
 }
 
+/// The frontier cells of a partial map, kept up to date from the cells each observation reveals
+/// (a partial map only ever gains cells): a frontier cell stays one until it is revealed, and new
+/// ones can only be unknown neighbours of newly revealed free cells.
+#[derive(Clone, Debug, Default)]
+pub struct FrontierSet {
+    is_frontier: Vec<bool>,
+    cells: Vec<usize>,
+}
+
+impl FrontierSet {
+    /// An empty set (the first [`update`](Self::update) sizes it).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Applies the cells revealed since the last update; returns the frontier cells, ascending.
+    pub fn update(&mut self, partial: &Grid<Cell>, newly_revealed: &[usize]) -> &[usize] {
+        let (w, h) = (partial.width() as i64, partial.height() as i64);
+        if self.is_frontier.len() != partial.len() {
+            self.is_frontier = vec![false; partial.len()];
+            self.cells.clear();
+            for c in frontier_cells(partial) {
+                self.is_frontier[c] = true;
+                self.cells.push(c);
+            }
+            return &self.cells;
+        }
+        let mut changed = false;
+        for &c in newly_revealed {
+            if self.is_frontier[c] {
+                self.is_frontier[c] = false;
+                changed = true;
+            }
+            if !partial[c].is_free() {
+                continue;
+            }
+            let (x, y) = ((c as i64) % w, (c as i64) / w);
+            for &(dx, dy, _) in &MOVES {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                    continue;
+                }
+                let n = (ny * w + nx) as usize;
+                if partial[n] == Cell::Unknown && !self.is_frontier[n] {
+                    self.is_frontier[n] = true;
+                    self.cells.push(n);
+                    changed = true;
+                }
+            }
+        }
+        if changed {
+            let flags = &self.is_frontier;
+            self.cells.retain(|&c| flags[c]);
+            self.cells.sort_unstable();
+        }
+        &self.cells
+    }
+}
+
 /// Distance from the robot into frontier cell `cell`: the best neighbour's distance in
 /// `robot_field` (computed over cells where `passable` holds) plus the move into the cell. A
 /// diagonal move needs both cells it cuts past passable (or `cell` itself), as in
@@ -100,9 +159,14 @@ impl SubgoalTracker {
     /// over the cells where `passable` holds. Groups none of whose cells can be entered are
     /// dropped. Order: by id.
     pub fn update(&mut self, partial: &Grid<Cell>, robot_field: &[u32], passable: impl Fn(usize) -> bool) -> Vec<Subgoal> {
-        let (w, h) = (partial.width(), partial.height());
         let cells = frontier_cells(partial);
-        let groups = group(&cells, w, h);
+        self.update_with(partial, &cells, robot_field, passable)
+    }
+
+    /// Like [`update`](Self::update) with the frontier cells given (e.g. from a [`FrontierSet`]).
+    pub fn update_with(&mut self, partial: &Grid<Cell>, cells: &[usize], robot_field: &[u32], passable: impl Fn(usize) -> bool) -> Vec<Subgoal> {
+        let (w, h) = (partial.width(), partial.height());
+        let groups = group(cells, w, h);
         let mut found: Vec<Subgoal> = Vec::new();
         for group in groups {
             let mean = group.iter().fold(Vec2::ZERO, |acc, &c| acc + partial.center(c)) / group.len() as f32;
@@ -277,6 +341,23 @@ mod tests {
         let field = open_field(&g, g.index(1, 1).unwrap());
         assert_eq!(frontier_cells(&g), vec![g.index(5, 1).unwrap()]);
         assert!(SubgoalTracker::new().update(&g, &field, |i| g[i].is_free()).is_empty());
+    }
+
+    #[test]
+    fn incremental_frontier_set_matches_a_full_scan_along_trials() {
+        use crate::env::EnvKind;
+        use crate::plan::PlannerKind;
+        use crate::sim::SimConfig;
+        use crate::trial::Trial;
+        for kind in EnvKind::ALL {
+            let mut trial = Trial::new(kind.generate(1), PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            let mut set = FrontierSet::new();
+            for _ in 0..60 {
+                let partial = trial.partial();
+                assert_eq!(set.update(&partial.grid, &partial.newly_revealed), frontier_cells(&partial.grid).as_slice());
+                trial.step();
+            }
+        }
     }
 
     #[test]

@@ -38,6 +38,7 @@ pub const MOVES: [(i64, i64, u32); 8] = [
 pub struct DistanceMapper {
     distance: Vec<u32>,
     buckets: Vec<Vec<u32>>,
+    is_target: Vec<bool>,
 }
 
 impl DistanceMapper {
@@ -92,6 +93,39 @@ impl DistanceMapper {
         &self.distance
     }
 
+    /// Like [`distance_field`](Self::distance_field) but stops once every cell of `targets` has
+    /// its final distance. Exact are the targets and every cell no farther than the farthest
+    /// reachable target; other cells hold upper bounds or [`UNREACHABLE`]. A path descending from
+    /// a target (see [`descend`]) is therefore exact.
+    ///
+    /// ```
+    /// use lsp_gnn::grid::distance::{DistanceMapper, STRAIGHT, UNREACHABLE};
+    /// let mut mapper = DistanceMapper::new();
+    /// let field = mapper.distance_field_until(100, 1, |_| true, &[0], &[3]);
+    /// assert_eq!(field[3], 3 * STRAIGHT);
+    /// assert_eq!(field[50], UNREACHABLE); // never expanded
+    /// ```
+    pub fn distance_field_until(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: impl Fn(usize) -> bool,
+        sources: &[usize],
+        targets: &[usize],
+    ) -> &[u32] {
+        self.is_target.clear();
+        self.is_target.resize(width * height, false);
+        let mut remaining = 0;
+        for &t in targets {
+            if t < self.is_target.len() && !self.is_target[t] {
+                self.is_target[t] = true;
+                remaining += 1;
+            }
+        }
+        self.run_until(width, height, &passable, sources, UNREACHABLE, remaining);
+        &self.distance
+    }
+
     fn run<F: Fn(usize) -> bool>(
         &mut self,
         width: usize,
@@ -99,6 +133,20 @@ impl DistanceMapper {
         passable: &F,
         sources: &[usize],
         limit: u32,
+    ) {
+        self.is_target.clear();
+        self.run_until(width, height, passable, sources, limit, usize::MAX);
+    }
+
+    /// Dijkstra; stops early once `targets_left` cells flagged in `is_target` are settled.
+    fn run_until<F: Fn(usize) -> bool>(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: &F,
+        sources: &[usize],
+        limit: u32,
+        mut targets_left: usize,
     ) {
         let n = width * height;
         self.distance.clear();
@@ -126,21 +174,28 @@ impl DistanceMapper {
                 if self.distance[cell] != current {
                     continue; // stale entry: a shorter distance was found after it was queued
                 }
-                let (x, y) = ((cell % width) as i64, (cell / width) as i64);
-                for &(dx, dy, cost) in &MOVES {
-                    let (nx, ny) = (x + dx, y + dy);
-                    if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
-                        continue;
+                if self.is_target.get(cell).copied().unwrap_or(false) {
+                    self.is_target[cell] = false;
+                    targets_left -= 1;
+                    if targets_left == 0 {
+                        return;
                     }
-                    let next = ny as usize * width + nx as usize;
+                }
+                let (x, y) = (cell % width, cell / width);
+                // Away from the border every neighbour exists: skip the bounds checks.
+                let interior = x > 0 && y > 0 && x + 1 < width && y + 1 < height;
+                for &(dx, dy, cost) in &MOVES {
+                    if !interior {
+                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                        if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+                            continue;
+                        }
+                    }
+                    let next = (cell as i64 + dy * width as i64 + dx) as usize;
                     if !passable(next) {
                         continue;
                     }
-                    if dx != 0
-                        && dy != 0
-                        && !(passable(y as usize * width + nx as usize)
-                            && passable(ny as usize * width + x as usize))
-                    {
+                    if dx != 0 && dy != 0 && !(passable((cell as i64 + dx) as usize) && passable((cell as i64 + dy * width as i64) as usize)) {
                         continue;
                     }
                     let candidate = current + cost;
@@ -282,6 +337,28 @@ mod tests {
                 }).sum();
                 assert_eq!(length, d);
                 assert_eq!(*path.last().unwrap(), source);
+            }
+        }
+    }
+
+    #[test]
+    fn early_exit_is_exact_on_targets_and_their_paths() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let (mut full, mut early) = (DistanceMapper::new(), DistanceMapper::new());
+        for _ in 0..50 {
+            let (w, h) = (rng.random_range(2..30), rng.random_range(2..30));
+            let walls: Vec<bool> = (0..w * h).map(|_| rng.random_bool(0.25)).collect();
+            let passable = |i: usize| !walls[i];
+            let source = rng.random_range(0..w * h);
+            let targets: Vec<usize> = (0..3).map(|_| rng.random_range(0..w * h)).collect();
+            let exact = full.distance_field(w, h, passable, &[source]).to_vec();
+            let partial = early.distance_field_until(w, h, passable, &[source], &targets).to_vec();
+            for &t in &targets {
+                assert_eq!(partial[t], exact[t]);
+                if exact[t] != UNREACHABLE && passable(t) {
+                    assert_eq!(descend(&partial, w, h, passable, t), descend(&exact, w, h, passable, t));
+                }
             }
         }
     }

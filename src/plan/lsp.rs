@@ -5,15 +5,16 @@
 //! the best `max_subgoals` (the two nearest, then the most promising by `ps`, never `ps = 0`
 //! unless nothing else is left), compute subgoal-to-subgoal distances through known space, find
 //! the order of least expected cost (exact branch and bound) and drive towards its first subgoal.
+//! It keeps the previous step's subgoal unless another saves more than two steps of expected cost.
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
 
-use super::ordering::{best_ordering, OrderingProblem};
+use super::ordering::{best_ordering, best_ordering_from, OrderingProblem};
 use super::route::route;
 use super::{Observation, Plan, PlanError, Planner, SubgoalView};
 use crate::env::{Cell, World};
 use crate::estimate::{validate, EstimatorInput, SubgoalEstimator, SubgoalProperties};
-use crate::frontier::{entry_distance, SubgoalTracker};
+use crate::frontier::{FrontierSet, SubgoalTracker};
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
 use crate::sim::SimConfig;
@@ -28,6 +29,9 @@ pub struct LspPlanner {
     name: &'static str,
     estimator: Box<dyn SubgoalEstimator>,
     tracker: SubgoalTracker,
+    frontier: FrontierSet,
+    known: Vec<bool>,
+    target_mask: Vec<bool>,
     width: usize,
     height: usize,
     radius: f32,
@@ -38,6 +42,8 @@ pub struct LspPlanner {
     subgoal_mapper: DistanceMapper,
     scratch: DistanceMapper,
     view: Vec<SubgoalView>,
+    previous_target: Option<u32>,
+    switch_margin: f64,
     last_estimate_error: Option<String>,
 }
 
@@ -50,6 +56,9 @@ impl LspPlanner {
             name,
             estimator,
             tracker: SubgoalTracker::new(),
+            frontier: FrontierSet::new(),
+            known: Vec::new(),
+            target_mask: Vec::new(),
             width,
             height,
             radius,
@@ -60,6 +69,8 @@ impl LspPlanner {
             subgoal_mapper: DistanceMapper::new(),
             scratch: DistanceMapper::new(),
             view: Vec::new(),
+            previous_target: None,
+            switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
             last_estimate_error: None,
         }
     }
@@ -96,8 +107,12 @@ impl Planner for LspPlanner {
             }
         }
         let (w, h, goal) = (self.width, self.height, self.goal_cell);
-        let inflation = &self.inflation;
-        let known = |i: usize| partial[i].is_free() && !inflation.is_blocked(i);
+        // Where the robot may drive through known space, as a flat mask for the many searches.
+        let blocked = self.inflation.blocked();
+        self.known.clear();
+        self.known.extend(partial.cells().iter().zip(blocked).map(|(c, &b)| c.is_free() && !b));
+        let known_mask = &self.known;
+        let known = |i: usize| known_mask[i];
         let is_wall = |i: usize| partial[i] == Cell::Wall;
         self.view.clear();
 
@@ -111,7 +126,8 @@ impl Planner for LspPlanner {
         }
 
         let robot_field = self.robot_mapper.distance_field(w, h, known, &[robot]);
-        let subgoals = self.tracker.update(partial, robot_field, known);
+        let frontier = self.frontier.update(partial, &observation.partial.newly_revealed);
+        let subgoals = self.tracker.update_with(partial, frontier, robot_field, known);
         if subgoals.is_empty() {
             return Err(PlanError::NoPath { planner: self.name, x: p.x, y: p.y });
         }
@@ -128,7 +144,17 @@ impl Planner for LspPlanner {
             }
         };
 
-        let chosen = select(&subgoals.iter().map(|s| s.robot_distance).collect::<Vec<_>>(), &properties, self.max_subgoals);
+        let mut chosen = select(&subgoals.iter().map(|s| s.robot_distance).collect::<Vec<_>>(), &properties, self.max_subgoals);
+        // The last step's subgoal stays in the search (if it still exists), so the hysteresis
+        // below can weigh staying with it against switching.
+        if let Some(k) = self.previous_target.and_then(|id| subgoals.iter().position(|s| s.id == id)) {
+            if !chosen.contains(&k) && (properties[k].ps > 0.0 || chosen.iter().all(|&c| properties[c].ps <= 0.0)) {
+                if chosen.len() >= self.max_subgoals {
+                    chosen.pop();
+                }
+                chosen.push(k);
+            }
+        }
         let mut props: Vec<SubgoalProperties> = chosen.iter().map(|&i| properties[i]).collect();
         if props.iter().all(|p| p.ps <= 0.0) {
             for p in &mut props {
@@ -137,16 +163,23 @@ impl Planner for LspPlanner {
         }
         let n = chosen.len();
         let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
+        // Subgoal-to-subgoal distances through known space. Distances are symmetric (moves and
+        // their costs are), so the search from subgoal a only needs the subgoals after it, and
+        // stops once they are settled.
+        self.target_mask.clear();
+        self.target_mask.extend(known_mask.iter());
+        for &t in &targets {
+            self.target_mask[t] = true;
+        }
+        let target_mask = &self.target_mask;
+        let passable = |i: usize| target_mask[i];
         let mut between = vec![0.0; n * n];
-        for (a, &ia) in chosen.iter().enumerate() {
-            let source = subgoals[ia].cell;
-            let passable = |i: usize| known(i) || i == source;
-            let field = self.subgoal_mapper.distance_field(w, h, passable, &[source]);
-            for (b, &tb) in targets.iter().enumerate() {
-                if a != b {
-                    let d = entry_distance(field, w, h, tb, passable);
-                    between[a * n + b] = if d == UNREACHABLE { f64::INFINITY } else { to_cells(d) };
-                }
+        for a in 0..n.saturating_sub(1) {
+            let field = self.subgoal_mapper.distance_field_until(w, h, passable, &[targets[a]], &targets[a + 1..]);
+            for b in a + 1..n {
+                let d = if field[targets[b]] == UNREACHABLE { f64::INFINITY } else { to_cells(field[targets[b]]) };
+                between[a * n + b] = d;
+                between[b * n + a] = d;
             }
         }
         let problem = OrderingProblem {
@@ -154,16 +187,26 @@ impl Planner for LspPlanner {
             between,
             properties: props,
         };
-        let (_, order) = best_ordering(&problem);
-        let first = chosen[order[0]];
+        let (best_cost, mut order) = best_ordering(&problem);
+        // Hysteresis: stay with the subgoal chosen last step unless switching saves more than
+        // `switch_margin` cells of expected cost, so that small changes of the estimates or of
+        // the frontier do not make the robot dither between two subgoals.
+        let previous = self.previous_target.and_then(|id| chosen.iter().position(|&i| subgoals[i].id == id));
+        if let Some(j) = previous {
+            if order[0] != j {
+                let (stay_cost, stay_order) = best_ordering_from(&problem, j);
+                if stay_cost <= best_cost + self.switch_margin {
+                    order = stay_order;
+                }
+            }
+        }
+        self.previous_target = Some(subgoals[chosen[order[0]]].id);
         for (k, s) in subgoals.iter().enumerate() {
             let rank = chosen.iter().position(|&c| c == k).and_then(|c| order.iter().position(|&o| o == c));
             self.view.push(SubgoalView { subgoal: s.clone(), properties: properties[k], order: rank });
         }
 
-        let target = subgoals[first].cell;
-        let passable = |i: usize| known(i) || i == target;
-        let field = self.subgoal_mapper.distance_field(w, h, passable, &[target]);
+        let field = self.subgoal_mapper.distance_field_until(w, h, passable, &[targets[order[0]]], &[robot]);
         route(field, w, h, passable, is_wall, robot, self.radius, &mut self.scratch)
             .map(|path| Plan { path })
             .ok_or(PlanError::NoPath { planner: self.name, x: p.x, y: p.y })

@@ -93,6 +93,17 @@ pub fn best_ordering(problem: &OrderingProblem) -> (f64, Vec<usize>) {
     (search.best_cost, search.best)
 }
 
+/// The cheapest order that starts with `first`, and its cost (`first` must be an index of the
+/// problem).
+pub fn best_ordering_from(problem: &OrderingProblem, first: usize) -> (f64, Vec<usize>) {
+    let n = problem.len();
+    let mut search = Search { problem, best_cost: f64::INFINITY, best: Vec::new(), prefix: vec![first], used: vec![false; n] };
+    search.used[first] = true;
+    let reach = 1.0 - problem.properties[first].ps as f64;
+    search.extend(Some(first), problem.term(None, first), reach);
+    (search.best_cost, search.best)
+}
+
 struct Search<'a> {
     problem: &'a OrderingProblem,
     best_cost: f64,
@@ -189,6 +200,29 @@ mod tests {
             assert!((bb_cost - bf_cost).abs() <= 1e-9 * bf_cost.max(1.0), "n={n}: {bb_cost} vs {bf_cost}");
             assert_eq!(bb_order.len(), n);
             assert!((expected_cost(&problem, &bb_order) - bb_cost).abs() <= 1e-9 * bb_cost.max(1.0));
+        }
+    }
+
+    #[test]
+    fn constrained_search_equals_brute_force_over_orders_with_that_start() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for trial in 0..100 {
+            let n = 1 + trial % 6;
+            let problem = random_problem(&mut rng, n);
+            let first = trial % n;
+            let (cost, order) = best_ordering_from(&problem, first);
+            assert_eq!(order[0], first);
+            // Brute force over the orders of the rest.
+            let rest: Vec<usize> = (0..n).filter(|&s| s != first).collect();
+            let sub = OrderingProblem {
+                robot_distance: rest.iter().map(|&s| problem.between[first * n + s]).collect(),
+                between: rest.iter().flat_map(|&a| rest.iter().map(|&b| problem.between[a * n + b]).collect::<Vec<_>>()).collect(),
+                properties: rest.iter().map(|&s| problem.properties[s]).collect(),
+            };
+            let (sub_cost, _) = brute_force(&sub);
+            let p = problem.properties[first];
+            let expected = problem.robot_distance[first] + p.ps as f64 * p.rs as f64 + (1.0 - p.ps as f64) * (p.re as f64 + sub_cost);
+            assert!((cost - expected).abs() <= 1e-9 * expected.max(1.0), "{cost} vs {expected}");
         }
     }
 

@@ -1,0 +1,73 @@
+//! The LSP guarantee: whatever the estimates — constant, random, all ps = 0, all ps = 1, NaN, or
+//! adversarial (ps = 1 exactly on dead ends) — the robot reaches the goal within the travel
+//! budget on every seed of every environment.
+
+use lsp_gnn::env::{EnvKind, World};
+use lsp_gnn::estimate::oracle::OracleEstimator;
+use lsp_gnn::estimate::{ConstantEstimator, NanEstimator, RandomEstimator, SubgoalEstimator, SubgoalProperties};
+use lsp_gnn::plan::lsp::LspPlanner;
+use lsp_gnn::sim::SimConfig;
+use lsp_gnn::trial::Trial;
+
+/// Seeds per environment and estimator; `LSP_GNN_RELIABILITY_SEEDS` overrides.
+fn seeds() -> u64 {
+    std::env::var("LSP_GNN_RELIABILITY_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(300)
+}
+
+fn estimator(name: &str, world: &World, seed: u64) -> Box<dyn SubgoalEstimator> {
+    let constant = |ps| Box::new(ConstantEstimator(SubgoalProperties { ps, rs: 50.0, re: 50.0 }));
+    match name {
+        "ps=0.5" => constant(0.5),
+        "ps=0" => constant(0.0),
+        "ps=1" => constant(1.0),
+        "random" => Box::new(RandomEstimator { seed, max_cost: 300.0 }),
+        "nan" => Box::new(NanEstimator),
+        "dead-ends" => Box::new(OracleEstimator::inverted(world, SimConfig::default().inflation_m)),
+        _ => unreachable!(),
+    }
+}
+
+fn check(kind: EnvKind, name: &'static str) {
+    let config = SimConfig::default();
+    let n = seeds();
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..2u64)
+            .map(|k| {
+                scope.spawn(move || {
+                    let mut failures = Vec::new();
+                    for seed in (k..n).step_by(2) {
+                        let world = kind.generate(seed);
+                        let planner = LspPlanner::new("lsp", &world, &config, estimator(name, &world, seed));
+                        let mut trial = Trial::with_planner(world, Box::new(planner), config).unwrap();
+                        let stats = trial.run();
+                        if !stats.success {
+                            failures.push(format!("seed {seed}: {:?}", stats.failure));
+                        }
+                    }
+                    failures
+                })
+            })
+            .collect();
+        workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
+    });
+    assert!(failures.is_empty(), "{kind:?} with {name}: {} failures, e.g. {:?}", failures.len(), &failures[..failures.len().min(3)]);
+}
+
+macro_rules! reliability {
+    ($($test:ident: $kind:expr, $name:expr;)*) => { $( #[test] fn $test() { check($kind, $name); } )* };
+}
+
+reliability! {
+    jintersection_constant: EnvKind::JIntersection, "ps=0.5";
+    jintersection_all_zero: EnvKind::JIntersection, "ps=0";
+    jintersection_all_one: EnvKind::JIntersection, "ps=1";
+    jintersection_random: EnvKind::JIntersection, "random";
+    jintersection_nan: EnvKind::JIntersection, "nan";
+    jintersection_dead_ends: EnvKind::JIntersection, "dead-ends";
+    hallway_constant: EnvKind::ParallelHallway, "ps=0.5";
+    hallway_all_zero: EnvKind::ParallelHallway, "ps=0";
+    hallway_all_one: EnvKind::ParallelHallway, "ps=1";
+    hallway_random: EnvKind::ParallelHallway, "random";
+    hallway_nan: EnvKind::ParallelHallway, "nan";
+    hallway_dead_ends: EnvKind::ParallelHallway, "dead-ends";
+}
