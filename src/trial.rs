@@ -113,6 +113,10 @@ impl Trial {
     pub fn last_plan(&self) -> &Plan {
         &self.last_plan
     }
+    /// The subgoals of the last plan with their estimates (empty for planners without them).
+    pub fn subgoals(&self) -> &[crate::plan::SubgoalView] {
+        self.planner.subgoals()
+    }
     /// The planner's name.
     pub fn planner_name(&self) -> &'static str {
         self.planner.name()

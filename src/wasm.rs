@@ -56,6 +56,18 @@ struct Point {
     heading: f32,
 }
 
+#[derive(Serialize)]
+struct SubgoalInfo {
+    id: u32,
+    x: f32,
+    y: f32,
+    ps: f32,
+    rs: f32,
+    re: f32,
+    order: Option<usize>,
+    cells: usize,
+}
+
 /// One trial of one planner on one world, stepped from JavaScript.
 #[wasm_bindgen]
 pub struct Session {
@@ -65,7 +77,7 @@ pub struct Session {
 #[wasm_bindgen]
 impl Session {
     /// A trial on the generated world `env` (`"jintersection"` or `"hallway"`) of `seed`, driven by
-    /// `planner` (`"known"` or `"optimistic"`); `config` (optional) overrides robot parameters:
+    /// `planner` (`"known"`, `"optimistic"` or `"lsp-oracle"`); `config` (optional) overrides robot parameters:
     /// `{ beams, range_m, step_m, inflation_m, budget_factor }`.
     #[wasm_bindgen(constructor)]
     pub fn new(env: &str, seed: f64, planner: &str, config: JsValue) -> Result<Session, JsError> {
@@ -178,6 +190,27 @@ impl Session {
             let p = grid.center(c);
             [p.x, p.y]
         }).collect()
+    }
+
+    /// The subgoals of the last plan: `[{ id, x, y, ps, rs, re, order, cells }]` (cell units;
+    /// `order` is the place in the chosen visiting order, 0 = current target, or null).
+    pub fn subgoals(&self) -> Result<JsValue, JsError> {
+        let list: Vec<SubgoalInfo> = self
+            .trial
+            .subgoals()
+            .iter()
+            .map(|v| SubgoalInfo {
+                id: v.subgoal.id,
+                x: v.subgoal.point.x,
+                y: v.subgoal.point.y,
+                ps: v.properties.ps,
+                rs: v.properties.rs,
+                re: v.properties.re,
+                order: v.order,
+                cells: v.subgoal.cells.len(),
+            })
+            .collect();
+        to_js(&list)
     }
 
     /// The world in the JSON map format.

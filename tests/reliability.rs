@@ -9,9 +9,12 @@ use lsp_gnn::plan::lsp::LspPlanner;
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
 
-/// Seeds per environment and estimator; `LSP_GNN_RELIABILITY_SEEDS` overrides.
-fn seeds() -> u64 {
-    std::env::var("LSP_GNN_RELIABILITY_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(300)
+/// Seeds per environment and estimator: 300 on J-Intersection; on Parallel Hallway 40 by default,
+/// because an adversarial hallway trial takes ~1,500 steps (the README test command must stay
+/// short); `LSP_GNN_RELIABILITY_SEEDS` sets both (the 300-seed hallway run is in the README).
+fn seeds(kind: EnvKind) -> u64 {
+    let default = if kind == EnvKind::JIntersection { 300 } else { 40 };
+    std::env::var("LSP_GNN_RELIABILITY_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
 }
 
 fn estimator(name: &str, world: &World, seed: u64) -> Box<dyn SubgoalEstimator> {
@@ -29,7 +32,7 @@ fn estimator(name: &str, world: &World, seed: u64) -> Box<dyn SubgoalEstimator> 
 
 fn check(kind: EnvKind, name: &'static str) {
     let config = SimConfig::default();
-    let n = seeds();
+    let n = seeds(kind);
     let failures: Vec<String> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..2u64)
             .map(|k| {

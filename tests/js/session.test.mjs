@@ -45,6 +45,26 @@ test('maps, partial maps and trajectories have consistent shapes', () => {
   session.free();
 });
 
+test('lsp-oracle exposes its subgoals with properties and the chosen order', () => {
+  const session = new lsp.Session('hallway', 5, 'lsp-oracle', undefined);
+  for (let i = 0; i < 5; i++) session.step();
+  const subgoals = session.subgoals();
+  assert.ok(subgoals.length >= 1);
+  const targets = subgoals.filter((s) => s.order === 0);
+  assert.equal(targets.length, 1, 'exactly one subgoal is the current target');
+  for (const s of subgoals) {
+    assert.ok(s.ps === 0 || s.ps === 1, 'the oracle knows');
+    assert.ok(s.rs >= 0 && s.re >= 0 && s.cells >= 1);
+    assert.ok(s.x >= 0 && s.x <= session.width && s.y >= 0 && s.y <= session.height);
+  }
+  assert.equal(targets[0].ps, 1, 'perfect predictions aim at a subgoal that leads to the goal');
+  // The planned route ends at the target subgoal.
+  const path = session.plannedPath();
+  assert.equal(path[path.length - 2], targets[0].x);
+  assert.equal(path[path.length - 1], targets[0].y);
+  assert.deepEqual(new lsp.Session('hallway', 5, 'known', undefined).subgoals(), []);
+});
+
 test('a map exported as JSON runs again; bad inputs throw readable errors', () => {
   const json = lsp.generateMap('jintersection', 2);
   const session = lsp.Session.fromMap(json, 'known', undefined);
@@ -58,5 +78,5 @@ test('a map exported as JSON runs again; bad inputs throw readable errors', () =
   assert.throws(() => lsp.validateMap(JSON.stringify(map)), /goal \(0.5, 0.5\) is inside a wall/);
   assert.throws(() => new lsp.Session('hallway', 0, 'known', { step_m: -1 }), /step_m/);
   assert.deepEqual(lsp.environments(), ['jintersection', 'hallway']);
-  assert.deepEqual(lsp.planners(), ['known', 'optimistic']);
+  assert.deepEqual(lsp.planners(), ['known', 'optimistic', 'lsp-oracle']);
 });
