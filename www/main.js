@@ -5,6 +5,7 @@ import init, { Session } from './pkg/lsp_gnn.js';
 const PLANNERS = [
   { id: 'known', title: 'Known (full map)' },
   { id: 'optimistic', title: 'Optimistic (non-learned)' },
+  { id: 'lsp-oracle', title: 'LSP, oracle predictions' },
 ];
 // Cell codes → RGB, as src/render.rs: unknown, wall, hallway, room, red, blue.
 const PALETTE = [[24, 24, 30], [60, 60, 70], [236, 236, 228], [214, 200, 160], [226, 92, 80], [82, 128, 226]];
@@ -15,6 +16,7 @@ const $ = (id) => document.getElementById(id);
 const ui = {
   env: $('env'), seed: $('seed'), random: $('random'), play: $('play'), step: $('step'), reset: $('reset'),
   speed: $('speed'), speedValue: $('speed-value'), showTruth: $('show-truth'), showPlan: $('show-plan'),
+  showSubgoals: $('show-subgoals'),
   message: $('message'), panels: $('panels'),
 };
 
@@ -44,13 +46,29 @@ function buildPanels() {
       <span>cost <b class="cost">0.0</b> cells (<b class="cost-m">0.0</b> m)</span>
       <span class="relative"></span></div>`;
     ui.panels.append(section);
-    return {
+    const panel = {
       planner, section, session: null, canvas: section.querySelector('canvas'),
       grid: document.createElement('canvas'), image: null,
       status: section.querySelector('.status'), steps: section.querySelector('.steps'),
       cost: section.querySelector('.cost'), costM: section.querySelector('.cost-m'),
       relative: section.querySelector('.relative'),
     };
+    attachHover(panel);
+    return panel;
+  });
+}
+
+// Hovering a subgoal shows its properties.
+function attachHover(panel) {
+  panel.canvas.addEventListener('mousemove', (event) => {
+    const rect = panel.canvas.getBoundingClientRect();
+    const x = ((event.clientX - rect.left) / rect.width) * panel.canvas.width / SCALE;
+    const y = ((event.clientY - rect.top) / rect.height) * panel.canvas.height / SCALE;
+    const near = (panel.lastSubgoals ?? []).find((s) => Math.hypot(s.x - x, s.y - y) < 3);
+    panel.canvas.title = near
+      ? `subgoal ${near.id}: ps ${near.ps.toFixed(2)}, rs ${near.rs.toFixed(1)}, re ${near.re.toFixed(1)} cells` +
+        (near.order === null ? ' (not searched)' : `, visiting order ${near.order}`)
+      : '';
   });
 }
 
@@ -109,9 +127,25 @@ function disc(ctx, p, radius, colour) {
   ctx.beginPath(); ctx.arc(p.x * SCALE, p.y * SCALE, radius, 0, 2 * Math.PI); ctx.fill();
 }
 
-// Layers 3–5: planned route, trajectory, robot and goal.
+// ps in [0, 1] → red (0) … green (1).
+const psColour = (ps) => `rgb(${Math.round(220 * (1 - ps))}, ${Math.round(60 + 140 * ps)}, 60)`;
+
+// Layer: subgoals, coloured by ps; the current target ringed.
+function drawSubgoals(ctx, panel) {
+  panel.lastSubgoals = panel.session.subgoals();
+  for (const s of panel.lastSubgoals) {
+    disc(ctx, s, 5, psColour(s.ps));
+    if (s.order === 0) {
+      ctx.strokeStyle = '#111'; ctx.lineWidth = 2;
+      ctx.beginPath(); ctx.arc(s.x * SCALE, s.y * SCALE, 9, 0, 2 * Math.PI); ctx.stroke();
+    }
+  }
+}
+
+// Layers: planned route, subgoals, trajectory, robot and goal.
 function drawOverlay(panel) {
   const ctx = panel.canvas.getContext('2d');
+  if (ui.showSubgoals.checked) drawSubgoals(ctx, panel);
   if (ui.showPlan.checked) {
     ctx.setLineDash([6, 5]);
     polyline(ctx, panel.session.plannedPath(), '#d07a00', 2);
@@ -198,6 +232,7 @@ ui.random.addEventListener('click', () => { ui.seed.value = Math.floor(Math.rand
 ui.speed.addEventListener('input', () => { ui.speedValue.textContent = ui.speed.value; });
 ui.showTruth.addEventListener('change', render);
 ui.showPlan.addEventListener('change', render);
+ui.showSubgoals.addEventListener('change', render);
 
 const params = new URLSearchParams(location.search);
 if (params.has('env')) ui.env.value = params.get('env');
@@ -207,3 +242,5 @@ if (params.has('speed')) { ui.speed.value = params.get('speed'); ui.speedValue.t
 await init();
 buildPanels();
 reset();
+// For tests and the console: the LSP panel's subgoals as last drawn.
+window.__lspSubgoals = () => app.panels.find((p) => p.planner.id === 'lsp-oracle')?.lastSubgoals ?? [];

@@ -11,6 +11,7 @@ const root = fileURLToPath(new URL('../../www', import.meta.url));
 const screenshots = fileURLToPath(new URL('./screenshots', import.meta.url));
 const executablePath = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 let server, browser, base;
+const PLANNERS = ['known', 'optimistic', 'lsp-oracle'];
 
 before(async () => {
   assert.ok(existsSync(`${root}/pkg/lsp_gnn.js`), 'www/pkg is missing: run `npm run build:web` first');
@@ -60,7 +61,7 @@ async function canvasSummary(page, planner) {
 for (const env of ['jintersection', 'hallway']) {
   test(`Play drives both robots to the goal on ${env}`, async () => {
     const { page, problems } = await openPage(`?env=${env}&seed=3&speed=60`);
-    for (const planner of ['known', 'optimistic']) {
+    for (const planner of PLANNERS) {
       const c = await canvasSummary(page, planner);
       assert.equal(c.drawn, c.pixels, `${planner} canvas is fully painted`);
       assert.ok(c.colours >= 4, `${planner} canvas shows map classes (${c.colours} colours)`);
@@ -68,7 +69,7 @@ for (const env of ['jintersection', 'hallway']) {
     const before = await page.locator('[data-planner="optimistic"] .steps').textContent();
     await page.click('#play');
     await page.waitForFunction(() => document.body.dataset.state === 'finished', null, { timeout: 120_000 });
-    for (const planner of ['known', 'optimistic']) {
+    for (const planner of PLANNERS) {
       const panel = page.locator(`[data-planner="${planner}"]`);
       assert.equal(await panel.getAttribute('data-status'), 'succeeded', `${planner} reached the goal`);
       const steps = Number(await panel.locator('.steps').textContent());
@@ -78,12 +79,34 @@ for (const env of ['jintersection', 'hallway']) {
     const known = Number(await page.locator('[data-planner="known"] .cost').textContent());
     const optimistic = Number(await page.locator('[data-planner="optimistic"] .cost').textContent());
     assert.ok(optimistic >= known, `Optimistic ${optimistic} is not cheaper than Known ${known}`);
+    const lsp = Number(await page.locator('[data-planner="lsp-oracle"] .cost').textContent());
+    assert.ok(lsp <= 1.05 * known + 1, `LSP with perfect predictions ${lsp} is within 5% of Known ${known}`);
     mkdirSync(screenshots, { recursive: true });
     await page.screenshot({ path: `${screenshots}/${env}.png`, fullPage: true });
     assert.deepEqual(problems, [], 'console has no errors or warnings');
     await page.close();
   });
 }
+
+test('subgoals are drawn and their properties appear on hover', async () => {
+  const { page, problems } = await openPage('?env=hallway&seed=2');
+  for (let i = 0; i < 3; i++) await page.click('#step');
+  const target = await page.evaluate(() => {
+    const panel = document.querySelector('[data-planner="lsp-oracle"] canvas');
+    const rect = panel.getBoundingClientRect();
+    return { rect: { x: rect.x, y: rect.y, w: rect.width, h: rect.height }, cw: panel.width, ch: panel.height };
+  });
+  const subgoals = await page.evaluate(() => window.__lspSubgoals?.() ?? null);
+  assert.ok(Array.isArray(subgoals) && subgoals.length > 0, 'the LSP panel has subgoals');
+  const s = subgoals[0];
+  const px = target.rect.x + (s.x * 4 / target.cw) * target.rect.w;
+  const py = target.rect.y + (s.y * 4 / target.ch) * target.rect.h;
+  await page.mouse.move(px, py);
+  const title = await page.locator('[data-planner="lsp-oracle"] canvas').getAttribute('title');
+  assert.match(title, new RegExp(`subgoal ${s.id}: ps ${s.ps.toFixed(2)}`));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
 
 test('Step and Reset move through the states; a bad seed shows a message', async () => {
   const { page, problems } = await openPage('?env=jintersection&seed=1');
