@@ -52,7 +52,7 @@ fn known_cost_equals_the_shortest_path_within_a_step() {
 }
 
 #[test]
-fn both_planners_always_succeed_and_optimistic_pays_for_not_knowing() {
+fn every_planner_always_succeeds_and_costs_rank_as_expected() {
     let mut averages = std::collections::HashMap::new();
     for kind in EnvKind::ALL {
         for planner in PlannerKind::ALL {
@@ -71,6 +71,28 @@ fn both_planners_always_succeed_and_optimistic_pays_for_not_knowing() {
     let known = averages[&(EnvKind::ParallelHallway, PlannerKind::Known)];
     let optimistic = averages[&(EnvKind::ParallelHallway, PlannerKind::Optimistic)];
     assert!(optimistic > 1.4 * known, "Parallel Hallway Optimistic {optimistic} vs Known {known}");
+    // LSP with perfect predictions nearly matches the fully-known planner.
+    for kind in EnvKind::ALL {
+        let known = averages[&(kind, PlannerKind::Known)];
+        let lsp = averages[&(kind, PlannerKind::LspOracle)];
+        assert!(lsp <= 1.05 * known, "{kind:?}: lsp-oracle {lsp} vs Known {known}");
+        assert!(lsp >= known - 1e-3, "{kind:?}: lsp-oracle {lsp} cannot beat Known {known}");
+    }
+}
+
+#[test]
+fn an_unreachable_goal_is_an_error_at_the_start() {
+    let mut world = EnvKind::JIntersection.generate(0);
+    // Wall the goal in.
+    let (gx, gy) = (world.goal.x as i64, world.goal.y as i64);
+    world.fill_rect(gx - 3, gy - 3, gx + 4, gy - 2, lsp_gnn::env::Cell::Wall);
+    world.fill_rect(gx - 3, gy + 3, gx + 4, gy + 4, lsp_gnn::env::Cell::Wall);
+    world.fill_rect(gx - 3, gy - 3, gx - 2, gy + 4, lsp_gnn::env::Cell::Wall);
+    world.fill_rect(gx + 3, gy - 3, gx + 4, gy + 4, lsp_gnn::env::Cell::Wall);
+    for planner in PlannerKind::ALL {
+        let err = Trial::new(world.clone(), planner, SimConfig::default()).err().expect("must not start");
+        assert!(err.to_string().contains("start and goal are not connected"), "{err}");
+    }
 }
 
 #[test]
