@@ -49,7 +49,7 @@ impl Planner for KnownPlanner {
 
     fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError> {
         let p = observation.robot.position;
-        let robot = observation.partial.grid.index_of_point(p).ok_or(PlanError::RobotOutside { x: p.x, y: p.y })?;
+        let robot = observation.robot_cell()?;
         let (inflation, goal_cell, walls) = (&self.inflation, self.goal_cell, &self.walls);
         route(
             &self.goal_field,

@@ -100,11 +100,10 @@ impl Planner for LspPlanner {
     fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError> {
         let partial = &observation.partial.grid;
         let p = observation.robot.position;
-        let robot = partial.index_of_point(p).ok_or(PlanError::RobotOutside { x: p.x, y: p.y })?;
-        for &cell in &observation.partial.newly_revealed {
-            if partial[cell] == Cell::Wall {
-                self.inflation.add_obstacle(cell);
-            }
+        let robot = observation.robot_cell()?;
+        // Walls are only ever added to a partial map, so inflation can grow incrementally.
+        for cell in observation.partial.revealed_walls() {
+            self.inflation.add_obstacle(cell);
         }
         let (w, h, goal) = (self.width, self.height, self.goal_cell);
         // Where the robot may drive through known space, as a flat mask for the many searches.

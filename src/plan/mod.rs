@@ -30,6 +30,14 @@ pub struct Observation<'a> {
     pub resolution: f32,
 }
 
+impl Observation<'_> {
+    /// The row-major index of the robot's cell.
+    pub fn robot_cell(&self) -> Result<usize, PlanError> {
+        let p = self.robot.position;
+        self.partial.grid.index_of_point(p).ok_or(PlanError::RobotOutside { x: p.x, y: p.y })
+    }
+}
+
 /// A planner's answer: the cells to follow, starting with the robot's own cell.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Plan {

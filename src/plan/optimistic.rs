@@ -44,12 +44,10 @@ impl Planner for OptimisticPlanner {
     fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError> {
         let partial = &observation.partial.grid;
         let p = observation.robot.position;
-        let robot = partial.index_of_point(p).ok_or(PlanError::RobotOutside { x: p.x, y: p.y })?;
+        let robot = observation.robot_cell()?;
         // Walls are only ever added to a partial map, so inflation can grow incrementally.
-        for &cell in &observation.partial.newly_revealed {
-            if partial[cell] == Cell::Wall {
-                self.inflation.add_obstacle(cell);
-            }
+        for cell in observation.partial.revealed_walls() {
+            self.inflation.add_obstacle(cell);
         }
         let (inflation, goal_cell) = (&self.inflation, self.goal_cell);
         let passable = |i: usize| !inflation.is_blocked(i) || i == goal_cell;

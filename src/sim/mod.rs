@@ -67,6 +67,11 @@ impl PartialMap {
         Self { grid: Grid::new(world.grid.width(), world.grid.height(), Cell::Unknown), newly_revealed: Vec::new() }
     }
 
+    /// The walls among the cells revealed by the last observation.
+    pub fn revealed_walls(&self) -> impl Iterator<Item = usize> + '_ {
+        self.newly_revealed.iter().copied().filter(|&c| self.grid[c] == Cell::Wall)
+    }
+
     /// Scans from `origin` (cell units) and copies every cell a beam reaches from the true map.
     pub fn observe(&mut self, world: &World, origin: Vec2, config: &SimConfig) {
         self.newly_revealed.clear();
