@@ -9,6 +9,7 @@ pub mod env;
 pub mod estimate;
 pub mod eval;
 pub mod frontier;
+pub mod graph;
 pub mod grid;
 pub mod plan;
 pub mod render;

@@ -1,0 +1,176 @@
+//! Skeletonization by Zhang–Suen thinning (Zhang & Suen 1984, the paper's ref. [zhang1984]):
+//! repeatedly peel boundary pixels of the foreground that are not needed to keep it connected,
+//! in two alternating sub-iterations, until nothing changes; what remains is one pixel wide.
+//! Pixels on the grid border are treated as background.
+
+/// Thins `mask` (row-major, `true` = foreground) of a `width × height` grid in place.
+///
+/// ```
+/// use lsp_gnn::graph::skeleton::thin;
+/// // A 3-pixel-thick horizontal bar thins to its middle row.
+/// let (w, h) = (9, 5);
+/// let mut mask: Vec<bool> = (0..w * h).map(|i| (1..4).contains(&(i / w)) && (1..8).contains(&(i % w))).collect();
+/// thin(&mut mask, w, h);
+/// let rows: Vec<usize> = (0..w * h).filter(|&i| mask[i]).map(|i| i / w).collect();
+/// assert!(!rows.is_empty() && rows.iter().all(|&r| r == 2));
+/// ```
+pub fn thin(mask: &mut [bool], width: usize, height: usize) {
+    if width < 3 || height < 3 {
+        mask.iter_mut().for_each(|m| *m = false);
+        return;
+    }
+    for x in 0..width {
+        mask[x] = false;
+        mask[(height - 1) * width + x] = false;
+    }
+    for y in 0..height {
+        mask[y * width] = false;
+        mask[y * width + width - 1] = false;
+    }
+    // Candidates: foreground pixels; shrinks as pixels are removed or found stable.
+    let mut candidates: Vec<usize> = (0..mask.len()).filter(|&i| mask[i]).collect();
+    let mut remove = Vec::new();
+    loop {
+        let mut changed = false;
+        for pass in 0..2 {
+            remove.clear();
+            for &i in &candidates {
+                if mask[i] && deletable(mask, width, i, pass) {
+                    remove.push(i);
+                }
+            }
+            for &i in &remove {
+                mask[i] = false;
+            }
+            changed |= !remove.is_empty();
+        }
+        if !changed {
+            return;
+        }
+        candidates.retain(|&i| mask[i]);
+    }
+}
+
+/// The Zhang–Suen test for pixel `i` in sub-iteration `pass` (0 or 1).
+fn deletable(mask: &[bool], width: usize, i: usize, pass: usize) -> bool {
+    // Neighbours P2..P9 clockwise from north.
+    let w = width;
+    let p = [
+        mask[i - w],     // P2 north
+        mask[i - w + 1], // P3 north-east
+        mask[i + 1],     // P4 east
+        mask[i + w + 1], // P5 south-east
+        mask[i + w],     // P6 south
+        mask[i + w - 1], // P7 south-west
+        mask[i - 1],     // P8 west
+        mask[i - w - 1], // P9 north-west
+    ];
+    let b = p.iter().filter(|&&v| v).count();
+    if !(2..=6).contains(&b) {
+        return false;
+    }
+    let a = (0..8).filter(|&k| !p[k] && p[(k + 1) % 8]).count();
+    if a != 1 {
+        return false;
+    }
+    let (p2, p4, p6, p8) = (p[0], p[2], p[4], p[6]);
+    if pass == 0 {
+        !(p2 && p4 && p6) && !(p4 && p6 && p8)
+    } else {
+        !(p2 && p4 && p8) && !(p2 && p6 && p8)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn from_rows(rows: &[&str]) -> (Vec<bool>, usize, usize) {
+        (rows.iter().flat_map(|r| r.chars().map(|c| c == '#')).collect(), rows[0].len(), rows.len())
+    }
+
+    fn components(mask: &[bool], w: usize, h: usize) -> usize {
+        let mut seen = vec![false; mask.len()];
+        let mut count = 0;
+        for s in 0..mask.len() {
+            if !mask[s] || seen[s] {
+                continue;
+            }
+            count += 1;
+            let mut stack = vec![s];
+            seen[s] = true;
+            while let Some(c) = stack.pop() {
+                let (x, y) = ((c % w) as i64, (c / w) as i64);
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let (nx, ny) = (x + dx, y + dy);
+                        if nx >= 0 && ny >= 0 && (nx as usize) < w && (ny as usize) < h {
+                            let n = ny as usize * w + nx as usize;
+                            if mask[n] && !seen[n] {
+                                seen[n] = true;
+                                stack.push(n);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        count
+    }
+
+    #[test]
+    fn a_ring_stays_a_ring_and_a_blob_stays_connected() {
+        // A thick square ring: the skeleton keeps its hole (one component, the centre empty).
+        let (mut mask, w, h) = from_rows(&[
+            "...........",
+            ".#########.",
+            ".#########.",
+            ".##.....##.",
+            ".##.....##.",
+            ".##.....##.",
+            ".#########.",
+            ".#########.",
+            "...........",
+        ]);
+        thin(&mut mask, w, h);
+        assert_eq!(components(&mask, w, h), 1);
+        assert!(!mask[4 * w + 5]);
+        // Each pixel of a ring skeleton has exactly 2 skeleton neighbours in 4-connectivity terms
+        // or forms a closed curve: no pixel is an end point (exactly one 8-neighbour).
+        for i in (0..w * h).filter(|&i| mask[i]) {
+            let n = [i - w - 1, i - w, i - w + 1, i - 1, i + 1, i + w - 1, i + w, i + w + 1].iter().filter(|&&j| mask[j]).count();
+            assert!(n >= 2, "ring skeleton pixel {:?} is an end", (i % w, i / w));
+        }
+    }
+
+    #[test]
+    fn thinning_is_one_pixel_wide_on_a_cross() {
+        let (mut mask, w, h) = from_rows(&[
+            ".............",
+            ".....###.....",
+            ".....###.....",
+            ".....###.....",
+            ".....###.....",
+            ".###########.",
+            ".###########.",
+            ".###########.",
+            ".....###.....",
+            ".....###.....",
+            ".....###.....",
+            ".....###.....",
+            ".............",
+        ]);
+        thin(&mut mask, w, h);
+        assert_eq!(components(&mask, w, h), 1);
+        // No 2×2 block of skeleton pixels.
+        for y in 0..h - 1 {
+            for x in 0..w - 1 {
+                let i = y * w + x;
+                assert!(!(mask[i] && mask[i + 1] && mask[i + w] && mask[i + w + 1]), "thick at {x},{y}");
+            }
+        }
+        // The four arms survive: the skeleton reaches within 2 pixels of each arm's end.
+        let reach = |x0: usize, y0: usize| (0..w * h).any(|i| mask[i] && (i % w).abs_diff(x0) <= 2 && (i / w).abs_diff(y0) <= 2);
+        assert!(reach(6, 1) && reach(6, 11) && reach(1, 6) && reach(11, 6));
+    }
+}
