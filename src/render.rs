@@ -99,6 +99,32 @@ pub fn render_trial(world: &World, partial: &Grid<Cell>, trajectory: &[Vec2], sc
     image
 }
 
+/// Draws `graph` over an image of scale `scale`: edges grey (goal edges left out), structural
+/// nodes black, subgoal nodes orange, the goal node magenta.
+pub fn draw_graph(image: &mut Image, graph: &crate::graph::Graph, scale: usize) {
+    use crate::graph::NodeKind;
+    let s = scale.clamp(1, 32) as f32;
+    let goal = graph.goal_node();
+    for e in &graph.edges {
+        if e.a == goal || e.b == goal {
+            continue;
+        }
+        let (a, b) = (graph.nodes[e.a].position * s, graph.nodes[e.b].position * s);
+        let n = (a.distance(b).ceil() as usize).max(1);
+        for k in 0..=n {
+            image.disc(a + (b - a) * (k as f32 / n as f32), (s * 0.2).max(0.5), [90, 90, 100]);
+        }
+    }
+    for node in &graph.nodes {
+        let colour = match node.kind {
+            NodeKind::Structural => [20, 20, 20],
+            NodeKind::Subgoal => [245, 140, 0],
+            NodeKind::Goal => [200, 40, 200],
+        };
+        image.disc(node.position * s, s * 0.9, colour);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

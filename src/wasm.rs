@@ -68,6 +68,24 @@ struct SubgoalInfo {
     cells: usize,
 }
 
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct GraphNode {
+    x: f32,
+    y: f32,
+    kind: crate::graph::NodeKind,
+    class: Option<&'static str>,
+    degree: usize,
+    subgoal_id: Option<u32>,
+    goal_distance: f32,
+}
+
+#[derive(Serialize)]
+struct GraphView {
+    nodes: Vec<GraphNode>,
+    edges: Vec<(usize, usize, f32)>,
+}
+
 /// One trial of one planner on one world, stepped from JavaScript.
 #[wasm_bindgen]
 pub struct Session {
@@ -211,6 +229,31 @@ impl Session {
             })
             .collect();
         to_js(&list)
+    }
+
+    /// The skeleton graph of the current observation: `{ nodes: [{ x, y, kind, class, degree,
+    /// subgoalId, goalDistance }], edges: [[a, b, length]] }` (goal edges included; kind is
+    /// "structural", "subgoal" or "goal"; lengths in cells).
+    pub fn graph(&self) -> Result<JsValue, JsError> {
+        let radius = self.trial.config().inflation_m / self.trial.world().resolution;
+        let (_, g) = crate::graph::observe(&self.trial.partial().grid, self.trial.pose().position, self.trial.world().goal, radius);
+        let degrees = g.degrees();
+        let nodes: Vec<GraphNode> = g
+            .nodes
+            .iter()
+            .zip(degrees)
+            .map(|(n, degree)| GraphNode {
+                x: n.position.x,
+                y: n.position.y,
+                kind: n.kind,
+                class: n.class.map(|c| c.name()),
+                degree,
+                subgoal_id: n.subgoal_id,
+                goal_distance: n.goal_distance,
+            })
+            .collect();
+        let edges: Vec<(usize, usize, f32)> = g.edges.iter().map(|e| (e.a, e.b, e.length)).collect();
+        to_js(&GraphView { nodes, edges })
     }
 
     /// The world in the JSON map format.

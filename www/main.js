@@ -16,7 +16,7 @@ const $ = (id) => document.getElementById(id);
 const ui = {
   env: $('env'), seed: $('seed'), random: $('random'), play: $('play'), step: $('step'), reset: $('reset'),
   speed: $('speed'), speedValue: $('speed-value'), showTruth: $('show-truth'), showPlan: $('show-plan'),
-  showSubgoals: $('show-subgoals'),
+  showSubgoals: $('show-subgoals'), showGraph: $('show-graph'),
   message: $('message'), panels: $('panels'),
 };
 
@@ -142,9 +142,29 @@ function drawSubgoals(ctx, panel) {
   }
 }
 
-// Layers: planned route, subgoals, trajectory, robot and goal.
+// Layer: the skeleton graph the GNN reads (goal edges left out).
+function drawGraph(ctx, panel) {
+  const graph = panel.session.graph();
+  panel.lastGraph = graph;
+  const goal = graph.nodes.length - 1;
+  ctx.strokeStyle = 'rgba(40, 40, 60, 0.7)'; ctx.lineWidth = 1.5;
+  for (const [a, b] of graph.edges) {
+    if (a === goal || b === goal) continue;
+    ctx.beginPath();
+    ctx.moveTo(graph.nodes[a].x * SCALE, graph.nodes[a].y * SCALE);
+    ctx.lineTo(graph.nodes[b].x * SCALE, graph.nodes[b].y * SCALE);
+    ctx.stroke();
+  }
+  for (const n of graph.nodes) {
+    if (n.kind === 'structural') disc(ctx, n, 3.5, '#222');
+    else if (n.kind === 'subgoal') disc(ctx, n, 3.5, '#f58c00');
+  }
+}
+
+// Layers: graph, planned route, subgoals, trajectory, robot and goal.
 function drawOverlay(panel) {
   const ctx = panel.canvas.getContext('2d');
+  if (ui.showGraph.checked && panel.planner.id === 'lsp-oracle') drawGraph(ctx, panel);
   if (ui.showSubgoals.checked) drawSubgoals(ctx, panel);
   if (ui.showPlan.checked) {
     ctx.setLineDash([6, 5]);
@@ -233,6 +253,7 @@ ui.speed.addEventListener('input', () => { ui.speedValue.textContent = ui.speed.
 ui.showTruth.addEventListener('change', render);
 ui.showPlan.addEventListener('change', render);
 ui.showSubgoals.addEventListener('change', render);
+ui.showGraph.addEventListener('change', render);
 
 const params = new URLSearchParams(location.search);
 if (params.has('env')) ui.env.value = params.get('env');
@@ -244,3 +265,4 @@ buildPanels();
 reset();
 // For tests and the console: the LSP panel's subgoals as last drawn.
 window.__lspSubgoals = () => app.panels.find((p) => p.planner.id === 'lsp-oracle')?.lastSubgoals ?? [];
+window.__lspGraph = () => app.panels.find((p) => p.planner.id === 'lsp-oracle')?.lastGraph ?? null;

@@ -60,9 +60,36 @@ enum Command {
         /// Pixels per cell.
         #[arg(long, default_value_t = 4)]
         scale: usize,
+        /// Also draw the skeleton graph (at `--step`, or at the end of the trial).
+        #[arg(long)]
+        graph: bool,
+        /// Stop the trial after this many steps (default: run to the end).
+        #[arg(long)]
+        step: Option<u32>,
         /// Output PNG file.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Write training data: graphs and oracle labels of sampled steps (gzip JSON Lines).
+    GenData {
+        /// Environment: jintersection or hallway.
+        #[arg(long, default_value = "jintersection")]
+        env: String,
+        /// Half-open seed range A..B.
+        #[arg(long, default_value = "0..10")]
+        seeds: String,
+        /// Fraction of steps recorded (seeded per trial).
+        #[arg(long, default_value_t = 0.2)]
+        sample: f64,
+        /// Only the seeds of shard i of n (`i/n`, seeds with (seed - A) % n == i).
+        #[arg(long)]
+        shard: Option<String>,
+        /// Output file (.jsonl.gz).
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Export a generated world in the JSON map format.
     Map {
@@ -150,16 +177,71 @@ fn eval(env: &str, map: Option<&PathBuf>, planners: &str, seeds: &str, json: boo
     Ok(())
 }
 
+fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &PathBuf, threads: Option<usize>) -> Result<()> {
+    use std::io::Write;
+    let kind = EnvKind::parse(env)?;
+    let [a, b] = parse_seeds(seeds)?;
+    if !(0.0..=1.0).contains(&sample) || sample.is_nan() {
+        bail!("--sample {sample}: expected a fraction between 0 and 1");
+    }
+    let (index, count) = match shard {
+        None => (0, 1),
+        Some(text) => {
+            let parsed = text.split_once('/').and_then(|(i, n)| Some((i.trim().parse::<u64>().ok()?, n.trim().parse::<u64>().ok()?)));
+            match parsed {
+                Some((i, n)) if n > 0 && i < n => (i, n),
+                _ => bail!("--shard {text:?}: expected i/n with 0 <= i < n, e.g. 0/4"),
+            }
+        }
+    };
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
+    }
+    let config = SimConfig::default();
+    let chosen: Vec<u64> = (a..b).filter(|s| (s - a) % count == index).collect();
+    let bar = ProgressBar::new(chosen.len() as u64);
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
+    let per_seed: Vec<Vec<String>> = chosen
+        .par_iter()
+        .map(|&seed| {
+            let samples = lsp_gnn::dataset::samples(kind.name(), seed, kind.generate(seed), sample, config)
+                .with_context(|| format!("seed {seed}"))?;
+            bar.inc(1);
+            samples.iter().map(|s| serde_json::to_string(s).map_err(anyhow::Error::from)).collect::<Result<Vec<_>>>()
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    let file = std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut writer = flate2::write::GzEncoder::new(std::io::BufWriter::new(file), flate2::Compression::default());
+    let mut lines = 0usize;
+    for line in per_seed.iter().flatten() {
+        writeln!(writer, "{line}")?;
+        lines += 1;
+    }
+    writer.finish()?.flush()?;
+    eprintln!("{lines} samples from {} trials -> {}", chosen.len(), out.display());
+    Ok(())
+}
+
 fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Eval { env, map, planners, seeds, json, threads } => eval(&env, map.as_ref(), &planners, &seeds, json, threads),
-        Command::Render { env, map, seed, planner, scale, out } => {
+        Command::Render { env, map, seed, planner, scale, graph, step, out } => {
             let config = SimConfig::default();
             let (_, source) = world_source(&env, map.as_ref(), &config)?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
             let mut trial = Trial::new(source.world(seed), planner, config)?;
-            let stats = trial.run();
-            let image = render_trial(trial.world(), &trial.partial().grid, trial.trajectory(), scale);
+            while !trial.stats().done && step.is_none_or(|s| trial.stats().steps < s) {
+                trial.step();
+            }
+            let stats = trial.stats();
+            let mut image = render_trial(trial.world(), &trial.partial().grid, trial.trajectory(), scale);
+            if graph {
+                let radius = config.inflation_m / trial.world().resolution;
+                let (_, g) = lsp_gnn::graph::observe(&trial.partial().grid, trial.pose().position, trial.world().goal, radius);
+                lsp_gnn::render::draw_graph(&mut image, &g, scale);
+                eprintln!("graph: {} nodes, {} edges", g.nodes.len(), g.edges.len());
+            }
             std::fs::write(&out, image.to_png()?).with_context(|| format!("writing {}", out.display()))?;
             eprintln!(
                 "{}: {} after {} steps, cost {:.2} cells ({:.2} m) -> {}",
@@ -172,6 +254,7 @@ fn main() -> Result<()> {
             );
             Ok(())
         }
+        Command::GenData { env, seeds, sample, shard, out, threads } => gen_data(&env, &seeds, sample, shard.as_deref(), &out, threads),
         Command::Map { env, seed, rle, out } => {
             let world = EnvKind::parse(&env)?.generate(seed);
             let encoding = if rle { Encoding::Rle } else { Encoding::Rows };

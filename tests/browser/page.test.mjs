@@ -104,6 +104,10 @@ test('subgoals are drawn and their properties appear on hover', async () => {
   await page.mouse.move(px, py);
   const title = await page.locator('[data-planner="lsp-oracle"] canvas').getAttribute('title');
   assert.match(title, new RegExp(`subgoal ${s.id}: ps ${s.ps.toFixed(2)}`));
+  const graph = await page.evaluate(() => window.__lspGraph?.());
+  assert.ok(graph && graph.nodes.length >= 3, 'the LSP panel draws a graph');
+  assert.equal(graph.nodes[graph.nodes.length - 1].kind, 'goal');
+  assert.ok(graph.nodes.some((n) => n.kind === 'subgoal'));
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -65,6 +65,19 @@ test('lsp-oracle exposes its subgoals with properties and the chosen order', () 
   assert.deepEqual(new lsp.Session('hallway', 5, 'known', undefined).subgoals(), []);
 });
 
+test('the graph of an observation: goal node last and joined to all, edges in range', () => {
+  const session = new lsp.Session('jintersection', 0, 'optimistic', undefined);
+  for (let i = 0; i < 40; i++) session.step();
+  const { nodes, edges } = session.graph();
+  const goal = nodes.length - 1;
+  assert.equal(nodes[goal].kind, 'goal');
+  assert.equal(edges.filter(([a, b]) => a === goal || b === goal).length, goal);
+  for (const [a, b, length] of edges) assert.ok(a < nodes.length && b < nodes.length && length >= 0);
+  // At the fork: two subgoals (left and right) and the coloured hook end behind.
+  assert.equal(nodes.filter((n) => n.kind === 'subgoal').length, 2);
+  assert.ok(nodes.some((n) => n.kind === 'structural' && (n.class === 'red' || n.class === 'blue')));
+});
+
 test('a map exported as JSON runs again; bad inputs throw readable errors', () => {
   const json = lsp.generateMap('jintersection', 2);
   const session = lsp.Session.fromMap(json, 'known', undefined);

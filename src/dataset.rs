@@ -1,0 +1,158 @@
+//! Training data (paper §V-C): trials driven by the Known or the Optimistic planner (alternating by
+//! seed, for diversity), and at sampled steps the graph of the observation with the oracle's labels
+//! for every subgoal node. One [`Sample`] per recorded step; `training/README.md` documents the
+//! on-disk form (gzip JSON Lines, one sample per line).
+
+use crate::env::World;
+use crate::estimate::oracle::{class_weights, OracleEstimator};
+use crate::estimate::EstimatorInput;
+use crate::graph::{self, NodeKind};
+use crate::plan::PlannerKind;
+use crate::sim::SimConfig;
+use crate::trial::{Trial, TrialError};
+use rand::{Rng, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+/// Version of the sample format.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// One recorded step: the graph's tensors and the labels, in the layout PyTorch Geometric uses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// [`FORMAT_VERSION`].
+    pub version: u32,
+    /// Environment name.
+    pub env: String,
+    /// Map seed.
+    pub seed: u64,
+    /// Step of the trial.
+    pub step: u32,
+    /// The planner that drove the trial.
+    pub planner: String,
+    /// Node features, `[num_nodes][6]`: red, blue, other, degree/4, is_subgoal, is_goal.
+    pub x: Vec<[f32; 6]>,
+    /// LSP-Local inputs, `[num_nodes][7]`: `x` plus distance to goal / 100 cells.
+    pub local_x: Vec<[f32; 7]>,
+    /// `[2][num_edges]`: sources and targets, both directions of every edge.
+    pub edge_index: [Vec<usize>; 2],
+    /// `[num_edges]`: edge length / 100 cells.
+    pub edge_attr: Vec<f32>,
+    /// `[num_nodes]`: 1 for subgoal nodes (the loss mask).
+    pub is_subgoal: Vec<u8>,
+    /// `[num_nodes]`: label ps (0 off subgoals).
+    pub ps: Vec<f32>,
+    /// `[num_nodes]`: label rs, cells.
+    pub rs: Vec<f32>,
+    /// `[num_nodes]`: label re, cells.
+    pub re: Vec<f32>,
+    /// `[num_nodes]`: classification weight (0 off subgoals).
+    pub weight: Vec<f32>,
+    /// `[num_nodes][2]`: node positions, cell units (for plots).
+    pub pos: Vec<[f32; 2]>,
+}
+
+/// The planner that drives the data trial of `seed`: Known for even seeds, Optimistic for odd.
+pub fn driver(seed: u64) -> PlannerKind {
+    if seed % 2 == 0 { PlannerKind::Known } else { PlannerKind::Optimistic }
+}
+
+/// Runs the data trial of `seed` on `world`, recording each step with probability `sample`
+/// (a seeded coin, so the same seed records the same steps). Steps with no subgoal, and steps
+/// where the goal is already observed (LSP then drives straight to it and asks no estimator),
+/// are skipped.
+pub fn samples(env: &str, seed: u64, world: World, sample: f64, config: SimConfig) -> Result<Vec<Sample>, TrialError> {
+    let planner = driver(seed);
+    let mut oracle = OracleEstimator::new(&world, config.inflation_m);
+    let radius = config.inflation_m / world.resolution;
+    let goal = world.goal;
+    let resolution = world.resolution;
+    let mut trial = Trial::new(world, planner, config)?;
+    let mut coin = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5341_4d50);
+    let mut out = Vec::new();
+    let mut step = 0u32;
+    while !trial.stats().done {
+        let goal_seen = trial.partial().grid.index_of_point(goal).is_some_and(|g| trial.partial().grid[g].is_known());
+        if coin.random_bool(sample.clamp(0.0, 1.0)) && !goal_seen {
+            let partial = &trial.partial().grid;
+            let (subgoals, graph) = graph::observe(partial, trial.pose().position, goal, radius);
+            if !subgoals.is_empty() {
+                let input = EstimatorInput { partial, robot: trial.pose(), goal, subgoals: &subgoals, resolution };
+                let labels = oracle.labels(&input);
+                let weights = class_weights(&labels.iter().map(|l| l.ps).collect::<Vec<_>>());
+                let n = graph.nodes.len();
+                let (mut ps, mut rs, mut re, mut weight) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                let mut is_subgoal = vec![0u8; n];
+                for (i, node) in graph.nodes.iter().enumerate() {
+                    if node.kind != NodeKind::Subgoal {
+                        continue;
+                    }
+                    if let Some(k) = subgoals.iter().position(|s| Some(s.id) == node.subgoal_id) {
+                        is_subgoal[i] = 1;
+                        ps[i] = labels[k].ps;
+                        rs[i] = labels[k].rs;
+                        re[i] = labels[k].re;
+                        weight[i] = weights[k];
+                    }
+                }
+                let (src, dst, edge_attr) = graph.directed_edges();
+                out.push(Sample {
+                    version: FORMAT_VERSION,
+                    env: env.to_string(),
+                    seed,
+                    step,
+                    planner: planner.name().to_string(),
+                    x: graph.node_features(),
+                    local_x: graph.local_features(),
+                    edge_index: [src, dst],
+                    edge_attr,
+                    is_subgoal,
+                    ps,
+                    rs,
+                    re,
+                    weight,
+                    pos: graph.nodes.iter().map(|n| [n.position.x, n.position.y]).collect(),
+                });
+            }
+        }
+        trial.step();
+        step += 1;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::EnvKind;
+
+    #[test]
+    fn samples_are_deterministic_consistent_and_labelled() {
+        let config = SimConfig::default();
+        let run = || samples("jintersection", 3, EnvKind::JIntersection.generate(3), 0.3, config).unwrap();
+        let a = run();
+        assert_eq!(a, run());
+        assert!(!a.is_empty());
+        for s in &a {
+            let n = s.x.len();
+            assert!(n >= 2);
+            assert_eq!(s.x[n - 1][5], 1.0, "the goal node is last");
+            assert_eq!(s.edge_index[0].len(), s.edge_attr.len());
+            assert!(s.edge_index.iter().flatten().all(|&i| i < n));
+            assert!(s.is_subgoal.iter().any(|&m| m == 1));
+            for i in 0..n {
+                assert_eq!(s.is_subgoal[i] == 1, s.x[i][4] == 1.0);
+                if s.is_subgoal[i] == 0 {
+                    assert_eq!((s.ps[i], s.weight[i]), (0.0, 0.0));
+                } else {
+                    assert!(s.ps[i] == 0.0 || s.ps[i] == 1.0);
+                    assert!(s.weight[i] > 0.0);
+                }
+            }
+        }
+        // Odd seeds are driven by Optimistic.
+        assert_eq!(a[0].planner, "optimistic");
+        // While the goal is unseen some subgoal leads to it (it is reachable).
+        let bad: Vec<(u32, usize)> = a.iter().filter(|s| !s.ps.iter().any(|&p| p == 1.0)).map(|s| (s.step, s.x.len())).collect();
+        assert!(bad.is_empty(), "{bad:?} of {}", a.len());
+    }
+}
