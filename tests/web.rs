@@ -41,3 +41,12 @@ fn bad_inputs_are_errors_not_panics() {
     let walled = map.replace("\"x\": 75.0", "\"x\": 1.0");
     assert!(Session::from_map(&walled, "known", JsValue::UNDEFINED).is_err());
 }
+
+#[wasm_bindgen_test]
+fn tract_runs_an_onnx_model_in_wasm() {
+    use lsp_gnn::estimate::onnx::{FloatTensor, OnnxModel};
+    let model = OnnxModel::from_bytes(include_bytes!("fixtures/affine.onnx")).unwrap();
+    let out = model.run(&[FloatTensor { shape: vec![2, 3], values: vec![0.0, 1.0, 2.0, -1.0, 0.5, 4.0] }]).unwrap();
+    assert_eq!(out[0].values, vec![1.0, 3.0, 5.0, -1.0, 2.0, 9.0]);
+    assert!(OnnxModel::from_bytes(b"garbage").is_err());
+}
