@@ -57,3 +57,37 @@ fn bad_arguments_fail_with_a_message() {
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
     }
 }
+
+fn gunzip_lines(path: &std::path::Path) -> Vec<String> {
+    use std::io::Read;
+    let mut text = String::new();
+    flate2::read::MultiGzDecoder::new(std::fs::File::open(path).unwrap()).read_to_string(&mut text).unwrap();
+    text.lines().map(str::to_string).collect()
+}
+
+#[test]
+fn gen_data_is_deterministic_and_shards_partition_the_seeds() {
+    let dir = std::env::temp_dir().join(format!("lsp-gnn-data-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec!["gen-data", "--env", "jintersection", "--seeds", "0..4", "--sample", "0.1", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let result = cli(&args);
+        assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+        gunzip_lines(&out)
+    };
+    let all = run("all.jsonl.gz", &[]);
+    assert_eq!(all, run("again.jsonl.gz", &["--threads", "1"]), "same seeds, same file");
+    let mut shards = run("s0.jsonl.gz", &["--shard", "0/2"]);
+    shards.extend(run("s1.jsonl.gz", &["--shard", "1/2"]));
+    let (mut a, mut b) = (all.clone(), shards);
+    a.sort();
+    b.sort();
+    assert_eq!(a, b, "the two shards hold exactly the samples of the whole range");
+    let seeds: std::collections::BTreeSet<u64> = all.iter().map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["seed"].as_u64().unwrap()).collect();
+    assert_eq!(seeds.into_iter().collect::<Vec<_>>(), vec![0, 1, 2, 3]);
+    let bad = cli(&["gen-data", "--shard", "2/2", "--out", dir.join("x").to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("expected i/n with 0 <= i < n"));
+    std::fs::remove_dir_all(&dir).ok();
+}
