@@ -47,7 +47,11 @@ pub struct TrialRecord {
 
 /// Runs one trial to the end.
 pub fn run_trial(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig) -> Result<TrialRecord, TrialError> {
-    let mut trial = Trial::new(source.world(seed), planner, config)?;
+    let env = match source {
+        WorldSource::Generated(kind) => Some(*kind),
+        WorldSource::Fixed(_) => None,
+    };
+    let mut trial = Trial::in_env(source.world(seed), planner, config, env)?;
     let stats = trial.run();
     Ok(TrialRecord {
         seed,

@@ -1,7 +1,7 @@
 //! One trial: a planner drives the simulated robot from start to goal. Each step the robot
 //! plans on what it has seen, moves a fixed distance along the plan, and observes.
 
-use crate::env::{Cell, Pose, World, WorldError};
+use crate::env::{Cell, EnvKind, Pose, World, WorldError};
 use crate::plan::{Observation, Plan, PlanError, Planner, PlannerKind};
 use crate::sim::{PartialMap, SimConfig};
 use glam::Vec2;
@@ -29,6 +29,9 @@ pub enum TrialError {
     /// A configuration field is out of range.
     #[error("configuration: {0}")]
     Config(String),
+    /// The planner could not be built (e.g. no model for this environment).
+    #[error("planner: {0}")]
+    Planner(String),
 }
 
 /// Summary numbers of a trial so far.
@@ -68,7 +71,14 @@ pub struct Trial {
 impl Trial {
     /// Validates `world` for the robot, builds the planner and takes the first observation.
     pub fn new(world: World, kind: PlannerKind, config: SimConfig) -> Result<Trial, TrialError> {
-        let planner = kind.build(&world, &config);
+        Self::in_env(world, kind, config, None)
+    }
+
+    /// Like [`Trial::new`] for a world of environment `env` (learned planners pick its model).
+    pub fn in_env(world: World, kind: PlannerKind, config: SimConfig, env: Option<EnvKind>) -> Result<Trial, TrialError> {
+        config.validate().map_err(TrialError::Config)?;
+        world.validate(config.inflation_m)?;
+        let planner = kind.build(&world, &config, env).map_err(TrialError::Planner)?;
         Self::with_planner(world, planner, config)
     }
 

@@ -100,7 +100,7 @@ impl Session {
     #[wasm_bindgen(constructor)]
     pub fn new(env: &str, seed: f64, planner: &str, config: JsValue) -> Result<Session, JsError> {
         let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
-        Self::on_world(kind.generate(seed_from(seed)?), planner, config)
+        Self::on_world_with(kind.generate(seed_from(seed)?), planner, config_from(config)?, Some(kind))
     }
 
     /// A trial on a map in the JSON map format (see the README).
@@ -108,16 +108,12 @@ impl Session {
     pub fn from_map(map: &str, planner: &str, config: JsValue) -> Result<Session, JsError> {
         let config_value = config_from(config)?;
         let world = map_json::from_json(map, config_value.inflation_m).map_err(|e| JsError::new(&e.to_string()))?;
-        Self::on_world_with(world, planner, config_value)
+        Self::on_world_with(world, planner, config_value, None)
     }
 
-    fn on_world(world: World, planner: &str, config: JsValue) -> Result<Session, JsError> {
-        Self::on_world_with(world, planner, config_from(config)?)
-    }
-
-    fn on_world_with(world: World, planner: &str, config: SimConfig) -> Result<Session, JsError> {
+    fn on_world_with(world: World, planner: &str, config: SimConfig, env: Option<EnvKind>) -> Result<Session, JsError> {
         let kind = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
-        let trial = Trial::new(world, kind, config).map_err(|e| JsError::new(&e.to_string()))?;
+        let trial = Trial::in_env(world, kind, config, env).map_err(|e| JsError::new(&e.to_string()))?;
         Ok(Session { trial })
     }
 

@@ -14,7 +14,9 @@ fn native_results() -> Value {
     let mut trials = Vec::new();
     for kind in EnvKind::ALL {
         for seed in [3u64, 8] {
-            for planner in PlannerKind::ALL {
+            // Learned planners where a model is embedded (J-Intersection so far).
+            let planners: &[PlannerKind] = if kind == EnvKind::JIntersection { &PlannerKind::ALL } else { &PlannerKind::MODEL_FREE };
+            for &planner in planners {
                 let r = run_trial(&WorldSource::Generated(kind), seed, planner, SimConfig::default()).unwrap();
                 trials.push(json!({"env": kind.name(), "seed": seed, "planner": planner.name(),
                     "success": r.success, "steps": r.steps, "cost_cells": r.cost_cells}));

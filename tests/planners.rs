@@ -55,7 +55,7 @@ fn known_cost_equals_the_shortest_path_within_a_step() {
 fn every_planner_always_succeeds_and_costs_rank_as_expected() {
     let mut averages = std::collections::HashMap::new();
     for kind in EnvKind::ALL {
-        for planner in PlannerKind::ALL {
+        for planner in PlannerKind::MODEL_FREE {
             let results = run_all(kind, planner);
             for (seed, _, success, failure) in &results {
                 assert!(success, "{kind:?} {planner:?} seed {seed}: {failure:?}");
@@ -89,7 +89,7 @@ fn an_unreachable_goal_is_an_error_at_the_start() {
     world.fill_rect(gx - 3, gy + 3, gx + 4, gy + 4, lsp_gnn::env::Cell::Wall);
     world.fill_rect(gx - 3, gy - 3, gx - 2, gy + 4, lsp_gnn::env::Cell::Wall);
     world.fill_rect(gx + 3, gy - 3, gx + 4, gy + 4, lsp_gnn::env::Cell::Wall);
-    for planner in PlannerKind::ALL {
+    for planner in PlannerKind::MODEL_FREE {
         let err = Trial::new(world.clone(), planner, SimConfig::default()).err().expect("must not start");
         assert!(err.to_string().contains("start and goal are not connected"), "{err}");
     }

@@ -54,6 +54,15 @@ pub struct FloatTensor {
     pub values: Vec<f32>,
 }
 
+/// An input tensor of one of the element types the models use.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InputTensor {
+    /// 32-bit floats.
+    F32(FloatTensor),
+    /// 64-bit integers (indices), with their shape.
+    I64(Vec<usize>, Vec<i64>),
+}
+
 impl OnnxModel {
     /// Loads and optimises the ONNX model in `bytes` (weights must be embedded).
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, ModelError> {
@@ -91,8 +100,15 @@ impl OnnxModel {
         &self.output_names
     }
 
-    /// Runs the model on `inputs` (one per model input, in order); every output must be finite.
+    /// Runs the model on float `inputs` (one per model input, in order); every output must be
+    /// finite.
     pub fn run(&self, inputs: &[FloatTensor]) -> Result<Vec<FloatTensor>, ModelError> {
+        let inputs: Vec<InputTensor> = inputs.iter().cloned().map(InputTensor::F32).collect();
+        self.run_mixed(&inputs)
+    }
+
+    /// Runs the model on inputs of mixed element types.
+    pub fn run_mixed(&self, inputs: &[InputTensor]) -> Result<Vec<FloatTensor>, ModelError> {
         if inputs.len() != self.input_names.len() {
             return Err(ModelError::Interface(format!(
                 "expected {} inputs ({}), got {}",
@@ -103,8 +119,11 @@ impl OnnxModel {
         }
         let mut values = TVec::new();
         for (input, name) in inputs.iter().zip(&self.input_names) {
-            let tensor = Tensor::from_shape(&input.shape, &input.values)
-                .map_err(|e| ModelError::Interface(format!("input {name}: {e}")))?;
+            let tensor = match input {
+                InputTensor::F32(t) => Tensor::from_shape(&t.shape, &t.values),
+                InputTensor::I64(shape, data) => Tensor::from_shape(shape, data),
+            }
+            .map_err(|e| ModelError::Interface(format!("input {name}: {e}")))?;
             values.push(tensor.into_tvalue());
         }
         let outputs = self.plan.run(values).map_err(|e| ModelError::Run(format!("{e:#}")))?;

@@ -10,6 +10,9 @@ pub mod route;
 use crate::env::World;
 use crate::sim::{PartialMap, SimConfig};
 use crate::env::Pose;
+use crate::env::EnvKind;
+use crate::estimate::learned::{LearnedEstimator, ModelKind};
+use crate::estimate::models::embedded;
 use crate::estimate::oracle::OracleEstimator;
 use crate::estimate::SubgoalProperties;
 use crate::frontier::Subgoal;
@@ -102,11 +105,20 @@ pub enum PlannerKind {
     /// LSP with perfect subgoal properties from the true map.
     #[serde(rename = "lsp-oracle")]
     LspOracle,
+    /// LSP with properties from the graph neural network (the paper's planner).
+    #[serde(rename = "lsp-gnn")]
+    LspGnn,
+    /// LSP with properties from the per-node network (the paper's learned baseline).
+    #[serde(rename = "lsp-local")]
+    LspLocal,
 }
 
 impl PlannerKind {
     /// Every planner kind.
-    pub const ALL: [PlannerKind; 3] = [PlannerKind::Known, PlannerKind::Optimistic, PlannerKind::LspOracle];
+    pub const ALL: [PlannerKind; 5] =
+        [PlannerKind::Known, PlannerKind::Optimistic, PlannerKind::LspOracle, PlannerKind::LspGnn, PlannerKind::LspLocal];
+    /// The planners that need no learned model.
+    pub const MODEL_FREE: [PlannerKind; 3] = [PlannerKind::Known, PlannerKind::Optimistic, PlannerKind::LspOracle];
 
     /// The name used by the CLI and the wasm API.
     pub fn name(self) -> &'static str {
@@ -114,6 +126,8 @@ impl PlannerKind {
             PlannerKind::Known => "known",
             PlannerKind::Optimistic => "optimistic",
             PlannerKind::LspOracle => "lsp-oracle",
+            PlannerKind::LspGnn => "lsp-gnn",
+            PlannerKind::LspLocal => "lsp-local",
         }
     }
 
@@ -123,13 +137,23 @@ impl PlannerKind {
             "known" => Ok(PlannerKind::Known),
             "optimistic" => Ok(PlannerKind::Optimistic),
             "lsp-oracle" => Ok(PlannerKind::LspOracle),
-            other => Err(format!("unknown planner {other:?} (expected one of: known, optimistic, lsp-oracle)")),
+            "lsp-gnn" => Ok(PlannerKind::LspGnn),
+            "lsp-local" => Ok(PlannerKind::LspLocal),
+            other => Err(format!("unknown planner {other:?} (expected one of: known, optimistic, lsp-oracle, lsp-gnn, lsp-local)")),
         }
     }
 
-    /// A planner of this kind for `world` (Known reads the true map; the others only observations).
-    pub fn build(self, world: &World, config: &SimConfig) -> Box<dyn Planner> {
-        match self {
+    /// A planner of this kind for `world` (Known reads the true map; the others only
+    /// observations). Learned planners use the embedded model trained for `env`; without one
+    /// (or without `env`, e.g. for a map file) the error says so.
+    pub fn build(self, world: &World, config: &SimConfig, env: Option<EnvKind>) -> Result<Box<dyn Planner>, String> {
+        let learned = |kind: ModelKind| -> Result<Box<dyn Planner>, String> {
+            let env = env.ok_or_else(|| format!("{} needs a trained model: give the environment the map is like (models exist for: jintersection)", self.name()))?;
+            let bytes = embedded(env, kind).ok_or_else(|| format!("no {} model for {} is embedded yet (models exist for: jintersection)", self.name(), env.name()))?;
+            let estimator = LearnedEstimator::from_bytes(kind, bytes).map_err(|e| e.to_string())?;
+            Ok(Box::new(lsp::LspPlanner::new(self.name(), world, config, Box::new(estimator))))
+        };
+        Ok(match self {
             PlannerKind::Known => Box::new(known::KnownPlanner::new(world, config)),
             PlannerKind::Optimistic => Box::new(optimistic::OptimisticPlanner::new(world, config)),
             PlannerKind::LspOracle => Box::new(lsp::LspPlanner::new(
@@ -138,6 +162,8 @@ impl PlannerKind {
                 config,
                 Box::new(OracleEstimator::new(world, config.inflation_m)),
             )),
-        }
+            PlannerKind::LspGnn => return learned(ModelKind::Gnn),
+            PlannerKind::LspLocal => return learned(ModelKind::Local),
+        })
     }
 }

@@ -91,5 +91,6 @@ test('a map exported as JSON runs again; bad inputs throw readable errors', () =
   assert.throws(() => lsp.validateMap(JSON.stringify(map)), /goal \(0.5, 0.5\) is inside a wall/);
   assert.throws(() => new lsp.Session('hallway', 0, 'known', { step_m: -1 }), /step_m/);
   assert.deepEqual(lsp.environments(), ['jintersection', 'hallway']);
-  assert.deepEqual(lsp.planners(), ['known', 'optimistic', 'lsp-oracle']);
+  assert.deepEqual(lsp.planners(), ['known', 'optimistic', 'lsp-oracle', 'lsp-gnn', 'lsp-local']);
+  assert.throws(() => new lsp.Session('hallway', 0, 'lsp-gnn', undefined), /no lsp-gnn model for hallway/);
 });

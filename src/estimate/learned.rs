@@ -1,0 +1,134 @@
+//! Learned subgoal properties: LSP-GNN (graph network over the skeleton graph) and LSP-Local
+//! (per-node network) run by tract from ONNX bytes. The model contract (see `training/`):
+//! - GNN inputs `x [N,6]` f32 node features, `nbr [N,K]` i64 incoming neighbours (entry 0 the
+//!   node itself, padding repeats it), `eattr [N,K]` f32 edge features (the self loop gets the
+//!   mean of the node's incoming edge features), `mask [N,K]` f32 (1 real, 0 padding);
+//!   Local input `x [N,7]`;
+//! - output `out [N,3]`: ps logit, rs / 100 cells, re / 100 cells.
+//!
+//! `ps = sigmoid(logit)`, costs ×100 and clamped ≥ 0.
+
+use super::onnx::{FloatTensor, InputTensor, ModelError, OnnxModel};
+use super::{EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties};
+use crate::graph::{self, Graph, NodeKind};
+
+/// Costs are predicted in units of this many cells.
+pub const COST_SCALE: f32 = 100.0;
+
+/// Which network a model is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    /// LSP-GNN: message passing over the graph.
+    Gnn,
+    /// LSP-Local: per-node features only.
+    Local,
+}
+
+/// An estimator backed by an ONNX model.
+pub struct LearnedEstimator {
+    kind: ModelKind,
+    model: OnnxModel,
+}
+
+impl LearnedEstimator {
+    /// Loads `bytes` as a model of `kind`, checking its inputs match the contract.
+    pub fn from_bytes(kind: ModelKind, bytes: &[u8]) -> Result<Self, ModelError> {
+        let model = OnnxModel::from_bytes(bytes)?;
+        let expected: &[&str] = match kind {
+            ModelKind::Gnn => &["x", "nbr", "eattr", "mask"],
+            ModelKind::Local => &["x"],
+        };
+        if model.input_names() != expected {
+            return Err(ModelError::Interface(format!(
+                "inputs are [{}], a {} model needs [{}]",
+                model.input_names().join(", "),
+                if kind == ModelKind::Gnn { "GNN" } else { "Local" },
+                expected.join(", ")
+            )));
+        }
+        Ok(Self { kind, model })
+    }
+
+    /// Raw outputs `[N][3]` of the model on `graph`.
+    pub fn outputs(&self, graph: &Graph) -> Result<Vec<[f32; 3]>, ModelError> {
+        let n = graph.nodes.len();
+        let inputs = match self.kind {
+            ModelKind::Gnn => {
+                let x: Vec<f32> = graph.node_features().iter().flatten().copied().collect();
+                let (nbr, eattr, mask, k) = neighbour_table(graph);
+                vec![
+                    InputTensor::F32(FloatTensor { shape: vec![n, 6], values: x }),
+                    InputTensor::I64(vec![n, k], nbr),
+                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: eattr }),
+                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: mask }),
+                ]
+            }
+            ModelKind::Local => {
+                let x: Vec<f32> = graph.local_features().iter().flatten().copied().collect();
+                vec![InputTensor::F32(FloatTensor { shape: vec![n, 7], values: x })]
+            }
+        };
+        let out = self.model.run_mixed(&inputs)?;
+        let out = out.first().ok_or_else(|| ModelError::Interface("the model has no output".into()))?;
+        if out.shape != [n, 3] {
+            return Err(ModelError::Interface(format!("output shape {:?}, expected [{n}, 3]", out.shape)));
+        }
+        Ok(out.values.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
+    }
+}
+
+/// The padded incoming-neighbour table of `graph`: `(nbr, eattr, mask, K)`, row-major `[N][K]`.
+pub fn neighbour_table(graph: &Graph) -> (Vec<i64>, Vec<f32>, Vec<f32>, usize) {
+    let n = graph.nodes.len();
+    let (src, dst, attr) = graph.directed_edges();
+    let mut incoming: Vec<Vec<(usize, f32)>> = vec![Vec::new(); n];
+    for ((&j, &i), &a) in src.iter().zip(&dst).zip(&attr) {
+        if i != j {
+            incoming[i].push((j, a));
+        }
+    }
+    let k = 1 + incoming.iter().map(Vec::len).max().unwrap_or(0);
+    let (mut nbr, mut eattr, mut mask) = (vec![0i64; n * k], vec![0f32; n * k], vec![0f32; n * k]);
+    for (i, edges) in incoming.iter().enumerate() {
+        let mean = if edges.is_empty() { 0.0 } else { edges.iter().map(|e| e.1).sum::<f32>() / edges.len() as f32 };
+        for c in 0..k {
+            let (j, a, m) = match c {
+                0 => (i, mean, 1.0),
+                c if c <= edges.len() => (edges[c - 1].0, edges[c - 1].1, 1.0),
+                _ => (i, 0.0, 0.0),
+            };
+            nbr[i * k + c] = j as i64;
+            eattr[i * k + c] = a;
+            mask[i * k + c] = m;
+        }
+    }
+    (nbr, eattr, mask, k)
+}
+
+impl SubgoalEstimator for LearnedEstimator {
+    fn name(&self) -> &'static str {
+        match self.kind {
+            ModelKind::Gnn => "lsp-gnn",
+            ModelKind::Local => "lsp-local",
+        }
+    }
+
+    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
+        let name = self.name();
+        let graph = graph::build(input.partial, input.subgoals, input.goal);
+        let out = self.outputs(&graph).map_err(|e| EstimateError::Failed { estimator: name, message: e.to_string() })?;
+        input
+            .subgoals
+            .iter()
+            .map(|s| {
+                let node = graph
+                    .nodes
+                    .iter()
+                    .position(|n| n.kind == NodeKind::Subgoal && n.subgoal_id == Some(s.id))
+                    .ok_or_else(|| EstimateError::Failed { estimator: name, message: format!("subgoal {} has no graph node", s.id) })?;
+                let [logit, rs, re] = out[node];
+                Ok(SubgoalProperties { ps: 1.0 / (1.0 + (-logit).exp()), rs: (rs * COST_SCALE).max(0.0), re: (re * COST_SCALE).max(0.0) })
+            })
+            .collect()
+    }
+}

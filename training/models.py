@@ -1,0 +1,101 @@
+"""LSP-GNN and LSP-Local (paper §V-B), and the plain-torch form of LSP-GNN that tract can run.
+
+Outputs per node: [ps logit, rs / 100, re / 100] (costs in units of 100 cells).
+"""
+import torch
+from torch import nn
+from torch_geometric.nn import GATv2Conv
+
+WIDTH = 8
+COST_SCALE = 100.0
+
+
+def block(n_in, n_out):
+    return nn.Sequential(nn.Linear(n_in, n_out), nn.BatchNorm1d(n_out), nn.LeakyReLU(0.1))
+
+
+class LspGnn(nn.Module):
+    """3 per-node layers, 4 GATv2 layers with the 1-d edge feature, a per-node output layer."""
+
+    def __init__(self, n_in=6):
+        super().__init__()
+        self.local = nn.Sequential(block(n_in, WIDTH), block(WIDTH, WIDTH), block(WIDTH, WIDTH))
+        self.convs = nn.ModuleList([GATv2Conv(WIDTH, WIDTH, edge_dim=1, fill_value="mean") for _ in range(4)])
+        self.norms = nn.ModuleList([nn.BatchNorm1d(WIDTH) for _ in range(4)])
+        self.out = nn.Linear(WIDTH, 3)
+
+    def forward(self, x, edge_index, edge_attr):
+        h = self.local(x)
+        for conv, norm in zip(self.convs, self.norms):
+            h = nn.functional.leaky_relu(norm(conv(h, edge_index, edge_attr)), 0.1)
+        return self.out(h)
+
+
+class LspLocal(nn.Module):
+    """The same without message passing: the GATv2 layers become per-node layers (7 inputs)."""
+
+    def __init__(self, n_in=7):
+        super().__init__()
+        self.net = nn.Sequential(*[block(n_in if k == 0 else WIDTH, WIDTH) for k in range(7)])
+        self.out = nn.Linear(WIDTH, 3)
+
+    def forward(self, x):
+        return self.out(self.net(x))
+
+
+class ExportGatv2(nn.Module):
+    """GATv2 (heads=1, self loops with the mean incoming edge attribute) over a padded table of
+    incoming neighbours: nbr [N, K] (int64, entry 0 the node itself), eattr [N, K], mask [N, K]."""
+
+    def __init__(self, conv: GATv2Conv):
+        super().__init__()
+        self.lin_l, self.lin_r, self.lin_edge = conv.lin_l, conv.lin_r, conv.lin_edge
+        self.att = nn.Parameter(conv.att.detach().reshape(-1).clone())
+        self.bias = nn.Parameter(conv.bias.detach().clone())
+
+    def forward(self, h, nbr, eattr, mask):
+        xl = self.lin_l(h)
+        xr = self.lin_r(h)
+        e = xl[nbr] + xr.unsqueeze(1) + self.lin_edge(eattr.unsqueeze(-1))
+        score = (nn.functional.leaky_relu(e, 0.2) * self.att).sum(-1)
+        score = score.masked_fill(mask < 0.5, -1e9)
+        alpha = torch.softmax(score, dim=1) * mask
+        return (alpha.unsqueeze(-1) * xl[nbr]).sum(1) + self.bias
+
+
+class ExportLspGnn(nn.Module):
+    """LspGnn's weights in the tract-friendly form (eval mode)."""
+
+    def __init__(self, model: LspGnn):
+        super().__init__()
+        self.local = model.local
+        self.convs = nn.ModuleList([ExportGatv2(c) for c in model.convs])
+        self.norms = model.norms
+        self.out = model.out
+
+    def forward(self, x, nbr, eattr, mask):
+        h = self.local(x)
+        for conv, norm in zip(self.convs, self.norms):
+            h = nn.functional.leaky_relu(norm(conv(h, nbr, eattr, mask)), 0.1)
+        return self.out(h)
+
+
+def neighbour_table(num_nodes, edge_index, edge_attr):
+    """nbr, eattr, mask for ExportGatv2 from a PyG edge list (edges j -> i), self loop first."""
+    src, dst = edge_index
+    incoming = [[] for _ in range(num_nodes)]
+    for j, i, a in zip(src.tolist(), dst.tolist(), edge_attr.reshape(-1).tolist()):
+        if i != j:
+            incoming[i].append((j, a))
+    k = 1 + max((len(v) for v in incoming), default=0)
+    nbr = torch.zeros(num_nodes, k, dtype=torch.long)
+    eattr = torch.zeros(num_nodes, k)
+    mask = torch.zeros(num_nodes, k)
+    for i, edges in enumerate(incoming):
+        mean = sum(a for _, a in edges) / len(edges) if edges else 0.0
+        row = [(i, mean)] + edges
+        for c, (j, a) in enumerate(row):
+            nbr[i, c], eattr[i, c], mask[i, c] = j, a, 1.0
+        for c in range(len(row), k):
+            nbr[i, c] = i
+    return nbr, eattr, mask
