@@ -106,3 +106,23 @@ fn same_seed_same_trajectory() {
         assert_eq!(run(), run());
     }
 }
+
+#[test]
+fn learned_planners_on_unseen_jintersection_seeds() {
+    // Paper Table I: LSP-GNN equals Known (204.85); LSP-Local (323) is no better than the
+    // non-learned baseline (303). Seeds 10000.. are disjoint from the training seeds (0..400).
+    let source = WorldSource::Generated(EnvKind::JIntersection);
+    let avg = |planner| {
+        let costs: Vec<f64> = (10_000..10_040)
+            .map(|seed| {
+                let r = run_trial(&source, seed, planner, SimConfig::default()).unwrap();
+                assert!(r.success, "{planner:?} seed {seed}: {:?}", r.failure);
+                r.cost_cells
+            })
+            .collect();
+        costs.iter().sum::<f64>() / costs.len() as f64
+    };
+    let (known, gnn, local) = (avg(PlannerKind::Known), avg(PlannerKind::LspGnn), avg(PlannerKind::LspLocal));
+    assert!(gnn <= 1.03 * known, "LSP-GNN {gnn} vs Known {known}");
+    assert!(local >= 1.2 * known, "LSP-Local {local} should be far above Known {known}");
+}

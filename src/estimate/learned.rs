@@ -51,11 +51,17 @@ impl LearnedEstimator {
 
     /// Raw outputs `[N][3]` of the model on `graph`.
     pub fn outputs(&self, graph: &Graph) -> Result<Vec<[f32; 3]>, ModelError> {
-        let n = graph.nodes.len();
+        let (src, dst, attr) = graph.directed_edges();
+        self.outputs_of(&graph.node_features(), &graph.local_features(), &src, &dst, &attr)
+    }
+
+    /// Raw outputs `[N][3]` on graph tensors (node features, LSP-Local features, directed edges).
+    pub fn outputs_of(&self, x: &[[f32; 6]], local_x: &[[f32; 7]], src: &[usize], dst: &[usize], attr: &[f32]) -> Result<Vec<[f32; 3]>, ModelError> {
+        let n = x.len();
         let inputs = match self.kind {
             ModelKind::Gnn => {
-                let x: Vec<f32> = graph.node_features().iter().flatten().copied().collect();
-                let (nbr, eattr, mask, k) = neighbour_table(graph);
+                let x: Vec<f32> = x.iter().flatten().copied().collect();
+                let (nbr, eattr, mask, k) = neighbour_table_of_edges(n, src, dst, attr);
                 vec![
                     InputTensor::F32(FloatTensor { shape: vec![n, 6], values: x }),
                     InputTensor::I64(vec![n, k], nbr),
@@ -64,7 +70,7 @@ impl LearnedEstimator {
                 ]
             }
             ModelKind::Local => {
-                let x: Vec<f32> = graph.local_features().iter().flatten().copied().collect();
+                let x: Vec<f32> = local_x.iter().flatten().copied().collect();
                 vec![InputTensor::F32(FloatTensor { shape: vec![n, 7], values: x })]
             }
         };
@@ -79,11 +85,16 @@ impl LearnedEstimator {
 
 /// The padded incoming-neighbour table of `graph`: `(nbr, eattr, mask, K)`, row-major `[N][K]`.
 pub fn neighbour_table(graph: &Graph) -> (Vec<i64>, Vec<f32>, Vec<f32>, usize) {
-    let n = graph.nodes.len();
     let (src, dst, attr) = graph.directed_edges();
+    neighbour_table_of_edges(graph.nodes.len(), &src, &dst, &attr)
+}
+
+/// The padded incoming-neighbour table of `n` nodes with directed edges `src[e] -> dst[e]` of
+/// feature `attr[e]` (self loops in the list are ignored; every node gets its own first).
+pub fn neighbour_table_of_edges(n: usize, src: &[usize], dst: &[usize], attr: &[f32]) -> (Vec<i64>, Vec<f32>, Vec<f32>, usize) {
     let mut incoming: Vec<Vec<(usize, f32)>> = vec![Vec::new(); n];
-    for ((&j, &i), &a) in src.iter().zip(&dst).zip(&attr) {
-        if i != j {
+    for ((&j, &i), &a) in src.iter().zip(dst).zip(attr) {
+        if i != j && i < n && j < n {
             incoming[i].push((j, a));
         }
     }
