@@ -5,6 +5,8 @@ import init, { Session } from './pkg/lsp_gnn.js';
 const PLANNERS = [
   { id: 'known', title: 'Known (full map)' },
   { id: 'optimistic', title: 'Optimistic (non-learned)' },
+  { id: 'lsp-local', title: 'LSP-Local (learned, local)' },
+  { id: 'lsp-gnn', title: 'LSP-GNN (learned, graph)' },
   { id: 'lsp-oracle', title: 'LSP, oracle predictions' },
 ];
 // Cell codes → RGB, as src/render.rs: unknown, wall, hallway, room, red, blue.
@@ -77,22 +79,35 @@ function reset() {
   for (const panel of app.panels) panel.session?.free();
   const env = ui.env.value;
   const seed = Number(ui.seed.value);
-  try {
-    for (const panel of app.panels) {
+  const errors = [];
+  for (const panel of app.panels) {
+    panel.session = null;
+    panel.section.dataset.status = 'unavailable';
+    try {
       panel.session = new Session(env, seed, panel.planner.id, undefined);
-      const { width, height } = panel.session;
-      panel.grid.width = width;
-      panel.grid.height = height;
-      panel.image = new ImageData(width, height);
-      panel.truth = panel.session.trueMap();
-      panel.canvas.width = width * SCALE;
-      panel.canvas.height = height * SCALE;
+    } catch (error) {
+      // One planner that cannot run here (e.g. no trained model yet) leaves the others running.
+      errors.push(error);
+      panel.status.className = 'status status-failed';
+      panel.status.textContent = 'unavailable';
+      panel.relative.textContent = error.message;
+      panel.canvas.width = 0;
+      continue;
     }
-    setState('ready');
-  } catch (error) {
-    for (const panel of app.panels) panel.session = null;
-    showError(error);
+    const { width, height } = panel.session;
+    panel.grid.width = width;
+    panel.grid.height = height;
+    panel.image = new ImageData(width, height);
+    panel.truth = panel.session.trueMap();
+    panel.canvas.width = width * SCALE;
+    panel.canvas.height = height * SCALE;
+  }
+  const running = app.panels.filter((p) => p.session);
+  if (running.length === 0) {
+    showError(errors[0]);
     setState('loading');
+  } else {
+    setState('ready');
   }
   render();
 }
@@ -164,7 +179,7 @@ function drawGraph(ctx, panel) {
 // Layers: graph, planned route, subgoals, trajectory, robot and goal.
 function drawOverlay(panel) {
   const ctx = panel.canvas.getContext('2d');
-  if (ui.showGraph.checked && panel.planner.id === 'lsp-oracle') drawGraph(ctx, panel);
+  if (ui.showGraph.checked && panel.planner.id.startsWith('lsp')) drawGraph(ctx, panel);
   if (ui.showSubgoals.checked) drawSubgoals(ctx, panel);
   if (ui.showPlan.checked) {
     ctx.setLineDash([6, 5]);
@@ -209,6 +224,7 @@ function render() {
 
 function stepAll() {
   let allDone = true;
+  if (!app.panels.some((p) => p.session)) return true;
   for (const panel of app.panels) {
     if (!panel.session) continue;
     allDone = panel.session.step() && allDone;

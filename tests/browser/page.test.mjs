@@ -11,7 +11,9 @@ const root = fileURLToPath(new URL('../../www', import.meta.url));
 const screenshots = fileURLToPath(new URL('./screenshots', import.meta.url));
 const executablePath = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 let server, browser, base;
-const PLANNERS = ['known', 'optimistic', 'lsp-oracle'];
+const ALL = ['known', 'optimistic', 'lsp-local', 'lsp-gnn', 'lsp-oracle'];
+// Learned models exist for J-Intersection only so far; their hallway panels say so.
+const AVAILABLE = { jintersection: ALL, hallway: ['known', 'optimistic', 'lsp-oracle'] };
 
 before(async () => {
   assert.ok(existsSync(`${root}/pkg/lsp_gnn.js`), 'www/pkg is missing: run `npm run build:web` first');
@@ -61,6 +63,12 @@ async function canvasSummary(page, planner) {
 for (const env of ['jintersection', 'hallway']) {
   test(`Play drives both robots to the goal on ${env}`, async () => {
     const { page, problems } = await openPage(`?env=${env}&seed=3&speed=60`);
+    const PLANNERS = AVAILABLE[env];
+    for (const planner of ALL.filter((p) => !PLANNERS.includes(p))) {
+      const panel = page.locator(`[data-planner="${planner}"]`);
+      assert.equal(await panel.getAttribute('data-status'), 'unavailable');
+      assert.match(await panel.locator('.relative').textContent(), /no .* model for hallway/);
+    }
     for (const planner of PLANNERS) {
       const c = await canvasSummary(page, planner);
       assert.equal(c.drawn, c.pixels, `${planner} canvas is fully painted`);
@@ -81,6 +89,10 @@ for (const env of ['jintersection', 'hallway']) {
     assert.ok(optimistic >= known, `Optimistic ${optimistic} is not cheaper than Known ${known}`);
     const lsp = Number(await page.locator('[data-planner="lsp-oracle"] .cost').textContent());
     assert.ok(lsp <= 1.05 * known + 1, `LSP with perfect predictions ${lsp} is within 5% of Known ${known}`);
+    if (PLANNERS.includes('lsp-gnn')) {
+      const gnn = Number(await page.locator('[data-planner="lsp-gnn"] .cost').textContent());
+      assert.ok(gnn <= 1.05 * known + 1, `LSP-GNN ${gnn} is within 5% of Known ${known}`);
+    }
     mkdirSync(screenshots, { recursive: true });
     await page.screenshot({ path: `${screenshots}/${env}.png`, fullPage: true });
     assert.deepEqual(problems, [], 'console has no errors or warnings');
