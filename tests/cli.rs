@@ -1,3 +1,4 @@
+#![cfg(not(target_arch = "wasm32"))]
 //! The CLI's contracts: `eval --json` prints exactly one object of the documented shape, `map`
 //! writes a loadable map, `render` a PNG, and bad arguments fail with a message.
 
