@@ -1,8 +1,9 @@
 //! Evaluation: run planners over ranges of seeds and summarise their costs as the paper's tables.
 
 use crate::env::{EnvKind, World};
-use crate::plan::PlannerKind;
+use crate::plan::{Models, PlannerKind};
 use crate::sim::SimConfig;
+use crate::timing::BenchReport;
 use crate::trial::{Trial, TrialError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -22,6 +23,14 @@ impl WorldSource {
         match self {
             WorldSource::Generated(kind) => kind.generate(seed),
             WorldSource::Fixed(world) => world.clone(),
+        }
+    }
+
+    /// The environment, for generated worlds.
+    pub fn env(&self) -> Option<EnvKind> {
+        match self {
+            WorldSource::Generated(kind) => Some(*kind),
+            WorldSource::Fixed(_) => None,
         }
     }
 }
@@ -47,11 +56,12 @@ pub struct TrialRecord {
 
 /// Runs one trial to the end.
 pub fn run_trial(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig) -> Result<TrialRecord, TrialError> {
-    let env = match source {
-        WorldSource::Generated(kind) => Some(*kind),
-        WorldSource::Fixed(_) => None,
-    };
-    let mut trial = Trial::in_env(source.world(seed), planner, config, env)?;
+    run_trial_with(source, seed, planner, config, &Models::default())
+}
+
+/// Like [`run_trial`], learned planners using `models` where given.
+pub fn run_trial_with(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig, models: &Models) -> Result<TrialRecord, TrialError> {
+    let mut trial = Trial::with_models(source.world(seed), planner, config, source.env(), models)?;
     let stats = trial.run();
     Ok(TrialRecord {
         seed,
@@ -115,4 +125,27 @@ pub fn summarise(env: &str, seeds: [u64; 2], records: &[TrialRecord]) -> EvalRep
         })
         .collect();
     EvalReport { env: env.to_string(), seeds, planners }
+}
+
+/// Runs the trials of `seeds` one after another on this thread, timing every step's stages:
+/// the `bench` measurement (the same natively and in wasm).
+pub fn bench(
+    source: &WorldSource,
+    env_name: &str,
+    planner: PlannerKind,
+    seeds: std::ops::Range<u64>,
+    config: SimConfig,
+    models: &Models,
+) -> Result<BenchReport, TrialError> {
+    let mut per_step = Vec::new();
+    let trials = seeds.clone().count();
+    let start = web_time::Instant::now();
+    for seed in seeds {
+        let mut trial = Trial::with_models(source.world(seed), planner, config, source.env(), models)?;
+        while !trial.stats().done {
+            trial.step();
+            per_step.extend(trial.stage_times().copied());
+        }
+    }
+    Ok(BenchReport::new(env_name, planner.name(), &per_step, trials, start.elapsed().as_secs_f64()))
 }

@@ -15,6 +15,7 @@ pub mod grid;
 pub mod plan;
 pub mod render;
 pub mod sim;
+pub mod timing;
 pub mod trial;
 
 #[cfg(target_arch = "wasm32")]

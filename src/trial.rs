@@ -2,8 +2,9 @@
 //! plans on what it has seen, moves a fixed distance along the plan, and observes.
 
 use crate::env::{Cell, EnvKind, Pose, World, WorldError};
-use crate::plan::{Observation, Plan, PlanError, Planner, PlannerKind};
+use crate::plan::{Models, Observation, Plan, PlanError, Planner, PlannerKind};
 use crate::sim::{PartialMap, SimConfig};
+use crate::timing::{Stage, StageTimes, Stopwatch};
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -66,6 +67,7 @@ pub struct Trial {
     status: TrialStatus,
     shortest_path_cells: f64,
     last_plan: Plan,
+    stage_times: Option<StageTimes>,
 }
 
 impl Trial {
@@ -76,9 +78,14 @@ impl Trial {
 
     /// Like [`Trial::new`] for a world of environment `env` (learned planners pick its model).
     pub fn in_env(world: World, kind: PlannerKind, config: SimConfig, env: Option<EnvKind>) -> Result<Trial, TrialError> {
+        Self::with_models(world, kind, config, env, &Models::default())
+    }
+
+    /// Like [`Trial::in_env`], learned planners using `models` where given.
+    pub fn with_models(world: World, kind: PlannerKind, config: SimConfig, env: Option<EnvKind>, models: &Models) -> Result<Trial, TrialError> {
         config.validate().map_err(TrialError::Config)?;
         world.validate(config.inflation_m)?;
-        let planner = kind.build(&world, &config, env).map_err(TrialError::Planner)?;
+        let planner = kind.build_with(&world, &config, env, models).map_err(TrialError::Planner)?;
         Self::with_planner(world, planner, config)
     }
 
@@ -100,6 +107,7 @@ impl Trial {
             status: TrialStatus::Running,
             shortest_path_cells,
             last_plan: Plan::default(),
+            stage_times: None,
         })
     }
 
@@ -164,8 +172,15 @@ impl Trial {
         self.config.budget_factor * self.shortest_path_cells.max(1.0)
     }
 
+    /// Milliseconds per stage of the last step, if it planned (not before the first step, nor
+    /// for the last move straight onto the goal).
+    pub fn stage_times(&self) -> Option<&StageTimes> {
+        self.stage_times.as_ref()
+    }
+
     /// Plans, moves one step and observes. Does nothing once the trial has ended.
     pub fn step(&mut self) -> &TrialStatus {
+        self.stage_times = None;
         if self.status != TrialStatus::Running {
             return &self.status;
         }
@@ -177,13 +192,19 @@ impl Trial {
             self.status = TrialStatus::Succeeded;
             return &self.status;
         }
+        let mut clock = Stopwatch::start();
+        let mut times = StageTimes::default();
         let observation = Observation {
             partial: &self.partial,
             robot: self.pose,
             goal: self.world.goal,
             resolution: self.world.resolution,
         };
-        match self.planner.plan(&observation) {
+        let planned = self.planner.plan(&observation);
+        let planner_times = self.planner.stage_times();
+        times.merge(&planner_times);
+        times.add(Stage::Motion, clock.lap() - planner_times.total());
+        match planned {
             Ok(plan) => self.last_plan = plan,
             Err(e @ (PlanError::NoPath { .. } | PlanError::RobotOutside { .. })) => {
                 self.status = TrialStatus::Failed(e.to_string());
@@ -192,7 +213,10 @@ impl Trial {
         }
         let moved = self.follow_plan(step);
         self.steps += 1;
+        clock.lap_into(&mut times, Stage::Motion);
         self.partial.observe(&self.world, self.pose.position, &self.config);
+        clock.lap_into(&mut times, Stage::Observe);
+        self.stage_times = Some(times);
         if !moved {
             self.status = TrialStatus::Failed(format!(
                 "the {} planner gave no move at ({:.1}, {:.1})",

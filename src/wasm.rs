@@ -283,3 +283,20 @@ pub fn environments() -> Vec<String> {
 pub fn planners() -> Vec<String> {
     PlannerKind::ALL.iter().map(|k| k.name().to_string()).collect()
 }
+
+/// Times every stage of every step of the trials of seeds `[seed_start, seed_end)`, like
+/// `lsp-gnn bench --json`: `{ env, planner, steps, stages: { <stage>: { median_ms, p90_ms,
+/// max_ms }, …, total }, trials_per_s }`.
+#[wasm_bindgen]
+pub fn bench(env: &str, planner: &str, seed_start: f64, seed_end: f64) -> Result<JsValue, JsError> {
+    let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
+    let planner = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
+    let (a, b) = (seed_from(seed_start)?, seed_from(seed_end)?);
+    if b <= a {
+        return Err(JsError::new(&format!("bench: the seed range {a}..{b} is empty")));
+    }
+    let source = crate::eval::WorldSource::Generated(kind);
+    let report = crate::eval::bench(&source, kind.name(), planner, a..b, SimConfig::default(), &Default::default())
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&report)
+}

@@ -29,6 +29,43 @@ fn eval_json_has_the_documented_shape() {
 }
 
 #[test]
+fn eval_shards_partition_the_seeds() {
+    let costs = |extra: &[&str]| -> Vec<f64> {
+        let mut args = vec!["eval", "--planners", "optimistic", "--seeds", "0..5", "--json"];
+        args.extend_from_slice(extra);
+        let out = cli(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        report["planners"]["optimistic"]["costs_cells"].as_array().unwrap().iter().map(|c| c.as_f64().unwrap()).collect()
+    };
+    let all = costs(&[]);
+    let (even, odd) = (costs(&["--shard", "0/2"]), costs(&["--shard", "1/2"]));
+    assert_eq!(even, vec![all[0], all[2], all[4]]);
+    assert_eq!(odd, vec![all[1], all[3]]);
+}
+
+#[test]
+fn bench_json_times_every_planning_step() {
+    let out = cli(&["bench", "--env", "jintersection", "--planner", "lsp-oracle", "--seeds", "3..5", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    assert_eq!((report["env"].as_str(), report["planner"].as_str()), (Some("jintersection"), Some("lsp-oracle")));
+    // Every step but the last (the move straight onto the goal) plans, and is timed.
+    use lsp_gnn::{env::EnvKind, eval::{run_trial, WorldSource}, plan::PlannerKind};
+    let steps = |seed| run_trial(&WorldSource::Generated(EnvKind::JIntersection), seed, PlannerKind::LspOracle, Default::default()).unwrap().steps as u64;
+    assert_eq!(report["steps"].as_u64(), Some(steps(3) - 1 + steps(4) - 1));
+    let stages = report["stages"].as_object().unwrap();
+    let names: Vec<&str> = stages.keys().map(String::as_str).collect();
+    assert_eq!(names, ["frontiers", "graph", "inference", "motion", "observe", "ordering", "total"]);
+    for (name, s) in stages {
+        let (median, p90, max) = (s["median_ms"].as_f64().unwrap(), s["p90_ms"].as_f64().unwrap(), s["max_ms"].as_f64().unwrap());
+        assert!(0.0 <= median && median <= p90 && p90 <= max, "{name}: {s}");
+    }
+    assert!(stages["total"]["max_ms"].as_f64().unwrap() > 0.0);
+    assert!(report["trials_per_s"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
 fn map_and_render_write_files() {
     let dir = std::env::temp_dir().join(format!("lsp-gnn-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -33,11 +33,12 @@ fn estimator(name: &str, world: &World, seed: u64) -> Box<dyn SubgoalEstimator> 
 fn check(kind: EnvKind, name: &'static str) {
     let config = SimConfig::default();
     let n = seeds(kind);
-    let failures: Vec<String> = std::thread::scope(|scope| {
+    // Per worker: failures, and the worst (cost / shortest path, seed).
+    let results: Vec<(Vec<String>, (f64, u64))> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..2u64)
             .map(|k| {
                 scope.spawn(move || {
-                    let mut failures = Vec::new();
+                    let (mut failures, mut worst) = (Vec::new(), (0.0f64, 0u64));
                     for seed in (k..n).step_by(2) {
                         let world = kind.generate(seed);
                         let planner = LspPlanner::new("lsp", &world, &config, estimator(name, &world, seed));
@@ -46,13 +47,20 @@ fn check(kind: EnvKind, name: &'static str) {
                         if !stats.success {
                             failures.push(format!("seed {seed}: {:?}", stats.failure));
                         }
+                        let ratio = stats.cost_cells / stats.shortest_path_cells;
+                        if ratio > worst.0 {
+                            worst = (ratio, seed);
+                        }
                     }
-                    failures
+                    (failures, worst)
                 })
             })
             .collect();
-        workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
+        workers.into_iter().map(|w| w.join().unwrap()).collect()
     });
+    let worst = results.iter().map(|r| r.1).max_by(|a, b| a.0.total_cmp(&b.0)).unwrap();
+    let failures: Vec<&String> = results.iter().flat_map(|r| &r.0).collect();
+    eprintln!("{kind:?} {name}: {n} seeds, {} failures, worst cost {:.2}× the shortest path (seed {})", failures.len(), worst.0, worst.1);
     assert!(failures.is_empty(), "{kind:?} with {name}: {} failures, e.g. {:?}", failures.len(), &failures[..failures.len().min(3)]);
 }
 

@@ -23,19 +23,23 @@ def losses(model, kind, batch):
     pos, neg = ps > 0.5, ps <= 0.5
     l_rs = (rs[pos] - batch.rs[m][pos] / COST_SCALE).abs().mean() if pos.any() else logit.sum() * 0
     l_re = (re[neg] - batch.re[m][neg] / COST_SCALE).abs().mean() if neg.any() else logit.sum() * 0
-    accuracy = ((logit > 0) == pos).float().mean()
-    return bce + l_rs + l_re, accuracy
+    # Counts of [true positives, positives, true negatives, negatives].
+    hits = torch.stack([((logit > 0) & pos).sum(), pos.sum(), ((logit <= 0) & neg).sum(), neg.sum()])
+    return bce + l_rs + l_re, hits
 
 
 def evaluate(model, kind, loader):
+    """Mean loss, ps accuracy and balanced ps accuracy (mean of the true positive and true
+    negative rates: few subgoals have ps = 1, so plain accuracy flatters a model that says 0)."""
     model.eval()
-    total, acc, n = 0.0, 0.0, 0
+    total, hits, n = 0.0, torch.zeros(4), 0
     with torch.no_grad():
         for batch in loader:
-            loss, a = losses(model, kind, batch)
-            total, acc, n = total + loss.item(), acc + a.item(), n + 1
+            loss, h = losses(model, kind, batch)
+            total, hits, n = total + loss.item(), hits + h, n + 1
     model.train()
-    return total / n, acc / n
+    tp, p, tn, q = hits.tolist()
+    return total / n, (tp + tn) / max(1, p + q), 0.5 * (tp / max(1, p) + tn / max(1, q))
 
 
 def export(model, kind, example, path):
@@ -62,11 +66,14 @@ def main():
     p.add_argument("--train", required=True)
     p.add_argument("--val", required=True)
     p.add_argument("--steps", type=int, default=3000)
+    p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: torch's default)")
     p.add_argument("--batch", type=int, default=32)
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     a = p.parse_args()
     torch.manual_seed(a.seed)
+    if a.threads:
+        torch.set_num_threads(a.threads)
     train, val = load(a.train), load(a.val)
     loader = DataLoader(train, batch_size=a.batch, shuffle=True)
     val_loader = DataLoader(val, batch_size=256)
@@ -75,6 +82,7 @@ def main():
     # The paper: ×0.6 every 10k of 50k steps; scaled to the run's length.
     sched = torch.optim.lr_scheduler.StepLR(opt, step_size=max(1, a.steps // 5), gamma=0.6)
     step, start, log = 0, time.time(), []
+    best = (float("inf"), 0, None)  # (val loss, step, weights): the exported model is the best on validation
     while step < a.steps:
         for batch in loader:
             loss, _ = losses(model, a.model, batch)
@@ -83,15 +91,19 @@ def main():
             opt.step()
             sched.step()
             step += 1
-            if step % max(1, a.steps // 10) == 0 or step == a.steps:
-                vl, va = evaluate(model, a.model, val_loader)
-                log.append({"step": step, "train_loss": loss.item(), "val_loss": vl, "val_ps_accuracy": va})
+            if step % max(1, a.steps // 20) == 0 or step == a.steps:
+                vl, va, vb = evaluate(model, a.model, val_loader)
+                log.append({"step": step, "train_loss": loss.item(), "val_loss": vl, "val_ps_accuracy": va, "val_ps_balanced_accuracy": vb})
                 print(json.dumps(log[-1]), flush=True)
+                if vl < best[0]:
+                    best = (vl, step, {k: v.clone() for k, v in model.state_dict().items()})
             if step >= a.steps:
                 break
+    model.load_state_dict(best[2])
     torch.save(model.state_dict(), a.out + ".pt")
     export(model, a.model, val[0], a.out)
-    print(json.dumps({"trained_s": round(time.time() - start, 1), "train_graphs": len(train), "val_graphs": len(val), "out": a.out}))
+    print(json.dumps({"trained_s": round(time.time() - start, 1), "train_graphs": len(train), "val_graphs": len(val),
+                      "best_step": best[1], "best_val_loss": best[0], "out": a.out}))
 
 
 if __name__ == "__main__":

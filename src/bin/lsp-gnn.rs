@@ -5,8 +5,8 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use lsp_gnn::env::map_json::{self, Encoding};
 use lsp_gnn::env::EnvKind;
-use lsp_gnn::eval::{run_trial, summarise, TrialRecord, WorldSource};
-use lsp_gnn::plan::PlannerKind;
+use lsp_gnn::eval::{run_trial_with, summarise, TrialRecord, WorldSource};
+use lsp_gnn::plan::{Models, PlannerKind};
 use lsp_gnn::render::render_trial;
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
@@ -30,18 +30,23 @@ enum Command {
         /// A JSON map to use instead of the generator (the same map for every seed).
         #[arg(long)]
         map: Option<PathBuf>,
-        /// Comma-separated planners: known, optimistic.
+        /// Comma-separated planners: known, optimistic, lsp-oracle, lsp-gnn, lsp-local.
         #[arg(long, default_value = "known,optimistic")]
         planners: String,
         /// Half-open seed range A..B.
         #[arg(long, default_value = "0..10")]
         seeds: String,
+        /// Only the seeds of shard i of n (`i/n`, seeds with (seed - A) % n == i).
+        #[arg(long)]
+        shard: Option<String>,
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        #[command(flatten)]
+        models: ModelArgs,
     },
     /// Draw one trial: the true map, what the robot observed, its trajectory.
     Render {
@@ -54,7 +59,7 @@ enum Command {
         /// Map seed.
         #[arg(long, default_value_t = 0)]
         seed: u64,
-        /// Planner: known or optimistic.
+        /// Planner: known, optimistic, lsp-oracle, lsp-gnn or lsp-local.
         #[arg(long, default_value = "optimistic")]
         planner: String,
         /// Pixels per cell.
@@ -69,6 +74,8 @@ enum Command {
         /// Output PNG file.
         #[arg(long)]
         out: PathBuf,
+        #[command(flatten)]
+        models: ModelArgs,
     },
     /// Write training data: graphs and oracle labels of sampled steps (gzip JSON Lines).
     GenData {
@@ -91,6 +98,26 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Time every stage of every step over whole trials, on one thread.
+    Bench {
+        /// Environment: jintersection or hallway.
+        #[arg(long, default_value = "jintersection")]
+        env: String,
+        /// A JSON map to use instead of the generator.
+        #[arg(long)]
+        map: Option<PathBuf>,
+        /// Planner: known, optimistic, lsp-oracle, lsp-gnn or lsp-local.
+        #[arg(long, default_value = "lsp-gnn")]
+        planner: String,
+        /// Half-open seed range A..B.
+        #[arg(long, default_value = "0..10")]
+        seeds: String,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        models: ModelArgs,
+    },
     /// Export a generated world in the JSON map format.
     Map {
         /// Environment: jintersection or hallway.
@@ -106,6 +133,36 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// ONNX files in place of the embedded models.
+#[derive(clap::Args, Clone, Debug, Default)]
+struct ModelArgs {
+    /// An ONNX model for lsp-gnn (instead of the embedded one).
+    #[arg(long)]
+    gnn_model: Option<PathBuf>,
+    /// An ONNX model for lsp-local (instead of the embedded one).
+    #[arg(long)]
+    local_model: Option<PathBuf>,
+}
+
+impl ModelArgs {
+    fn load(&self) -> Result<Models> {
+        let read = |path: &Option<PathBuf>| -> Result<Option<std::sync::Arc<[u8]>>> {
+            path.as_ref().map(|p| std::fs::read(p).map(Into::into).with_context(|| format!("reading model {}", p.display()))).transpose()
+        };
+        Ok(Models { gnn: read(&self.gnn_model)?, local: read(&self.local_model)? })
+    }
+}
+
+/// `i/n` → (i, n), or (0, 1) for no shard.
+fn parse_shard(shard: Option<&str>) -> Result<(u64, u64)> {
+    let Some(text) = shard else { return Ok((0, 1)) };
+    let parsed = text.split_once('/').and_then(|(i, n)| Some((i.trim().parse::<u64>().ok()?, n.trim().parse::<u64>().ok()?)));
+    match parsed {
+        Some((i, n)) if n > 0 && i < n => Ok((i, n)),
+        _ => bail!("--shard {text:?}: expected i/n with 0 <= i < n, e.g. 0/4"),
+    }
 }
 
 fn parse_seeds(text: &str) -> Result<[u64; 2]> {
@@ -135,26 +192,41 @@ fn parse_planners(text: &str) -> Result<Vec<PlannerKind>> {
         .map(|s| PlannerKind::parse(s).map_err(anyhow::Error::msg))
         .collect::<Result<_>>()?;
     if planners.is_empty() {
-        bail!("--planners is empty: give at least one of known, optimistic");
+        bail!("--planners is empty: give at least one of known, optimistic, lsp-oracle, lsp-gnn, lsp-local");
     }
     Ok(planners)
 }
 
-fn eval(env: &str, map: Option<&PathBuf>, planners: &str, seeds: &str, json: bool, threads: Option<usize>) -> Result<()> {
+struct EvalArgs<'a> {
+    env: &'a str,
+    map: Option<&'a PathBuf>,
+    planners: &'a str,
+    seeds: &'a str,
+    shard: Option<&'a str>,
+    json: bool,
+    threads: Option<usize>,
+    models: &'a ModelArgs,
+}
+
+fn eval(args: EvalArgs) -> Result<()> {
+    let EvalArgs { env, map, planners, seeds, shard, json, threads, models } = args;
     let config = SimConfig::default();
     let (env_name, source) = world_source(env, map, &config)?;
     let planners = parse_planners(planners)?;
     let [a, b] = parse_seeds(seeds)?;
+    let (index, count) = parse_shard(shard)?;
+    let models = models.load()?;
     if let Some(n) = threads {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
     }
-    let jobs: Vec<(u64, PlannerKind)> = (a..b).flat_map(|s| planners.iter().map(move |&p| (s, p))).collect();
+    let jobs: Vec<(u64, PlannerKind)> =
+        (a..b).filter(|s| (s - a) % count == index).flat_map(|s| planners.iter().map(move |&p| (s, p))).collect();
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
     let records: Vec<TrialRecord> = jobs
         .par_iter()
         .map(|&(seed, planner)| {
-            let r = run_trial(&source, seed, planner, config).with_context(|| format!("seed {seed}, planner {}", planner.name()));
+            let r = run_trial_with(&source, seed, planner, config, &models).with_context(|| format!("seed {seed}, planner {}", planner.name()));
             bar.inc(1);
             r
         })
@@ -184,16 +256,7 @@ fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &Path
     if !(0.0..=1.0).contains(&sample) || sample.is_nan() {
         bail!("--sample {sample}: expected a fraction between 0 and 1");
     }
-    let (index, count) = match shard {
-        None => (0, 1),
-        Some(text) => {
-            let parsed = text.split_once('/').and_then(|(i, n)| Some((i.trim().parse::<u64>().ok()?, n.trim().parse::<u64>().ok()?)));
-            match parsed {
-                Some((i, n)) if n > 0 && i < n => (i, n),
-                _ => bail!("--shard {text:?}: expected i/n with 0 <= i < n, e.g. 0/4"),
-            }
-        }
-    };
+    let (index, count) = parse_shard(shard)?;
     if let Some(n) = threads {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
     }
@@ -225,12 +288,21 @@ fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &Path
 
 fn main() -> Result<()> {
     match Cli::parse().command {
-        Command::Eval { env, map, planners, seeds, json, threads } => eval(&env, map.as_ref(), &planners, &seeds, json, threads),
-        Command::Render { env, map, seed, planner, scale, graph, step, out } => {
+        Command::Eval { env, map, planners, seeds, shard, json, threads, models } => eval(EvalArgs {
+            env: &env,
+            map: map.as_ref(),
+            planners: &planners,
+            seeds: &seeds,
+            shard: shard.as_deref(),
+            json,
+            threads,
+            models: &models,
+        }),
+        Command::Render { env, map, seed, planner, scale, graph, step, out, models } => {
             let config = SimConfig::default();
             let (_, source) = world_source(&env, map.as_ref(), &config)?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
-            let mut trial = Trial::new(source.world(seed), planner, config)?;
+            let mut trial = Trial::with_models(source.world(seed), planner, config, source.env(), &models.load()?)?;
             while !trial.stats().done && step.is_none_or(|s| trial.stats().steps < s) {
                 trial.step();
             }
@@ -255,6 +327,25 @@ fn main() -> Result<()> {
             Ok(())
         }
         Command::GenData { env, seeds, sample, shard, out, threads } => gen_data(&env, &seeds, sample, shard.as_deref(), &out, threads),
+        Command::Bench { env, map, planner, seeds, json, models } => {
+            let config = SimConfig::default();
+            let (env_name, source) = world_source(&env, map.as_ref(), &config)?;
+            let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
+            let [a, b] = parse_seeds(&seeds)?;
+            let report = lsp_gnn::eval::bench(&source, &env_name, planner, a..b, config, &models.load()?)?;
+            if json {
+                println!("{}", serde_json::to_string(&report)?);
+                return Ok(());
+            }
+            println!("{env_name}, {}, seeds {a}..{b}: {} steps, {:.2} trials/s (one thread)", report.planner, report.steps, report.trials_per_s);
+            println!("{:<10} {:>10} {:>10} {:>10}", "stage", "median ms", "p90 ms", "max ms");
+            let names = lsp_gnn::timing::Stage::ALL.map(|s| s.name());
+            for name in names.iter().chain(&["total"]) {
+                let s = &report.stages[*name];
+                println!("{name:<10} {:>10.3} {:>10.3} {:>10.3}", s.median_ms, s.p90_ms, s.max_ms);
+            }
+            Ok(())
+        }
         Command::Map { env, seed, rle, out } => {
             let world = EnvKind::parse(&env)?.generate(seed);
             let encoding = if rle { Encoding::Rle } else { Encoding::Rows };

@@ -11,6 +11,7 @@
 use super::onnx::{FloatTensor, InputTensor, ModelError, OnnxModel};
 use super::{EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties};
 use crate::graph::{self, Graph, NodeKind};
+use crate::timing::{Stage, StageTimes, Stopwatch};
 
 /// Costs are predicted in units of this many cells.
 pub const COST_SCALE: f32 = 100.0;
@@ -28,6 +29,7 @@ pub enum ModelKind {
 pub struct LearnedEstimator {
     kind: ModelKind,
     model: OnnxModel,
+    times: StageTimes,
 }
 
 impl LearnedEstimator {
@@ -46,7 +48,7 @@ impl LearnedEstimator {
                 expected.join(", ")
             )));
         }
-        Ok(Self { kind, model })
+        Ok(Self { kind, model, times: StageTimes::default() })
     }
 
     /// Raw outputs `[N][3]` of the model on `graph`.
@@ -124,9 +126,16 @@ impl SubgoalEstimator for LearnedEstimator {
         }
     }
 
+    fn stage_times(&self) -> StageTimes {
+        self.times
+    }
+
     fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
         let name = self.name();
+        let mut clock = Stopwatch::start();
+        self.times = StageTimes::default();
         let graph = graph::build(input.partial, input.subgoals, input.goal);
+        clock.lap_into(&mut self.times, Stage::Graph);
         let out = self.outputs(&graph).map_err(|e| EstimateError::Failed { estimator: name, message: e.to_string() })?;
         input
             .subgoals

@@ -86,6 +86,11 @@ pub trait SubgoalEstimator: Send {
     fn name(&self) -> &'static str;
     /// One estimate per subgoal of `input`, in order.
     fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError>;
+    /// Time the last estimate spent per stage, where the estimator knows (the planner counts
+    /// the rest as inference).
+    fn stage_times(&self) -> crate::timing::StageTimes {
+        crate::timing::StageTimes::default()
+    }
 }
 
 /// Checks estimates before they reach the search: the count must match and every value must be

@@ -5,7 +5,8 @@
 //! the best `max_subgoals` (the two nearest, then the most promising by `ps`, never `ps = 0`
 //! unless nothing else is left), compute subgoal-to-subgoal distances through known space, find
 //! the order of least expected cost (exact branch and bound) and drive towards its first subgoal.
-//! It keeps the previous step's subgoal unless another saves more than two steps of expected cost.
+//! It keeps the previous step's subgoal when the last step revealed nothing, and otherwise unless
+//! another saves more than two steps of expected cost.
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
 
@@ -18,6 +19,7 @@ use crate::frontier::{FrontierSet, SubgoalTracker};
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
 use crate::sim::SimConfig;
+use crate::timing::{Stage, StageTimes, Stopwatch};
 
 /// Default number of subgoals the ordering search considers.
 pub const DEFAULT_MAX_SUBGOALS: usize = 8;
@@ -44,6 +46,7 @@ pub struct LspPlanner {
     view: Vec<SubgoalView>,
     previous_target: Option<u32>,
     switch_margin: f64,
+    times: StageTimes,
     last_estimate_error: Option<String>,
 }
 
@@ -71,6 +74,7 @@ impl LspPlanner {
             view: Vec::new(),
             previous_target: None,
             switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
+            times: StageTimes::default(),
             last_estimate_error: None,
         }
     }
@@ -97,7 +101,13 @@ impl Planner for LspPlanner {
         &self.view
     }
 
+    fn stage_times(&self) -> StageTimes {
+        self.times
+    }
+
     fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError> {
+        let mut clock = Stopwatch::start();
+        self.times = StageTimes::default();
         let partial = &observation.partial.grid;
         let p = observation.robot.position;
         let robot = observation.robot_cell()?;
@@ -114,6 +124,7 @@ impl Planner for LspPlanner {
         let known = |i: usize| known_mask[i];
         let is_wall = |i: usize| partial[i] == Cell::Wall;
         self.view.clear();
+        clock.lap_into(&mut self.times, Stage::Observe);
 
         // The goal in known space: go straight to it.
         if partial[goal].is_free() {
@@ -130,6 +141,7 @@ impl Planner for LspPlanner {
         if subgoals.is_empty() {
             return Err(PlanError::NoPath { planner: self.name, x: p.x, y: p.y });
         }
+        clock.lap_into(&mut self.times, Stage::Frontiers);
         let input = EstimatorInput { partial, robot: observation.robot, goal: observation.goal, subgoals: &subgoals, resolution: observation.resolution };
         let name = self.estimator.name();
         let properties = match self.estimator.estimate(&input).and_then(|e| validate(name, &subgoals, e)) {
@@ -142,6 +154,10 @@ impl Planner for LspPlanner {
                 vec![SubgoalProperties { ps: 0.5, rs: 0.0, re: 0.0 }; subgoals.len()]
             }
         };
+
+        let estimated = self.estimator.stage_times();
+        self.times.merge(&estimated);
+        self.times.add(Stage::Inference, clock.lap() - estimated.total());
 
         let mut chosen = select(&subgoals.iter().map(|s| s.robot_distance).collect::<Vec<_>>(), &properties, self.max_subgoals);
         // The last step's subgoal stays in the search (if it still exists), so the hysteresis
@@ -187,14 +203,17 @@ impl Planner for LspPlanner {
             properties: props,
         };
         let (best_cost, mut order) = best_ordering(&problem);
-        // Hysteresis: stay with the subgoal chosen last step unless switching saves more than
-        // `switch_margin` cells of expected cost, so that small changes of the estimates or of
-        // the frontier do not make the robot dither between two subgoals.
+        // Stay with the subgoal chosen last step when the last step revealed nothing (no new
+        // information, no change of mind: otherwise the robot can swing between two subgoals
+        // forever as the nearest-two selection changes with its position), and else unless
+        // switching saves more than `switch_margin` cells of expected cost, so that small changes
+        // of the estimates or of the frontier do not make it dither.
         let previous = self.previous_target.and_then(|id| chosen.iter().position(|&i| subgoals[i].id == id));
         if let Some(j) = previous {
             if order[0] != j {
                 let (stay_cost, stay_order) = best_ordering_from(&problem, j);
-                if stay_cost <= best_cost + self.switch_margin {
+                let nothing_new = observation.partial.newly_revealed.is_empty();
+                if nothing_new || stay_cost <= best_cost + self.switch_margin {
                     order = stay_order;
                 }
             }
@@ -205,6 +224,7 @@ impl Planner for LspPlanner {
             self.view.push(SubgoalView { subgoal: s.clone(), properties: properties[k], order: rank });
         }
 
+        clock.lap_into(&mut self.times, Stage::Ordering);
         let field = self.subgoal_mapper.distance_field_until(w, h, passable, &[targets[order[0]]], &[robot]);
         route(field, w, h, passable, is_wall, robot, self.radius, &mut self.scratch)
             .map(|path| Plan { path })

@@ -16,9 +16,34 @@ use crate::estimate::models::embedded;
 use crate::estimate::oracle::OracleEstimator;
 use crate::estimate::SubgoalProperties;
 use crate::frontier::Subgoal;
+use crate::timing::StageTimes;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 use thiserror::Error;
+
+/// ONNX models for the learned planners in place of the embedded ones (e.g. from files).
+#[derive(Clone, Debug, Default)]
+pub struct Models {
+    /// The LSP-GNN model's bytes.
+    pub gnn: Option<Arc<[u8]>>,
+    /// The LSP-Local model's bytes.
+    pub local: Option<Arc<[u8]>>,
+}
+
+impl Models {
+    fn get(&self, kind: ModelKind) -> Option<&[u8]> {
+        match kind {
+            ModelKind::Gnn => self.gnn.as_deref(),
+            ModelKind::Local => self.local.as_deref(),
+        }
+    }
+}
+
+/// The environments with embedded models, for messages.
+fn with_models() -> String {
+    EnvKind::ALL.iter().filter(|&&e| embedded(e, ModelKind::Gnn).is_some()).map(|e| e.name()).collect::<Vec<_>>().join(", ")
+}
 
 /// What a planner sees at a step.
 #[derive(Clone, Copy, Debug)]
@@ -92,6 +117,11 @@ pub trait Planner: Send {
     fn subgoals(&self) -> &[SubgoalView] {
         &[]
     }
+    /// Time the last plan spent per stage, where the planner knows (the trial counts the rest
+    /// of `plan` as motion planning).
+    fn stage_times(&self) -> StageTimes {
+        StageTimes::default()
+    }
 }
 
 /// The planners this build provides.
@@ -147,10 +177,20 @@ impl PlannerKind {
     /// observations). Learned planners use the embedded model trained for `env`; without one
     /// (or without `env`, e.g. for a map file) the error says so.
     pub fn build(self, world: &World, config: &SimConfig, env: Option<EnvKind>) -> Result<Box<dyn Planner>, String> {
+        self.build_with(world, config, env, &Models::default())
+    }
+
+    /// Like [`PlannerKind::build`], with `models` in place of the embedded ones where given.
+    pub fn build_with(self, world: &World, config: &SimConfig, env: Option<EnvKind>, models: &Models) -> Result<Box<dyn Planner>, String> {
         let learned = |kind: ModelKind| -> Result<Box<dyn Planner>, String> {
-            let env = env.ok_or_else(|| format!("{} needs a trained model: give the environment the map is like (models exist for: jintersection)", self.name()))?;
-            let bytes = embedded(env, kind).ok_or_else(|| format!("no {} model for {} is embedded yet (models exist for: jintersection)", self.name(), env.name()))?;
-            let estimator = LearnedEstimator::from_bytes(kind, bytes).map_err(|e| e.to_string())?;
+            let bytes: &[u8] = match models.get(kind) {
+                Some(bytes) => bytes,
+                None => {
+                    let env = env.ok_or_else(|| format!("{} needs a trained model: give the environment the map is like, or a model file (embedded models exist for: {})", self.name(), with_models()))?;
+                    embedded(env, kind).ok_or_else(|| format!("no {} model for {} is embedded (embedded models exist for: {}); give a model file", self.name(), env.name(), with_models()))?
+                }
+            };
+            let estimator = LearnedEstimator::from_bytes(kind, bytes).map_err(|e| format!("{} model: {e}", self.name()))?;
             Ok(Box::new(lsp::LspPlanner::new(self.name(), world, config, Box::new(estimator))))
         };
         Ok(match self {

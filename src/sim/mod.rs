@@ -19,13 +19,15 @@ pub struct SimConfig {
     pub step_m: f32,
     /// Robot radius by which walls are inflated for planning, metres.
     pub inflation_m: f32,
-    /// A trial fails once it has travelled this many times the known shortest path.
+    /// A trial fails once it has travelled this many times the known shortest path. It catches
+    /// endless loops; it is no quality bar: LSP fed random predictions may tour most of a
+    /// building (up to 22× the shortest path on 300 Parallel Hallway seeds, tests/reliability.rs).
     pub budget_factor: f64,
 }
 
 impl Default for SimConfig {
     fn default() -> Self {
-        Self { beams: 1024, range_m: 12.0, step_m: 0.72, inflation_m: DEFAULT_INFLATION_M, budget_factor: 20.0 }
+        Self { beams: 1024, range_m: 12.0, step_m: 0.72, inflation_m: DEFAULT_INFLATION_M, budget_factor: 30.0 }
     }
 }
 
