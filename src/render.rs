@@ -17,6 +17,22 @@ pub fn cell_colour(cell: Cell) -> [u8; 3] {
     }
 }
 
+/// A grid in its semantic colours, `scale` pixels per cell.
+pub fn render_grid(grid: &Grid<Cell>, scale: usize) -> Image {
+    let scale = scale.clamp(1, 32);
+    let (w, h) = (grid.width() * scale, grid.height() * scale);
+    let mut image = Image { width: w, height: h, rgba: vec![0; 4 * w * h] };
+    for (i, &cell) in grid.cells().iter().enumerate() {
+        let (x, y) = grid.coords(i);
+        for py in 0..scale {
+            for px in 0..scale {
+                image.put((x * scale + px) as i64, (y * scale + py) as i64, cell_colour(cell));
+            }
+        }
+    }
+    image
+}
+
 /// An RGBA image.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Image {

@@ -1,6 +1,7 @@
 //! Worlds: the true map a trial runs in (a semantic occupancy grid, its resolution, a start pose
 //! and a goal), the generators that build them from a seed, and the JSON map format.
 
+pub mod floor;
 pub mod hallway;
 pub mod jintersection;
 pub mod map_json;

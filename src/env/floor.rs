@@ -1,0 +1,561 @@
+//! Floor plans from files: amrl vector maps (wall segments in metres), ROS map_server maps (PGM +
+//! YAML) and PNG images, rasterised or resampled to a chosen resolution. The outside of the
+//! building becomes [`Cell::Unknown`]; every other non-wall cell is free (hallway until
+//! [`super::semantics`] labels it).
+
+use super::{Cell, WorldError, MAX_CELLS};
+use crate::grid::inflate::{disc_offsets, Inflation};
+use crate::grid::Grid;
+use serde::Deserialize;
+
+/// Largest floor-plan file accepted, bytes.
+pub const MAX_FILE_BYTES: usize = 64 << 20;
+/// Gaps narrower than this do not let the outside flood into the building, metres (wider than
+/// doors, so that floors whose outer walls have openings still keep their inside).
+pub const DOOR_WIDTH_M: f32 = 2.0;
+/// Empty margin kept around a vector map, metres.
+const MARGIN_M: f32 = 3.0;
+
+/// An imported floor: walls, free space and the outside, at `resolution` metres per cell.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloorPlan {
+    /// Wall, free (hallway) and unknown (outside) cells.
+    pub grid: Grid<Cell>,
+    /// Metres per cell.
+    pub resolution: f32,
+}
+
+fn format_error(message: impl Into<String>) -> WorldError {
+    WorldError::Format(message.into())
+}
+
+fn check_resolution(resolution: f32) -> Result<(), WorldError> {
+    if resolution.is_finite() && resolution > 0.0 {
+        Ok(())
+    } else {
+        Err(WorldError::BadResolution(resolution))
+    }
+}
+
+fn check_size(width: usize, height: usize) -> Result<(), WorldError> {
+    if width == 0 || height == 0 || width.saturating_mul(height) > MAX_CELLS {
+        return Err(WorldError::BadSize { width, height, max: MAX_CELLS });
+    }
+    Ok(())
+}
+
+fn check_bytes(what: &str, len: usize) -> Result<(), WorldError> {
+    if len > MAX_FILE_BYTES {
+        return Err(format_error(format!("{what} is {len} bytes, more than the {MAX_FILE_BYTES}-byte limit")));
+    }
+    Ok(())
+}
+
+#[derive(Deserialize)]
+struct Point {
+    x: f64,
+    y: f64,
+}
+
+#[derive(Deserialize)]
+struct Segment {
+    p0: Point,
+    p1: Point,
+}
+
+/// Rasterises an amrl vector map (a JSON array of `{"p0": {"x", "y"}, "p1": {"x", "y"}}` wall
+/// segments in metres, y up) at `resolution` m per cell. Walls are `wall_thickness_m` thick (at
+/// least 1.5 cells, so a wall never has a diagonal gap); the outside is flooded from the border.
+pub fn from_vector_map(json: &str, resolution: f32, wall_thickness_m: f32) -> Result<FloorPlan, WorldError> {
+    check_resolution(resolution)?;
+    check_bytes("the vector map", json.len())?;
+    let segments: Vec<Segment> = serde_json::from_str(json).map_err(|e| format_error(format!("vector map: {e}")))?;
+    if segments.is_empty() {
+        return Err(format_error("vector map: no wall segments"));
+    }
+    let finite = |p: &Point| p.x.is_finite() && p.y.is_finite() && p.x.abs() < 1e6 && p.y.abs() < 1e6;
+    if let Some(k) = segments.iter().position(|s| !finite(&s.p0) || !finite(&s.p1)) {
+        return Err(format_error(format!("vector map: segment {k} has a coordinate that is not a finite number below 1e6 m")));
+    }
+    let points = || segments.iter().flat_map(|s| [&s.p0, &s.p1]);
+    let min_x = points().map(|p| p.x).fold(f64::INFINITY, f64::min) - MARGIN_M as f64;
+    let max_y = points().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max) + MARGIN_M as f64;
+    let max_x = points().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max) + MARGIN_M as f64;
+    let min_y = points().map(|p| p.y).fold(f64::INFINITY, f64::min) - MARGIN_M as f64;
+    let res = resolution as f64;
+    let (width, height) = (((max_x - min_x) / res).ceil() as usize, ((max_y - min_y) / res).ceil() as usize);
+    check_size(width, height)?;
+    let mut grid = Grid::new(width, height, Cell::HALLWAY);
+    // Cell coordinates: x right, y down (row 0 at the top of the floor).
+    let to_cell = |p: &Point| ((p.x - min_x) / res, (max_y - p.y) / res);
+    let half = (0.5 * wall_thickness_m as f64 / res).max(0.75);
+    for s in &segments {
+        let (a, b) = (to_cell(&s.p0), to_cell(&s.p1));
+        let (x0, x1) = ((a.0.min(b.0) - half).floor().max(0.0) as usize, ((a.0.max(b.0) + half).ceil() as usize).min(width - 1));
+        let (y0, y1) = ((a.1.min(b.1) - half).floor().max(0.0) as usize, ((a.1.max(b.1) + half).ceil() as usize).min(height - 1));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                if distance_to_segment((x as f64 + 0.5, y as f64 + 0.5), a, b) <= half {
+                    grid.cells_mut()[y * width + x] = Cell::Wall;
+                }
+            }
+        }
+    }
+    mark_outside(&mut grid, DOOR_WIDTH_M / resolution);
+    Ok(FloorPlan { grid, resolution })
+}
+
+fn distance_to_segment(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 { (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let (cx, cy) = (a.0 + t * dx - p.0, a.1 + t * dy - p.1);
+    (cx * cx + cy * cy).sqrt()
+}
+
+/// Marks as [`Cell::Unknown`] the free cells outside the building: those a disc of diameter
+/// `door_cells` can reach from the border without touching a wall. Gaps narrower than a door
+/// therefore keep the flood out, while the outside is found right up to the outer walls.
+pub fn mark_outside(grid: &mut Grid<Cell>, door_cells: f32) {
+    let (w, h) = (grid.width(), grid.height());
+    let radius = 0.5 * door_cells;
+    let near_wall = Inflation::of(w, h, radius, |i| grid[i] == Cell::Wall);
+    // Centres the disc can take, flooded from the border (4-connected).
+    let mut core = vec![false; w * h];
+    let mut stack: Vec<usize> = (0..w * h)
+        .filter(|&i| {
+            let (x, y) = (i % w, i / w);
+            (x == 0 || y == 0 || x == w - 1 || y == h - 1) && !near_wall.is_blocked(i) && grid[i] != Cell::Wall
+        })
+        .collect();
+    for &i in &stack {
+        core[i] = true;
+    }
+    while let Some(i) = stack.pop() {
+        let (x, y) = (i % w, i / w);
+        let neighbours = [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)];
+        for j in neighbours.into_iter().flatten() {
+            if !core[j] && !near_wall.is_blocked(j) && grid[j] != Cell::Wall {
+                core[j] = true;
+                stack.push(j);
+            }
+        }
+    }
+    // Everything the disc covers from those centres (the area between the outer walls and the
+    // centres, and cells next to the border) is outside too.
+    let offsets = disc_offsets(radius);
+    let mut outside = core.clone();
+    for i in (0..w * h).filter(|&i| core[i]) {
+        let (x, y) = ((i % w) as i64, (i / w) as i64);
+        for &(dx, dy) in &offsets {
+            if let Some(j) = grid.index(x + dx, y + dy) {
+                outside[j] = true;
+            }
+        }
+    }
+    for (cell, &out) in grid.cells_mut().iter_mut().zip(&outside) {
+        if out && *cell != Cell::Wall {
+            *cell = Cell::Unknown;
+        }
+    }
+    // Free cells the disc cannot reach but only the border can (narrow strips along the edge).
+    for i in 0..w * h {
+        let (x, y) = (i % w, i / w);
+        if (x == 0 || y == 0 || x == w - 1 || y == h - 1) && grid[i].is_free() {
+            flood(grid, i, Cell::Unknown);
+        }
+    }
+}
+
+/// Sets the 4-connected free region containing `start` to `to`.
+fn flood(grid: &mut Grid<Cell>, start: usize, to: Cell) {
+    let (w, h) = (grid.width(), grid.height());
+    let mut stack = vec![start];
+    while let Some(i) = stack.pop() {
+        if !grid[i].is_free() {
+            continue;
+        }
+        grid.cells_mut()[i] = to;
+        let (x, y) = (i % w, i / w);
+        if x > 0 {
+            stack.push(i - 1);
+        }
+        if x + 1 < w {
+            stack.push(i + 1);
+        }
+        if y > 0 {
+            stack.push(i - w);
+        }
+        if y + 1 < h {
+            stack.push(i + w);
+        }
+    }
+}
+
+/// The pixels of an occupancy image: per pixel wall, free or unknown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pixel {
+    Wall,
+    Free,
+    Unknown,
+}
+
+/// Resamples a `width × height` image of `pixel_m`-metre pixels (row 0 at the top) to cells of
+/// `resolution` m: a cell is wall if any of its pixels is, else free if at least half its pixels
+/// are free, else unknown. The outside is then flooded from the border.
+fn resample(pixels: &[Pixel], width: usize, height: usize, pixel_m: f32, resolution: f32) -> Result<FloorPlan, WorldError> {
+    check_resolution(pixel_m)?;
+    check_resolution(resolution)?;
+    let scale = resolution as f64 / pixel_m as f64;
+    let (cw, ch) = (((width as f64) / scale).ceil() as usize, ((height as f64) / scale).ceil() as usize);
+    check_size(cw, ch)?;
+    let mut grid = Grid::new(cw, ch, Cell::Unknown);
+    for cy in 0..ch {
+        let (py0, py1) = (((cy as f64 * scale) as usize).min(height - 1), (((cy + 1) as f64 * scale).ceil() as usize).clamp(1, height));
+        for cx in 0..cw {
+            let (px0, px1) = (((cx as f64 * scale) as usize).min(width - 1), (((cx + 1) as f64 * scale).ceil() as usize).clamp(1, width));
+            let (mut free, mut total, mut wall) = (0usize, 0usize, false);
+            for py in py0..py1.max(py0 + 1) {
+                for px in px0..px1.max(px0 + 1) {
+                    match pixels[py * width + px] {
+                        Pixel::Wall => wall = true,
+                        Pixel::Free => free += 1,
+                        Pixel::Unknown => {}
+                    }
+                    total += 1;
+                }
+            }
+            grid.cells_mut()[cy * cw + cx] = if wall {
+                Cell::Wall
+            } else if 2 * free >= total {
+                Cell::HALLWAY
+            } else {
+                Cell::Unknown
+            };
+        }
+    }
+    mark_outside(&mut grid, DOOR_WIDTH_M / resolution);
+    Ok(FloorPlan { grid, resolution })
+}
+
+/// The settings of a ROS map_server YAML file that the import uses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RosMapInfo {
+    /// The image file named by `image`.
+    pub image: String,
+    /// Metres per pixel.
+    pub resolution: f32,
+    /// `negate`: 1 inverts the grey levels.
+    pub negate: bool,
+    /// Occupancy above this probability is a wall.
+    pub occupied_thresh: f32,
+    /// Occupancy below this probability is free.
+    pub free_thresh: f32,
+}
+
+/// Parses a map_server YAML file (flat `key: value` lines; `origin` and `mode` are read past).
+pub fn parse_ros_yaml(text: &str) -> Result<RosMapInfo, WorldError> {
+    check_bytes("the YAML file", text.len())?;
+    let mut get = std::collections::BTreeMap::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let (key, value) = line.split_once(':').ok_or_else(|| format_error(format!("YAML line {}: expected `key: value`, got {line:?}", n + 1)))?;
+        get.insert(key.trim().to_string(), value.trim().trim_matches(|c| c == '"' || c == '\'').to_string());
+    }
+    let number = |key: &str| -> Result<f32, WorldError> {
+        let text = get.get(key).ok_or_else(|| format_error(format!("YAML: `{key}` is missing")))?;
+        text.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| format_error(format!("YAML: `{key}: {text}` is not a number")))
+    };
+    let info = RosMapInfo {
+        image: get.get("image").cloned().ok_or_else(|| format_error("YAML: `image` is missing"))?,
+        resolution: number("resolution")?,
+        negate: get.get("negate").is_some_and(|v| v == "1" || v == "true"),
+        occupied_thresh: number("occupied_thresh")?,
+        free_thresh: number("free_thresh")?,
+    };
+    check_resolution(info.resolution)?;
+    if !(0.0..=1.0).contains(&info.free_thresh) || !(0.0..=1.0).contains(&info.occupied_thresh) || info.free_thresh > info.occupied_thresh {
+        return Err(format_error(format!(
+            "YAML: thresholds free {} and occupied {} must satisfy 0 <= free <= occupied <= 1",
+            info.free_thresh, info.occupied_thresh
+        )));
+    }
+    Ok(info)
+}
+
+/// A PGM image (P2 text or P5 binary, max value up to 65535): width, height, grey levels in
+/// [0, 1] (0 black).
+pub fn parse_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), WorldError> {
+    check_bytes("the PGM file", bytes.len())?;
+    let magic = bytes.get(..2).ok_or_else(|| format_error("PGM: the file is empty"))?;
+    let binary = match magic {
+        b"P5" => true,
+        b"P2" => false,
+        _ => return Err(format_error(format!("PGM: magic {:?} is not P2 or P5", String::from_utf8_lossy(magic)))),
+    };
+    // Header: three numbers after the magic, with comments; one whitespace byte before P5 data.
+    let mut pos = 2;
+    let mut header = [0usize; 3];
+    for (k, value) in header.iter_mut().enumerate() {
+        loop {
+            match bytes.get(pos) {
+                Some(b'#') => {
+                    while bytes.get(pos).is_some_and(|&b| b != b'\n') {
+                        pos += 1;
+                    }
+                }
+                Some(b) if b.is_ascii_whitespace() => pos += 1,
+                _ => break,
+            }
+        }
+        let start = pos;
+        while bytes.get(pos).is_some_and(u8::is_ascii_digit) {
+            pos += 1;
+        }
+        let name = ["width", "height", "max value"][k];
+        *value = std::str::from_utf8(&bytes[start..pos])
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| format_error(format!("PGM: the header's {name} is missing or not a number")))?;
+    }
+    let [width, height, max] = header;
+    if max == 0 || max > 65535 {
+        return Err(format_error(format!("PGM: max value {max} is not between 1 and 65535")));
+    }
+    if width == 0 || height == 0 || width.saturating_mul(height) > 64 * MAX_CELLS {
+        return Err(format_error(format!("PGM: {width}×{height} pixels is not a usable size")));
+    }
+    let n = width * height;
+    let levels: Vec<f32> = if binary {
+        let data = &bytes[(pos + 1).min(bytes.len())..];
+        let size = if max < 256 { 1 } else { 2 };
+        if data.len() < n * size {
+            return Err(format_error(format!("PGM: truncated, {} bytes of pixel data for {width}×{height} pixels (needs {})", data.len(), n * size)));
+        }
+        (0..n)
+            .map(|i| if size == 1 { data[i] as f32 } else { u16::from_be_bytes([data[2 * i], data[2 * i + 1]]) as f32 } / max as f32)
+            .collect()
+    } else {
+        let text = std::str::from_utf8(&bytes[pos..]).map_err(|_| format_error("PGM: P2 pixel data is not text"))?;
+        let values: Vec<f32> = text
+            .split_ascii_whitespace()
+            .take(n)
+            .map(|t| t.parse::<f32>().map(|v| v / max as f32).map_err(|_| format_error(format!("PGM: pixel value {t:?} is not a number"))))
+            .collect::<Result<_, _>>()?;
+        if values.len() < n {
+            return Err(format_error(format!("PGM: truncated, {} pixel values for {width}×{height} pixels", values.len())));
+        }
+        values
+    };
+    Ok((width, height, levels))
+}
+
+/// Imports a ROS map_server map (PGM bytes and its YAML text) at `resolution` m per cell,
+/// with map_server's trinary interpretation: occupancy `(1 - grey)` (or `grey` with `negate`)
+/// above `occupied_thresh` is wall, below `free_thresh` free, else unknown.
+pub fn from_ros(pgm: &[u8], yaml: &str, resolution: f32) -> Result<FloorPlan, WorldError> {
+    let info = parse_ros_yaml(yaml)?;
+    let (width, height, levels) = parse_pgm(pgm)?;
+    let pixels: Vec<Pixel> = levels
+        .iter()
+        .map(|&g| {
+            let occupancy = if info.negate { g } else { 1.0 - g };
+            if occupancy > info.occupied_thresh {
+                Pixel::Wall
+            } else if occupancy < info.free_thresh {
+                Pixel::Free
+            } else {
+                Pixel::Unknown
+            }
+        })
+        .collect();
+    resample(&pixels, width, height, info.resolution, resolution)
+}
+
+/// Imports a PNG floor plan whose pixels are `pixel_m` metres: dark pixels (luminance below
+/// half) are walls, light ones free, transparent ones unknown; resampled to `resolution`.
+pub fn from_png(bytes: &[u8], pixel_m: f32, resolution: f32) -> Result<FloorPlan, WorldError> {
+    check_bytes("the PNG file", bytes.len())?;
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    decoder.set_transformations(png::Transformations::normalize_to_color8());
+    let mut reader = decoder.read_info().map_err(|e| format_error(format!("PNG: {e}")))?;
+    let (width, height) = (reader.info().width as usize, reader.info().height as usize);
+    if width.saturating_mul(height) > 64 * MAX_CELLS {
+        return Err(format_error(format!("PNG: {width}×{height} pixels is more than the limit of {} pixels", 64 * MAX_CELLS)));
+    }
+    let size = reader.output_buffer_size().ok_or_else(|| format_error("PNG: the image is too large"))?;
+    let mut buffer = vec![0u8; size];
+    let frame = reader.next_frame(&mut buffer).map_err(|e| format_error(format!("PNG: {e}")))?;
+    let channels = frame.color_type.samples();
+    let data = &buffer[..frame.buffer_size()];
+    let pixels: Vec<Pixel> = data
+        .chunks_exact(channels)
+        .take(width * height)
+        .map(|p| {
+            let (luma, alpha) = match channels {
+                1 => (p[0] as f32, 255),
+                2 => (p[0] as f32, p[1]),
+                3 => (0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32, 255),
+                _ => (0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32, p[3]),
+            };
+            if alpha < 128 {
+                Pixel::Unknown
+            } else if luma < 128.0 {
+                Pixel::Wall
+            } else {
+                Pixel::Free
+            }
+        })
+        .collect();
+    if pixels.len() < width * height {
+        return Err(format_error("PNG: fewer pixels than its header says"));
+    }
+    resample(&pixels, width, height, pixel_m, resolution)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn count(plan: &FloorPlan, cell: Cell) -> usize {
+        plan.grid.cells().iter().filter(|&&c| c == cell).count()
+    }
+
+    /// A 10 m × 6 m box with a 1 m door in the left wall, as wall segments.
+    fn box_with_door(door_m: f64) -> String {
+        let gap0 = 3.0 - door_m / 2.0;
+        let gap1 = 3.0 + door_m / 2.0;
+        format!(
+            r#"[{{"p0":{{"x":0,"y":0}},"p1":{{"x":10,"y":0}}}},{{"p0":{{"x":10,"y":0}},"p1":{{"x":10,"y":6}}}},
+                {{"p0":{{"x":10,"y":6}},"p1":{{"x":0,"y":6}}}},{{"p0":{{"x":0,"y":6}},"p1":{{"x":0,"y":{gap1}}}}},
+                {{"p0":{{"x":0,"y":{gap0}}},"p1":{{"x":0,"y":0}}}}]"#
+        )
+    }
+
+    #[test]
+    fn a_box_with_a_door_keeps_its_inside_free_and_its_outside_unknown() {
+        let plan = from_vector_map(&box_with_door(0.9), 0.1, 0.1).unwrap();
+        // 10 m + 2 × 1 m margin at 0.1 m.
+        assert_eq!((plan.grid.width(), plan.grid.height()), (120, 80));
+        // Inside is about 9.8 × 5.8 m (walls 1.5 cells thick): ~5,700 free cells, all of them.
+        let free = count(&plan, Cell::HALLWAY);
+        assert!((5_300..=5_900).contains(&free), "{free} free cells");
+        // The centre is free, the margin outside unknown.
+        assert_eq!(plan.grid[40 * 120 + 60], Cell::HALLWAY);
+        assert_eq!(plan.grid[2 * 120 + 2], Cell::Unknown);
+    }
+
+    #[test]
+    fn a_gap_wider_than_a_door_lets_the_outside_in() {
+        let plan = from_vector_map(&box_with_door(3.0), 0.1, 0.1).unwrap();
+        assert!(count(&plan, Cell::HALLWAY) < 500, "the flood should have entered the 3 m gap");
+    }
+
+    #[test]
+    fn vector_map_errors_name_the_problem() {
+        let err = |json: &str| from_vector_map(json, 0.1, 0.1).unwrap_err().to_string();
+        assert!(err("[").contains("vector map:"));
+        assert!(err("[]").contains("no wall segments"));
+        assert!(err(r#"[{"p0":{"x":0,"y":0}}]"#).contains("p1"));
+        assert!(err(r#"[{"p0":{"x":0,"y":0},"p1":{"x":1e9,"y":0}}]"#).contains("finite number"));
+        assert!(from_vector_map(&box_with_door(1.0), 0.0, 0.1).unwrap_err().to_string().contains("resolution"));
+        // 10 km of wall at 1 mm cells is far too many cells.
+        assert!(err(r#"[{"p0":{"x":0,"y":0},"p1":{"x":10000,"y":10000}}]"#).contains("not allowed"));
+    }
+
+    fn pgm(width: usize, height: usize, pixels: &[u8]) -> Vec<u8> {
+        let mut bytes = format!("P5\n# a comment\n{width} {height}\n255\n").into_bytes();
+        bytes.extend_from_slice(pixels);
+        bytes
+    }
+
+    const YAML: &str = "image: map.pgm\nresolution: 0.05\norigin: [-1.0, -2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+
+    #[test]
+    fn ros_maps_follow_map_server_thresholds_and_resample() {
+        // 40 × 40 pixels of 0.05 m: a black frame 2 px thick, free (254) inside, one unknown (205)
+        // block. At 0.1 m per cell: 20 × 20 cells.
+        let mut px = vec![254u8; 40 * 40];
+        for y in 0..40 {
+            for x in 0..40 {
+                if x < 2 || y < 2 || x >= 38 || y >= 38 {
+                    px[y * 40 + x] = 0;
+                }
+                if (10..20).contains(&x) && (10..20).contains(&y) {
+                    px[y * 40 + x] = 205;
+                }
+            }
+        }
+        let plan = from_ros(&pgm(40, 40, &px), YAML, 0.1).unwrap();
+        assert_eq!((plan.grid.width(), plan.grid.height()), (20, 20));
+        assert_eq!(plan.grid[0], Cell::Wall);
+        assert_eq!(plan.grid[15 * 20 + 15], Cell::HALLWAY);
+        assert_eq!(plan.grid[7 * 20 + 7], Cell::Unknown);
+        assert_eq!(count(&plan, Cell::Wall), 20 * 4 - 4);
+        assert_eq!(count(&plan, Cell::Unknown), 25);
+    }
+
+    #[test]
+    fn pgm_and_yaml_errors_name_the_problem() {
+        let err = |bytes: &[u8]| parse_pgm(bytes).unwrap_err().to_string();
+        assert!(err(b"").contains("empty"));
+        assert!(err(b"P6\n1 1\n255\n\0").contains("not P2 or P5"));
+        assert!(err(b"P5\n4 4\n255\n\0\0").contains("truncated"));
+        assert!(err(b"P5\n4\n").contains("height"));
+        assert!(err(b"P5\n4 4\n0\n").contains("max value"));
+        assert!(err(b"P2\n2 1\n255\n0 x").contains("\"x\""));
+        assert_eq!(parse_pgm(b"P2\n2 1\n10\n0 10").unwrap(), (2, 1, vec![0.0, 1.0]));
+        let yaml_err = |text: &str| parse_ros_yaml(text).unwrap_err().to_string();
+        assert!(yaml_err("image map.pgm").contains("expected `key: value`"));
+        assert!(yaml_err(&YAML.replace("resolution: 0.05", "resolution: fast")).contains("`resolution: fast` is not a number"));
+        assert!(yaml_err(&YAML.replace("resolution: 0.05", "resolution: -1")).contains("resolution"));
+        assert!(yaml_err(&YAML.replace("free_thresh: 0.196", "free_thresh: 0.9")).contains("thresholds"));
+        assert!(yaml_err(&YAML.replace("image: map.pgm\n", "")).contains("`image` is missing"));
+    }
+
+    fn encode_png(width: u32, height: u32, grey: &[u8]) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut encoder = png::Encoder::new(&mut out, width, height);
+        encoder.set_color(png::ColorType::Grayscale);
+        encoder.write_header().unwrap().write_image_data(grey).unwrap();
+        out
+    }
+
+    #[test]
+    fn png_dark_is_wall_light_is_free() {
+        // 8 × 8 px at 0.1 m → 4 × 4 cells of 0.2 m. A dark ring one cell wide, light inside.
+        let mut grey = vec![255u8; 64];
+        for y in 0..8 {
+            for x in 0..8 {
+                if x < 2 || y < 2 || x >= 6 || y >= 6 {
+                    grey[y * 8 + x] = 20;
+                }
+            }
+        }
+        let plan = from_png(&encode_png(8, 8, &grey), 0.1, 0.2).unwrap();
+        assert_eq!(count(&plan, Cell::Wall), 12);
+        assert_eq!(count(&plan, Cell::HALLWAY), 4);
+        assert!(from_png(b"\x89PNG\r\n\x1a\nnot really", 0.1, 0.2).unwrap_err().to_string().contains("PNG:"));
+        assert!(from_png(&encode_png(8, 8, &grey)[..40], 0.1, 0.2).unwrap_err().to_string().contains("PNG:"));
+    }
+
+    #[test]
+    fn real_floors_import() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps");
+        let Ok(json) = std::fs::read_to_string(dir.join("amrl-vectormaps/GDC1.vectormap.json")) else {
+            panic!("../shared/maps is needed by this test (see the README)");
+        };
+        let plan = from_vector_map(&json, 0.15, 0.1).unwrap();
+        let free = count(&plan, Cell::HALLWAY) as f32 * 0.15 * 0.15;
+        // GDC 1st floor: thousands of square metres inside, and a large outside.
+        assert!(free > 1_500.0, "{free} m² free");
+        assert!(count(&plan, Cell::Unknown) > plan.grid.len() / 10);
+        let pgm = std::fs::read(dir.join("ros-gdc2/2.pgm")).unwrap();
+        let yaml = std::fs::read_to_string(dir.join("ros-gdc2/2.yaml")).unwrap();
+        let plan = from_ros(&pgm, &yaml, 0.15).unwrap();
+        assert!(count(&plan, Cell::HALLWAY) as f32 * 0.15 * 0.15 > 1_000.0);
+    }
+}
