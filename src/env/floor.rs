@@ -438,13 +438,13 @@ mod tests {
     #[test]
     fn a_box_with_a_door_keeps_its_inside_free_and_its_outside_unknown() {
         let plan = from_vector_map(&box_with_door(0.9), 0.1, 0.1).unwrap();
-        // 10 m + 2 × 1 m margin at 0.1 m.
-        assert_eq!((plan.grid.width(), plan.grid.height()), (120, 80));
+        // 10 m × 6 m + a 3 m margin all round, at 0.1 m.
+        assert_eq!((plan.grid.width(), plan.grid.height()), (160, 120));
         // Inside is about 9.8 × 5.8 m (walls 1.5 cells thick): ~5,700 free cells, all of them.
         let free = count(&plan, Cell::HALLWAY);
         assert!((5_300..=5_900).contains(&free), "{free} free cells");
         // The centre is free, the margin outside unknown.
-        assert_eq!(plan.grid[40 * 120 + 60], Cell::HALLWAY);
+        assert_eq!(plan.grid[60 * 160 + 80], Cell::HALLWAY);
         assert_eq!(plan.grid[2 * 120 + 2], Cell::Unknown);
     }
 
