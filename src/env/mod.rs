@@ -5,6 +5,7 @@ pub mod floor;
 pub mod hallway;
 pub mod jintersection;
 pub mod map_json;
+pub mod semantics;
 
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
