@@ -16,7 +16,7 @@ use std::hint::black_box;
 
 /// A hallway trial driven by Optimistic for 150 steps: a partial map with many frontiers.
 fn mid_trial() -> (lsp_gnn::env::World, PartialMap, lsp_gnn::env::Pose) {
-    let world = EnvKind::ParallelHallway.generate(1);
+    let world = EnvKind::ParallelHallway.generate(1).unwrap();
     let mut trial = Trial::new(world.clone(), PlannerKind::Optimistic, SimConfig::default()).unwrap();
     for _ in 0..150 {
         trial.step();

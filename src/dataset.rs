@@ -128,7 +128,7 @@ mod tests {
     #[test]
     fn samples_are_deterministic_consistent_and_labelled() {
         let config = SimConfig::default();
-        let run = || samples("jintersection", 3, EnvKind::JIntersection.generate(3), 0.3, config).unwrap();
+        let run = || samples("jintersection", 3, EnvKind::JIntersection.generate(3).unwrap(), 0.3, config).unwrap();
         let a = run();
         assert_eq!(a, run());
         assert!(!a.is_empty());

@@ -1,6 +1,7 @@
 //! Evaluation: run planners over ranges of seeds and summarise their costs as the paper's tables.
 
-use crate::env::{EnvKind, World};
+use crate::env::floor::FloorPlan;
+use crate::env::{university, EnvKind, World, WorldError};
 use crate::plan::{Models, PlannerKind};
 use crate::sim::SimConfig;
 use crate::timing::BenchReport;
@@ -15,14 +16,17 @@ pub enum WorldSource {
     Generated(EnvKind),
     /// One fixed map for every seed.
     Fixed(World),
+    /// One imported floor (labelled): each seed draws clutter, a start and a goal on it.
+    Floor(std::sync::Arc<FloorPlan>),
 }
 
 impl WorldSource {
     /// The world of `seed`.
-    pub fn world(&self, seed: u64) -> World {
+    pub fn world(&self, seed: u64) -> Result<World, WorldError> {
         match self {
             WorldSource::Generated(kind) => kind.generate(seed),
-            WorldSource::Fixed(world) => world.clone(),
+            WorldSource::Fixed(world) => Ok(world.clone()),
+            WorldSource::Floor(plan) => university::world_on(plan, seed),
         }
     }
 
@@ -31,6 +35,7 @@ impl WorldSource {
         match self {
             WorldSource::Generated(kind) => Some(*kind),
             WorldSource::Fixed(_) => None,
+            WorldSource::Floor(_) => Some(EnvKind::University),
         }
     }
 }
@@ -61,7 +66,7 @@ pub fn run_trial(source: &WorldSource, seed: u64, planner: PlannerKind, config: 
 
 /// Like [`run_trial`], learned planners using `models` where given.
 pub fn run_trial_with(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig, models: &Models) -> Result<TrialRecord, TrialError> {
-    let mut trial = Trial::with_models(source.world(seed), planner, config, source.env(), models)?;
+    let mut trial = Trial::with_models(source.world(seed)?, planner, config, source.env(), models)?;
     let stats = trial.run();
     Ok(TrialRecord {
         seed,
@@ -141,7 +146,7 @@ pub fn bench(
     let trials = seeds.clone().count();
     let start = web_time::Instant::now();
     for seed in seeds {
-        let mut trial = Trial::with_models(source.world(seed), planner, config, source.env(), models)?;
+        let mut trial = Trial::with_models(source.world(seed)?, planner, config, source.env(), models)?;
         while !trial.stats().done {
             trial.step();
             per_step.extend(trial.stage_times().copied());

@@ -148,7 +148,7 @@ mod tests {
 
     #[test]
     fn observed_cells_are_full_colour_and_png_decodes() {
-        let world = EnvKind::JIntersection.generate(0);
+        let world = EnvKind::JIntersection.generate(0).unwrap();
         let mut partial = Grid::new(world.grid.width(), world.grid.height(), Cell::Unknown);
         let (x, y) = (20usize, 10usize); // a corridor cell
         partial[y * world.grid.width() + x] = world.grid[y * world.grid.width() + x];

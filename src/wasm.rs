@@ -94,13 +94,15 @@ pub struct Session {
 
 #[wasm_bindgen]
 impl Session {
-    /// A trial on the generated world `env` (`"jintersection"` or `"hallway"`) of `seed`, driven by
-    /// `planner` (`"known"`, `"optimistic"` or `"lsp-oracle"`); `config` (optional) overrides robot parameters:
-    /// `{ beams, range_m, step_m, inflation_m, budget_factor }`.
+    /// A trial on the generated world `env` (`"jintersection"`, `"hallway"` or `"university"`) of
+    /// `seed`, driven by `planner` (see `planners()`); `config` (optional) overrides the
+    /// environment's robot: `{ beams, range_m, step_m, inflation_m, budget_factor }`.
     #[wasm_bindgen(constructor)]
     pub fn new(env: &str, seed: f64, planner: &str, config: JsValue) -> Result<Session, JsError> {
         let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
-        Self::on_world_with(kind.generate(seed_from(seed)?), planner, config_from(config)?, Some(kind))
+        let world = kind.generate(seed_from(seed)?).map_err(|e| JsError::new(&e.to_string()))?;
+        let config = if config.is_undefined() || config.is_null() { kind.sim_config() } else { config_from(config)? };
+        Self::on_world_with(world, planner, config, Some(kind))
     }
 
     /// A trial on a map in the JSON map format (see the README).
@@ -263,7 +265,8 @@ impl Session {
 #[wasm_bindgen(js_name = generateMap)]
 pub fn generate_map(env: &str, seed: f64) -> Result<String, JsError> {
     let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(map_json::to_json(&kind.generate(seed_from(seed)?), Encoding::Rle))
+    let world = kind.generate(seed_from(seed)?).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(map_json::to_json(&world, Encoding::Rle))
 }
 
 /// Checks a JSON map; returns nothing when it is valid, else throws the reason.
@@ -296,7 +299,7 @@ pub fn bench(env: &str, planner: &str, seed_start: f64, seed_end: f64) -> Result
         return Err(JsError::new(&format!("bench: the seed range {a}..{b} is empty")));
     }
     let source = crate::eval::WorldSource::Generated(kind);
-    let report = crate::eval::bench(&source, kind.name(), planner, a..b, SimConfig::default(), &Default::default())
+    let report = crate::eval::bench(&source, kind.name(), planner, a..b, kind.sim_config(), &Default::default())
         .map_err(|e| JsError::new(&e.to_string()))?;
     to_js(&report)
 }

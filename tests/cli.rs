@@ -72,7 +72,7 @@ fn map_and_render_write_files() {
     let map = dir.join("map.json");
     assert!(cli(&["map", "--env", "hallway", "--seed", "7", "--out", map.to_str().unwrap()]).status.success());
     let world = lsp_gnn::env::map_json::from_json(&std::fs::read_to_string(&map).unwrap(), 0.75).unwrap();
-    assert_eq!(world, lsp_gnn::env::EnvKind::ParallelHallway.generate(7));
+    assert_eq!(world, lsp_gnn::env::EnvKind::ParallelHallway.generate(7).unwrap());
     let png = dir.join("trial.png");
     let out = cli(&["render", "--map", map.to_str().unwrap(), "--planner", "known", "--scale", "2", "--out", png.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

@@ -12,7 +12,7 @@ const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/parit
 
 fn native_results() -> Value {
     let mut trials = Vec::new();
-    for kind in EnvKind::ALL {
+    for kind in EnvKind::SYNTHETIC {
         for seed in [3u64, 8] {
             // Learned planners where a model is embedded (J-Intersection so far).
             let planners: &[PlannerKind] = if kind == EnvKind::JIntersection { &PlannerKind::ALL } else { &PlannerKind::MODEL_FREE };

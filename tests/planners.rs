@@ -35,9 +35,9 @@ fn run_all(kind: EnvKind, planner: PlannerKind) -> Vec<(u64, f64, bool, Option<S
 #[test]
 fn known_cost_equals_the_shortest_path_within_a_step() {
     let config = SimConfig::default();
-    for kind in EnvKind::ALL {
+    for kind in EnvKind::SYNTHETIC {
         for seed in 0..SEEDS {
-            let world = kind.generate(seed);
+            let world = kind.generate(seed).unwrap();
             let shortest = world.validate(config.inflation_m).unwrap();
             let mut trial = Trial::new(world.clone(), PlannerKind::Known, config).unwrap();
             let stats = trial.run();
@@ -54,7 +54,7 @@ fn known_cost_equals_the_shortest_path_within_a_step() {
 #[test]
 fn every_planner_always_succeeds_and_costs_rank_as_expected() {
     let mut averages = std::collections::HashMap::new();
-    for kind in EnvKind::ALL {
+    for kind in EnvKind::SYNTHETIC {
         for planner in PlannerKind::MODEL_FREE {
             let results = run_all(kind, planner);
             for (seed, _, success, failure) in &results {
@@ -72,7 +72,7 @@ fn every_planner_always_succeeds_and_costs_rank_as_expected() {
     let optimistic = averages[&(EnvKind::ParallelHallway, PlannerKind::Optimistic)];
     assert!(optimistic > 1.4 * known, "Parallel Hallway Optimistic {optimistic} vs Known {known}");
     // LSP with perfect predictions nearly matches the fully-known planner.
-    for kind in EnvKind::ALL {
+    for kind in EnvKind::SYNTHETIC {
         let known = averages[&(kind, PlannerKind::Known)];
         let lsp = averages[&(kind, PlannerKind::LspOracle)];
         assert!(lsp <= 1.05 * known, "{kind:?}: lsp-oracle {lsp} vs Known {known}");
@@ -82,7 +82,7 @@ fn every_planner_always_succeeds_and_costs_rank_as_expected() {
 
 #[test]
 fn an_unreachable_goal_is_an_error_at_the_start() {
-    let mut world = EnvKind::JIntersection.generate(0);
+    let mut world = EnvKind::JIntersection.generate(0).unwrap();
     // Wall the goal in.
     let (gx, gy) = (world.goal.x as i64, world.goal.y as i64);
     world.fill_rect(gx - 3, gy - 3, gx + 4, gy - 2, lsp_gnn::env::Cell::Wall);
@@ -97,9 +97,9 @@ fn an_unreachable_goal_is_an_error_at_the_start() {
 
 #[test]
 fn same_seed_same_trajectory() {
-    for kind in EnvKind::ALL {
+    for kind in EnvKind::SYNTHETIC {
         let run = || {
-            let mut t = Trial::new(kind.generate(42), PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            let mut t = Trial::new(kind.generate(42).unwrap(), PlannerKind::Optimistic, SimConfig::default()).unwrap();
             t.run();
             (t.trajectory().to_vec(), t.stats())
         };

@@ -40,7 +40,7 @@ fn check(kind: EnvKind, name: &'static str) {
                 scope.spawn(move || {
                     let (mut failures, mut worst) = (Vec::new(), (0.0f64, 0u64));
                     for seed in (k..n).step_by(2) {
-                        let world = kind.generate(seed);
+                        let world = kind.generate(seed).unwrap();
                         let planner = LspPlanner::new("lsp", &world, &config, estimator(name, &world, seed));
                         let mut trial = Trial::with_planner(world, Box::new(planner), config).unwrap();
                         let stats = trial.run();

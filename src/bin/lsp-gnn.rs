@@ -24,12 +24,8 @@ struct Cli {
 enum Command {
     /// Run every (seed, planner) trial and report costs (a table, or one JSON object).
     Eval {
-        /// Environment: jintersection or hallway.
-        #[arg(long, default_value = "jintersection")]
-        env: String,
-        /// A JSON map to use instead of the generator (the same map for every seed).
-        #[arg(long)]
-        map: Option<PathBuf>,
+        #[command(flatten)]
+        world: WorldArgs,
         /// Comma-separated planners: known, optimistic, lsp-oracle, lsp-gnn, lsp-local.
         #[arg(long, default_value = "known,optimistic")]
         planners: String,
@@ -50,12 +46,8 @@ enum Command {
     },
     /// Draw one trial: the true map, what the robot observed, its trajectory.
     Render {
-        /// Environment: jintersection or hallway.
-        #[arg(long, default_value = "jintersection")]
-        env: String,
-        /// A JSON map to use instead of the generator.
-        #[arg(long)]
-        map: Option<PathBuf>,
+        #[command(flatten)]
+        world: WorldArgs,
         /// Map seed.
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -100,12 +92,8 @@ enum Command {
     },
     /// Time every stage of every step over whole trials, on one thread.
     Bench {
-        /// Environment: jintersection or hallway.
-        #[arg(long, default_value = "jintersection")]
-        env: String,
-        /// A JSON map to use instead of the generator.
-        #[arg(long)]
-        map: Option<PathBuf>,
+        #[command(flatten)]
+        world: WorldArgs,
         /// Planner: known, optimistic, lsp-oracle, lsp-gnn or lsp-local.
         #[arg(long, default_value = "lsp-gnn")]
         planner: String,
@@ -117,6 +105,15 @@ enum Command {
         json: bool,
         #[command(flatten)]
         models: ModelArgs,
+    },
+    /// Pack amrl vector maps into the embedded floor file (src/env/floors.bin).
+    PackFloors {
+        /// Directory of NAME.vectormap.json files.
+        #[arg(long, default_value = "../shared/maps/amrl-vectormaps")]
+        dir: PathBuf,
+        /// Output file.
+        #[arg(long, default_value = "src/env/floors.bin")]
+        out: PathBuf,
     },
     /// Export a generated world in the JSON map format.
     Map {
@@ -133,6 +130,71 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// Where the worlds come from.
+#[derive(clap::Args, Clone, Debug)]
+struct WorldArgs {
+    /// Environment: jintersection, hallway or university.
+    #[arg(long, default_value = "jintersection")]
+    env: String,
+    /// A map file instead of the generator: a JSON map (the same world for every seed), or a
+    /// floor plan — amrl vector map (.json array of segments), ROS map_server (.yaml beside its
+    /// .pgm) or PNG — on which each seed draws clutter, start and goal as `--env university` does.
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// One embedded university floor (e.g. GDC1) instead of a seed-drawn one.
+    #[arg(long, conflicts_with = "map")]
+    floor: Option<String>,
+    /// Metres per pixel of a PNG floor plan.
+    #[arg(long, default_value_t = 0.05)]
+    pixel_m: f32,
+}
+
+impl WorldArgs {
+    /// The source's name, the worlds, and the robot for them.
+    fn source(&self) -> Result<(String, WorldSource, SimConfig)> {
+        use lsp_gnn::env::{floor, semantics, university};
+        let kind = EnvKind::parse(&self.env)?;
+        let floor_source = |mut plan: floor::FloorPlan, name: String| {
+            semantics::label(&mut plan.grid, plan.resolution);
+            (name, WorldSource::Floor(std::sync::Arc::new(plan)), EnvKind::University.sim_config())
+        };
+        if let Some(name) = &self.floor {
+            let plan = university::floor_plan(name)?.clone();
+            return Ok(floor_source(plan, name.clone()));
+        }
+        let Some(path) = &self.map else {
+            return Ok((kind.name().to_string(), WorldSource::Generated(kind), kind.sim_config()));
+        };
+        let name = path.display().to_string();
+        let read = |p: &std::path::Path| std::fs::read(p).with_context(|| format!("reading {}", p.display()));
+        let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let res = university::RESOLUTION_M;
+        match extension.as_str() {
+            "yaml" | "yml" => {
+                let yaml = String::from_utf8(read(path)?).with_context(|| format!("{name} is not text"))?;
+                let info = floor::parse_ros_yaml(&yaml).with_context(|| format!("loading {name}"))?;
+                let image = path.parent().unwrap_or(std::path::Path::new(".")).join(&info.image);
+                let plan = floor::from_ros(&read(&image)?, &yaml, res).with_context(|| format!("loading {name}"))?;
+                Ok(floor_source(plan, name))
+            }
+            "png" => {
+                let plan = floor::from_png(&read(path)?, self.pixel_m, res).with_context(|| format!("loading {name}"))?;
+                Ok(floor_source(plan, name))
+            }
+            _ => {
+                let text = String::from_utf8(read(path)?).with_context(|| format!("{name} is not text"))?;
+                if text.trim_start().starts_with('[') {
+                    let plan = floor::from_vector_map(&text, res, university::WALL_THICKNESS_M).with_context(|| format!("loading {name}"))?;
+                    return Ok(floor_source(plan, name));
+                }
+                let config = kind.sim_config();
+                let world = map_json::from_json(&text, config.inflation_m).with_context(|| format!("loading {name}"))?;
+                Ok((name, WorldSource::Fixed(world), config))
+            }
+        }
+    }
 }
 
 /// ONNX files in place of the embedded models.
@@ -175,16 +237,6 @@ fn parse_seeds(text: &str) -> Result<[u64; 2]> {
     Ok([a, b])
 }
 
-fn world_source(env: &str, map: Option<&PathBuf>, config: &SimConfig) -> Result<(String, WorldSource)> {
-    if let Some(path) = map {
-        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let world = map_json::from_json(&text, config.inflation_m).with_context(|| format!("loading {}", path.display()))?;
-        return Ok((path.display().to_string(), WorldSource::Fixed(world)));
-    }
-    let kind = EnvKind::parse(env)?;
-    Ok((kind.name().to_string(), WorldSource::Generated(kind)))
-}
-
 fn parse_planners(text: &str) -> Result<Vec<PlannerKind>> {
     let planners: Vec<PlannerKind> = text
         .split(',')
@@ -198,8 +250,7 @@ fn parse_planners(text: &str) -> Result<Vec<PlannerKind>> {
 }
 
 struct EvalArgs<'a> {
-    env: &'a str,
-    map: Option<&'a PathBuf>,
+    world: &'a WorldArgs,
     planners: &'a str,
     seeds: &'a str,
     shard: Option<&'a str>,
@@ -209,9 +260,8 @@ struct EvalArgs<'a> {
 }
 
 fn eval(args: EvalArgs) -> Result<()> {
-    let EvalArgs { env, map, planners, seeds, shard, json, threads, models } = args;
-    let config = SimConfig::default();
-    let (env_name, source) = world_source(env, map, &config)?;
+    let EvalArgs { world, planners, seeds, shard, json, threads, models } = args;
+    let (env_name, source, config) = world.source()?;
     let planners = parse_planners(planners)?;
     let [a, b] = parse_seeds(seeds)?;
     let (index, count) = parse_shard(shard)?;
@@ -260,14 +310,14 @@ fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &Path
     if let Some(n) = threads {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
     }
-    let config = SimConfig::default();
+    let config = kind.sim_config();
     let chosen: Vec<u64> = (a..b).filter(|s| (s - a) % count == index).collect();
     let bar = ProgressBar::new(chosen.len() as u64);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
     let per_seed: Vec<Vec<String>> = chosen
         .par_iter()
         .map(|&seed| {
-            let samples = lsp_gnn::dataset::samples(kind.name(), seed, kind.generate(seed), sample, config)
+            let samples = lsp_gnn::dataset::samples(kind.name(), seed, kind.generate(seed)?, sample, config)
                 .with_context(|| format!("seed {seed}"))?;
             bar.inc(1);
             samples.iter().map(|s| serde_json::to_string(s).map_err(anyhow::Error::from)).collect::<Result<Vec<_>>>()
@@ -288,9 +338,8 @@ fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &Path
 
 fn main() -> Result<()> {
     match Cli::parse().command {
-        Command::Eval { env, map, planners, seeds, shard, json, threads, models } => eval(EvalArgs {
-            env: &env,
-            map: map.as_ref(),
+        Command::Eval { world, planners, seeds, shard, json, threads, models } => eval(EvalArgs {
+            world: &world,
             planners: &planners,
             seeds: &seeds,
             shard: shard.as_deref(),
@@ -298,11 +347,10 @@ fn main() -> Result<()> {
             threads,
             models: &models,
         }),
-        Command::Render { env, map, seed, planner, scale, graph, step, out, models } => {
-            let config = SimConfig::default();
-            let (_, source) = world_source(&env, map.as_ref(), &config)?;
+        Command::Render { world, seed, planner, scale, graph, step, out, models } => {
+            let (_, source, config) = world.source()?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
-            let mut trial = Trial::with_models(source.world(seed), planner, config, source.env(), &models.load()?)?;
+            let mut trial = Trial::with_models(source.world(seed)?, planner, config, source.env(), &models.load()?)?;
             while !trial.stats().done && step.is_none_or(|s| trial.stats().steps < s) {
                 trial.step();
             }
@@ -327,9 +375,8 @@ fn main() -> Result<()> {
             Ok(())
         }
         Command::GenData { env, seeds, sample, shard, out, threads } => gen_data(&env, &seeds, sample, shard.as_deref(), &out, threads),
-        Command::Bench { env, map, planner, seeds, json, models } => {
-            let config = SimConfig::default();
-            let (env_name, source) = world_source(&env, map.as_ref(), &config)?;
+        Command::Bench { world, planner, seeds, json, models } => {
+            let (env_name, source, config) = world.source()?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
             let [a, b] = parse_seeds(&seeds)?;
             let report = lsp_gnn::eval::bench(&source, &env_name, planner, a..b, config, &models.load()?)?;
@@ -346,8 +393,15 @@ fn main() -> Result<()> {
             }
             Ok(())
         }
+        Command::PackFloors { dir, out } => {
+            let floors = lsp_gnn::env::university::read_vector_maps(&dir).map_err(anyhow::Error::msg)?;
+            let bytes = lsp_gnn::env::university::pack(&floors);
+            std::fs::write(&out, &bytes).with_context(|| format!("writing {}", out.display()))?;
+            eprintln!("{} floors, {} segments -> {} ({} bytes)", floors.len(), floors.iter().map(|f| f.segments.len()).sum::<usize>(), out.display(), bytes.len());
+            Ok(())
+        }
         Command::Map { env, seed, rle, out } => {
-            let world = EnvKind::parse(&env)?.generate(seed);
+            let world = EnvKind::parse(&env)?.generate(seed)?;
             let encoding = if rle { Encoding::Rle } else { Encoding::Rows };
             std::fs::write(&out, map_json::to_json(&world, encoding)).with_context(|| format!("writing {}", out.display()))?;
             Ok(())

@@ -63,34 +63,50 @@ struct Segment {
     p1: Point,
 }
 
-/// Rasterises an amrl vector map (a JSON array of `{"p0": {"x", "y"}, "p1": {"x", "y"}}` wall
-/// segments in metres, y up) at `resolution` m per cell. Walls are `wall_thickness_m` thick (at
-/// least 1.5 cells, so a wall never has a diagonal gap); the outside is flooded from the border.
-pub fn from_vector_map(json: &str, resolution: f32, wall_thickness_m: f32) -> Result<FloorPlan, WorldError> {
-    check_resolution(resolution)?;
+/// The wall segments `[x0, y0, x1, y1]` (metres) of an amrl vector map: a JSON array of
+/// `{"p0": {"x", "y"}, "p1": {"x", "y"}}`.
+pub fn segments_of(json: &str) -> Result<Vec<[f32; 4]>, WorldError> {
     check_bytes("the vector map", json.len())?;
     let segments: Vec<Segment> = serde_json::from_str(json).map_err(|e| format_error(format!("vector map: {e}")))?;
-    if segments.is_empty() {
-        return Err(format_error("vector map: no wall segments"));
-    }
     let finite = |p: &Point| p.x.is_finite() && p.y.is_finite() && p.x.abs() < 1e6 && p.y.abs() < 1e6;
     if let Some(k) = segments.iter().position(|s| !finite(&s.p0) || !finite(&s.p1)) {
         return Err(format_error(format!("vector map: segment {k} has a coordinate that is not a finite number below 1e6 m")));
     }
-    let points = || segments.iter().flat_map(|s| [&s.p0, &s.p1]);
-    let min_x = points().map(|p| p.x).fold(f64::INFINITY, f64::min) - MARGIN_M as f64;
-    let max_y = points().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max) + MARGIN_M as f64;
-    let max_x = points().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max) + MARGIN_M as f64;
-    let min_y = points().map(|p| p.y).fold(f64::INFINITY, f64::min) - MARGIN_M as f64;
+    Ok(segments.iter().map(|s| [s.p0.x as f32, s.p0.y as f32, s.p1.x as f32, s.p1.y as f32]).collect())
+}
+
+/// Rasterises an amrl vector map (see [`segments_of`]; y up) at `resolution` m per cell. Walls
+/// are `wall_thickness_m` thick (at least 1.5 cells, so a wall never has a diagonal gap); the
+/// outside is flooded from the border.
+pub fn from_vector_map(json: &str, resolution: f32, wall_thickness_m: f32) -> Result<FloorPlan, WorldError> {
+    check_resolution(resolution)?;
+    from_segments(&segments_of(json)?, resolution, wall_thickness_m)
+}
+
+/// Rasterises wall segments `[x0, y0, x1, y1]` (metres, y up); see [`from_vector_map`].
+pub fn from_segments(segments: &[[f32; 4]], resolution: f32, wall_thickness_m: f32) -> Result<FloorPlan, WorldError> {
+    check_resolution(resolution)?;
+    if segments.is_empty() {
+        return Err(format_error("vector map: no wall segments"));
+    }
+    let xs = || segments.iter().flat_map(|s| [s[0] as f64, s[2] as f64]);
+    let ys = || segments.iter().flat_map(|s| [s[1] as f64, s[3] as f64]);
+    let margin = MARGIN_M as f64;
+    let (min_x, max_x) = (xs().fold(f64::INFINITY, f64::min) - margin, xs().fold(f64::NEG_INFINITY, f64::max) + margin);
+    let (min_y, max_y) = (ys().fold(f64::INFINITY, f64::min) - margin, ys().fold(f64::NEG_INFINITY, f64::max) + margin);
     let res = resolution as f64;
-    let (width, height) = (((max_x - min_x) / res).ceil() as usize, ((max_y - min_y) / res).ceil() as usize);
+    let (width, height) = (((max_x - min_x) / res).ceil(), ((max_y - min_y) / res).ceil());
+    if !(width.is_finite() && height.is_finite()) || width * height > MAX_CELLS as f64 {
+        return Err(WorldError::BadSize { width: width.min(1e12) as usize, height: height.min(1e12) as usize, max: MAX_CELLS });
+    }
+    let (width, height) = (width as usize, height as usize);
     check_size(width, height)?;
     let mut grid = Grid::new(width, height, Cell::HALLWAY);
     // Cell coordinates: x right, y down (row 0 at the top of the floor).
-    let to_cell = |p: &Point| ((p.x - min_x) / res, (max_y - p.y) / res);
+    let to_cell = |x: f32, y: f32| ((x as f64 - min_x) / res, (max_y - y as f64) / res);
     let half = (0.5 * wall_thickness_m as f64 / res).max(0.75);
-    for s in &segments {
-        let (a, b) = (to_cell(&s.p0), to_cell(&s.p1));
+    for s in segments {
+        let (a, b) = (to_cell(s[0], s[1]), to_cell(s[2], s[3]));
         let (x0, x1) = ((a.0.min(b.0) - half).floor().max(0.0) as usize, ((a.0.max(b.0) + half).ceil() as usize).min(width - 1));
         let (y0, y1) = ((a.1.min(b.1) - half).floor().max(0.0) as usize, ((a.1.max(b.1) + half).ceil() as usize).min(height - 1));
         for y in y0..=y1 {

@@ -292,8 +292,8 @@ mod tests {
 
     #[test]
     fn generated_worlds_round_trip_in_both_encodings() {
-        for kind in EnvKind::ALL {
-            let world = kind.generate(11);
+        for kind in EnvKind::SYNTHETIC {
+            let world = kind.generate(11).unwrap();
             for encoding in [Encoding::Rows, Encoding::Rle] {
                 let text = to_json(&world, encoding);
                 assert_eq!(from_json(&text, DEFAULT_INFLATION_M).unwrap(), world);

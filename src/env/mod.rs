@@ -6,6 +6,7 @@ pub mod hallway;
 pub mod jintersection;
 pub mod map_json;
 pub mod semantics;
+pub mod university;
 
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
@@ -126,17 +127,22 @@ pub enum EnvKind {
     JIntersection,
     /// Paper §VI-B: three hallways joined by one passage room per pair.
     ParallelHallway,
+    /// Paper §VI-C: real university floors with hallway/room labels and clutter.
+    University,
 }
 
 impl EnvKind {
     /// Every generator.
-    pub const ALL: [EnvKind; 2] = [EnvKind::JIntersection, EnvKind::ParallelHallway];
+    pub const ALL: [EnvKind; 3] = [EnvKind::JIntersection, EnvKind::ParallelHallway, EnvKind::University];
+    /// The procedural environments of paper §V–VI-B (small maps: the many-seed tests use them).
+    pub const SYNTHETIC: [EnvKind; 2] = [EnvKind::JIntersection, EnvKind::ParallelHallway];
 
     /// The name used by the CLI and the wasm API.
     pub fn name(self) -> &'static str {
         match self {
             EnvKind::JIntersection => "jintersection",
             EnvKind::ParallelHallway => "hallway",
+            EnvKind::University => "university",
         }
     }
 
@@ -145,15 +151,25 @@ impl EnvKind {
         match name.trim().to_ascii_lowercase().replace(['-', '_', ' '], "").as_str() {
             "jintersection" | "j" => Ok(EnvKind::JIntersection),
             "hallway" | "parallelhallway" => Ok(EnvKind::ParallelHallway),
+            "university" | "universitybuilding" => Ok(EnvKind::University),
             _ => Err(WorldError::UnknownEnvironment(name.to_string())),
         }
     }
 
     /// The world of this environment for `seed`.
-    pub fn generate(self, seed: u64) -> World {
+    pub fn generate(self, seed: u64) -> Result<World, WorldError> {
         match self {
-            EnvKind::JIntersection => jintersection::generate(seed),
-            EnvKind::ParallelHallway => hallway::generate(seed),
+            EnvKind::JIntersection => Ok(jintersection::generate(seed)),
+            EnvKind::ParallelHallway => Ok(hallway::generate(seed)),
+            EnvKind::University => university::generate(seed),
+        }
+    }
+
+    /// The robot of this environment (university floors: finer cells, so a smaller radius).
+    pub fn sim_config(self) -> crate::sim::SimConfig {
+        match self {
+            EnvKind::University => crate::sim::SimConfig { inflation_m: university::INFLATION_M, ..Default::default() },
+            _ => crate::sim::SimConfig::default(),
         }
     }
 }
@@ -162,7 +178,7 @@ impl EnvKind {
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum WorldError {
     /// The environment name is not one of the generators.
-    #[error("unknown environment {0:?} (expected one of: jintersection, hallway)")]
+    #[error("unknown environment {0:?} (expected one of: jintersection, hallway, university)")]
     UnknownEnvironment(String),
     /// Zero or too many cells.
     #[error("grid size {width}×{height} is not allowed (needs 1 to {max} cells)")]

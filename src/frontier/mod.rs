@@ -349,8 +349,8 @@ mod tests {
         use crate::plan::PlannerKind;
         use crate::sim::SimConfig;
         use crate::trial::Trial;
-        for kind in EnvKind::ALL {
-            let mut trial = Trial::new(kind.generate(1), PlannerKind::Optimistic, SimConfig::default()).unwrap();
+        for kind in EnvKind::SYNTHETIC {
+            let mut trial = Trial::new(kind.generate(1).unwrap(), PlannerKind::Optimistic, SimConfig::default()).unwrap();
             let mut set = FrontierSet::new();
             for _ in 0..60 {
                 let partial = trial.partial();
