@@ -94,3 +94,34 @@ test('a map exported as JSON runs again; bad inputs throw readable errors', () =
   assert.deepEqual(lsp.planners(), ['known', 'optimistic', 'lsp-oracle', 'lsp-gnn', 'lsp-local']);
   assert.throws(() => new lsp.Session('hallway', 0, 'lsp-gnn', undefined), /no lsp-gnn model for hallway/);
 });
+
+test('bench times every planning step in wasm, stage by stage', () => {
+  const report = lsp.bench('jintersection', 'known', 0, 2);
+  assert.equal(report.env, 'jintersection');
+  assert.equal(report.planner, 'known');
+  // Every step but the last move onto the goal plans; the fixture has the native step counts.
+  let steps = 0;
+  for (const seed of [0, 1]) {
+    const s = new lsp.Session('jintersection', seed, 'known', undefined);
+    steps += s.run(undefined).steps - 1;
+    s.free();
+  }
+  assert.equal(report.steps, steps);
+  assert.deepEqual(Object.keys(report.stages).sort(), ['frontiers', 'graph', 'inference', 'motion', 'observe', 'ordering', 'total']);
+  for (const [name, s] of Object.entries(report.stages)) {
+    assert.ok(s.median_ms >= 0 && s.median_ms <= s.p90_ms && s.p90_ms <= s.max_ms, name);
+  }
+  assert.ok(report.stages.total.max_ms > 0 && report.trials_per_s > 0);
+  assert.throws(() => lsp.bench('jintersection', 'known', 3, 3), /empty/);
+  assert.throws(() => lsp.bench('maze', 'known', 0, 1), /unknown environment/);
+});
+
+test('university floors run in wasm with their own robot', () => {
+  const session = new lsp.Session('university', 2, 'known', undefined);
+  assert.ok(Math.abs(session.resolution - 0.15) < 1e-6);
+  const stats = session.run(undefined);
+  assert.ok(stats.success, 'Known reaches the goal');
+  // Start and goal are at least 40 m apart along the known shortest path.
+  assert.ok(stats.costM >= 40 - 0.2, `${stats.costM} m`);
+  session.free();
+});
