@@ -12,7 +12,7 @@ const PLANNERS = [
 // Cell codes → RGB, as src/render.rs: unknown, wall, hallway, room, red, blue.
 const PALETTE = [[24, 24, 30], [60, 60, 70], [236, 236, 228], [214, 200, 160], [226, 92, 80], [82, 128, 226]];
 const faint = (rgb) => rgb.map((c) => Math.round((c + 2 * 150) / 3));
-const SCALE = 4; // canvas pixels per cell for vector overlays
+let SCALE = 4; // canvas pixels per cell for vector overlays (2 on large university floors)
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -95,6 +95,7 @@ function reset() {
       continue;
     }
     const { width, height } = panel.session;
+    SCALE = width * height > 150000 ? 2 : 4;
     panel.grid.width = width;
     panel.grid.height = height;
     panel.image = new ImageData(width, height);

@@ -9,7 +9,7 @@
 
 use super::floor::{self, FloorPlan};
 use super::{semantics, Cell, Pose, SemanticClass, World, WorldError};
-use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
+use crate::grid::distance::{to_cells, DistanceMapper};
 use crate::grid::inflate::Inflation;
 use crate::grid::Grid;
 use rand::{Rng, SeedableRng};
@@ -258,6 +258,7 @@ fn add_clutter(grid: &mut Grid<Cell>, resolution: f32, rng: &mut ChaCha8Rng) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::distance::UNREACHABLE;
 
     #[test]
     fn pack_round_trips_and_rejects_damage() {
