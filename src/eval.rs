@@ -18,6 +18,8 @@ pub enum WorldSource {
     Fixed(World),
     /// One imported floor (labelled): each seed draws clutter, a start and a goal on it.
     Floor(std::sync::Arc<FloorPlan>),
+    /// Embedded university floors: each seed picks one, then draws as [`WorldSource::Floor`].
+    Floors(Vec<&'static str>),
 }
 
 impl WorldSource {
@@ -27,6 +29,7 @@ impl WorldSource {
             WorldSource::Generated(kind) => kind.generate(seed),
             WorldSource::Fixed(world) => Ok(world.clone()),
             WorldSource::Floor(plan) => university::world_on(plan, seed),
+            WorldSource::Floors(names) => university::generate_on(names, seed),
         }
     }
 
@@ -35,7 +38,7 @@ impl WorldSource {
         match self {
             WorldSource::Generated(kind) => Some(*kind),
             WorldSource::Fixed(_) => None,
-            WorldSource::Floor(_) => Some(EnvKind::University),
+            WorldSource::Floor(_) | WorldSource::Floors(_) => Some(EnvKind::University),
         }
     }
 }

@@ -143,7 +143,8 @@ struct WorldArgs {
     /// .pgm) or PNG — on which each seed draws clutter, start and goal as `--env university` does.
     #[arg(long)]
     map: Option<PathBuf>,
-    /// One embedded university floor (e.g. GDC1) instead of a seed-drawn one.
+    /// Embedded university floors to draw from instead of the training floors: names (GDC1,NSH1),
+    /// `held-out` (the floors kept out of training) or `training`.
     #[arg(long, conflicts_with = "map")]
     floor: Option<String>,
     /// Metres per pixel of a PNG floor plan.
@@ -160,9 +161,22 @@ impl WorldArgs {
             semantics::label(&mut plan.grid, plan.resolution);
             (name, WorldSource::Floor(std::sync::Arc::new(plan)), EnvKind::University.sim_config())
         };
-        if let Some(name) = &self.floor {
-            let plan = university::floor_plan(name)?.clone();
-            return Ok(floor_source(plan, name.clone()));
+        if let Some(list) = &self.floor {
+            let all = university::floor_names();
+            let mut names = Vec::new();
+            for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+                match item {
+                    "held-out" => names.extend(university::HELD_OUT),
+                    "training" => names.extend(university::training_floors()),
+                    _ => names.push(*all.iter().find(|n| n.eq_ignore_ascii_case(item)).with_context(|| {
+                        format!("--floor {item:?}: no such floor (floors: {}, or held-out, training)", all.join(", "))
+                    })?),
+                }
+            }
+            if names.is_empty() {
+                bail!("--floor is empty: name floors, held-out or training");
+            }
+            return Ok((format!("university floors {}", names.join(",")), WorldSource::Floors(names), EnvKind::University.sim_config()));
         }
         let Some(path) = &self.map else {
             return Ok((kind.name().to_string(), WorldSource::Generated(kind), kind.sim_config()));

@@ -151,9 +151,13 @@ pub fn floor_plan(name: &str) -> Result<&'static FloorPlan, WorldError> {
 
 /// The world of `seed`: a training floor picked by the seed, cluttered, start and goal drawn.
 pub fn generate(seed: u64) -> Result<World, WorldError> {
-    let names = training_floors();
+    generate_on(&training_floors(), seed)
+}
+
+/// The world of `seed` on one of the embedded floors `names`, picked by the seed.
+pub fn generate_on(names: &[&str], seed: u64) -> Result<World, WorldError> {
     if names.is_empty() {
-        return Err(WorldError::Format("no university floors are embedded".into()));
+        return Err(WorldError::Format("no university floors to draw from".into()));
     }
     let name = names[ChaCha8Rng::seed_from_u64(seed ^ 0x554e_4956).random_range(0..names.len())];
     world_on(floor_plan(name)?, seed)
