@@ -129,3 +129,41 @@ fn gen_data_is_deterministic_and_shards_partition_the_seeds() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("expected i/n with 0 <= i < n"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn university_floors_from_the_embedded_set_and_from_files() {
+    let eval = |args: &[&str]| {
+        let out = cli(args);
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        report
+    };
+    let r = eval(&["eval", "--floor", "GDC1", "--planners", "known", "--seeds", "0..2", "--json"]);
+    assert_eq!(r["planners"]["known"]["successes"], 2);
+    // Start and goal at least 40 m apart along the known shortest path.
+    assert!(r["planners"]["known"]["costs_cells"].as_array().unwrap().iter().all(|c| c.as_f64().unwrap() * 0.15 >= 39.8));
+    // A ROS map_server floor (the real GDC 2nd floor, with furniture from lidar).
+    let yaml = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/maps/ros-gdc2/2.yaml");
+    let r = eval(&["eval", "--env", "university", "--map", yaml, "--planners", "known", "--seeds", "0..1", "--json"]);
+    assert_eq!(r["planners"]["known"]["successes"], 1);
+    // A PNG floor plan: a 50 m × 3 m corridor drawn at 0.05 m per pixel.
+    let (w, h) = (1000u32, 60u32);
+    let grey: Vec<u8> = (0..w * h).map(|i| if i % w < 4 || i % w >= w - 4 || i / w < 4 || i / w >= h - 4 { 0 } else { 255 }).collect();
+    let mut png = Vec::new();
+    let mut encoder = png::Encoder::new(&mut png, w, h);
+    encoder.set_color(png::ColorType::Grayscale);
+    encoder.write_header().unwrap().write_image_data(&grey).unwrap();
+    let path = std::env::temp_dir().join(format!("lsp-gnn-corridor-{}.png", std::process::id()));
+    std::fs::write(&path, &png).unwrap();
+    let r = eval(&["eval", "--map", path.to_str().unwrap(), "--pixel-m", "0.05", "--planners", "known,optimistic", "--seeds", "0..1", "--json"]);
+    assert_eq!(r["planners"]["optimistic"]["successes"], 1);
+    std::fs::remove_file(&path).ok();
+    for (args, expected) in [
+        (vec!["eval", "--floor", "XYZ"], "no such floor"),
+        (vec!["eval", "--env", "university", "--map", "/nonexistent/floor.yaml"], "reading /nonexistent/floor.yaml"),
+    ] {
+        let out = cli(&args);
+        assert!(!out.status.success());
+        assert!(String::from_utf8_lossy(&out.stderr).contains(expected), "{args:?}");
+    }
+}
