@@ -51,24 +51,12 @@ fn tract_runs_an_onnx_model_in_wasm() {
     assert!(OnnxModel::from_bytes(b"garbage").is_err());
 }
 
+#[path = "support/model_parity.rs"]
+mod support;
+
 #[wasm_bindgen_test]
 fn tract_in_wasm_matches_pytorch_on_fixture_graphs() {
-    use lsp_gnn::env::EnvKind;
-    use lsp_gnn::estimate::learned::{LearnedEstimator, ModelKind};
-    use lsp_gnn::estimate::models::embedded;
-    let fixture: serde_json::Value = serde_json::from_str(include_str!("fixtures/model_parity.json")).unwrap();
-    for (kind, key) in [(ModelKind::Gnn, "gnn_out"), (ModelKind::Local, "local_out")] {
-        let model = LearnedEstimator::from_bytes(kind, embedded(EnvKind::JIntersection, kind).unwrap()).unwrap();
-        for g in fixture["graphs"].as_array().unwrap() {
-            let x: Vec<[f32; 6]> = serde_json::from_value(g["x"].clone()).unwrap();
-            let local_x: Vec<[f32; 7]> = serde_json::from_value(g["local_x"].clone()).unwrap();
-            let edges: [Vec<usize>; 2] = serde_json::from_value(g["edge_index"].clone()).unwrap();
-            let attr: Vec<f32> = serde_json::from_value(g["edge_attr"].clone()).unwrap();
-            let expected: Vec<[f32; 3]> = serde_json::from_value(g[key].clone()).unwrap();
-            let got = model.outputs_of(&x, &local_x, &edges[0], &edges[1], &attr).unwrap();
-            for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
-                assert!((a - b).abs() <= 1e-4, "{kind:?}: tract {a} vs torch {b}");
-            }
-        }
+    for (env, fixture) in support::FIXTURES {
+        assert!(support::check(env, fixture) > 100);
     }
 }

@@ -1,6 +1,6 @@
-"""Writes tests/fixtures/model_parity.json: a few graphs with the outputs PyTorch (PyG's GATv2Conv)
-gives for the committed J-Intersection models, so Rust (tract, native and wasm) can be checked
-against them. python3 training/make_fixture.py VAL.jsonl.gz"""
+"""Writes tests/fixtures/model_parity-ENV.json: a few graphs with the outputs PyTorch (PyG's
+GATv2Conv) gives for the committed models of ENV, so Rust (tract, native and wasm) can be checked
+against them. python3 training/make_fixture.py ENV VAL.jsonl.gz"""
 import json
 import sys
 
@@ -10,11 +10,12 @@ from load_data import load
 from models import LspGnn, LspLocal
 
 gnn, local = LspGnn(), LspLocal()
-gnn.load_state_dict(torch.load("models/jintersection-gnn.pt"))
-local.load_state_dict(torch.load("models/jintersection-local.pt"))
+env, val = sys.argv[1], sys.argv[2]
+gnn.load_state_dict(torch.load(f"models/{env}-gnn.pt"))
+local.load_state_dict(torch.load(f"models/{env}-local.pt"))
 gnn.eval()
 local.eval()
-graphs = load(sys.argv[1])
+graphs = load(val)
 chosen = [graphs[i] for i in range(0, len(graphs), max(1, len(graphs) // 6))][:6]
 out = []
 with torch.no_grad():
@@ -27,6 +28,6 @@ with torch.no_grad():
             "gnn_out": gnn(g.x, g.edge_index, g.edge_attr).tolist(),
             "local_out": local(g.local_x).tolist(),
         })
-with open("tests/fixtures/model_parity.json", "w") as f:
-    json.dump({"model": "jintersection", "graphs": out}, f)
+with open(f"tests/fixtures/model_parity-{env}.json", "w") as f:
+    json.dump({"model": env, "graphs": out}, f)
 print(f"{len(out)} graphs, nodes {[len(g['x']) for g in out]}")

@@ -1,0 +1,35 @@
+//! Shared by `tests/model_parity.rs` (native) and `tests/web.rs` (wasm): tract's outputs of an
+//! embedded model pair equal PyTorch's on the fixture graphs of its environment, within 1e-4.
+
+use lsp_gnn::env::EnvKind;
+use lsp_gnn::estimate::learned::{LearnedEstimator, ModelKind};
+use lsp_gnn::estimate::models::embedded;
+
+/// The fixtures written by `training/make_fixture.py`, one per environment with models.
+pub const FIXTURES: [(EnvKind, &str); 1] = [(EnvKind::JIntersection, include_str!("../fixtures/model_parity-jintersection.json"))];
+
+/// Checks both models of `env` against `fixture`; returns the number of outputs compared.
+pub fn check(env: EnvKind, fixture: &str) -> usize {
+    let fixture: serde_json::Value = serde_json::from_str(fixture).unwrap();
+    assert_eq!(fixture["model"], env.name());
+    let graphs = fixture["graphs"].as_array().unwrap();
+    assert!(graphs.len() >= 4);
+    let mut compared = 0;
+    for (kind, key) in [(ModelKind::Gnn, "gnn_out"), (ModelKind::Local, "local_out")] {
+        let model = LearnedEstimator::from_bytes(kind, embedded(env, kind).expect("the model is embedded")).unwrap();
+        for g in graphs {
+            let x: Vec<[f32; 6]> = serde_json::from_value(g["x"].clone()).unwrap();
+            let local_x: Vec<[f32; 7]> = serde_json::from_value(g["local_x"].clone()).unwrap();
+            let edges: [Vec<usize>; 2] = serde_json::from_value(g["edge_index"].clone()).unwrap();
+            let attr: Vec<f32> = serde_json::from_value(g["edge_attr"].clone()).unwrap();
+            let expected: Vec<[f32; 3]> = serde_json::from_value(g[key].clone()).unwrap();
+            let got = model.outputs_of(&x, &local_x, &edges[0], &edges[1], &attr).unwrap();
+            assert_eq!(got.len(), expected.len());
+            for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
+                assert!((a - b).abs() <= 1e-4, "{env:?} {kind:?}: tract {a} vs torch {b}");
+                compared += 1;
+            }
+        }
+    }
+    compared
+}
