@@ -35,7 +35,7 @@ pub struct LearnedEstimator {
 impl LearnedEstimator {
     /// Loads `bytes` as a model of `kind`, checking its inputs match the contract.
     pub fn from_bytes(kind: ModelKind, bytes: &[u8]) -> Result<Self, ModelError> {
-        let model = OnnxModel::from_bytes(bytes)?;
+        let model = OnnxModel::from_bytes_cached(bytes)?;
         let expected: &[&str] = match kind {
             ModelKind::Gnn => &["x", "nbr", "eattr", "mask"],
             ModelKind::Local => &["x"],

@@ -33,6 +33,7 @@ pub enum ModelError {
 type Runnable = std::sync::Arc<TypedSimplePlan>;
 
 /// A loaded, optimised ONNX model with float inputs and outputs.
+#[derive(Clone)]
 pub struct OnnxModel {
     plan: Runnable,
     input_names: Vec<String>,
@@ -64,6 +65,28 @@ pub enum InputTensor {
 }
 
 impl OnnxModel {
+    /// Like [`OnnxModel::from_bytes`], but parsing and optimising each distinct model only once
+    /// per process (the last few are kept): every trial of an evaluation shares one plan.
+    pub fn from_bytes_cached(bytes: &[u8]) -> Result<Self, ModelError> {
+        static CACHE: std::sync::Mutex<Vec<(u64, usize, OnnxModel)>> = std::sync::Mutex::new(Vec::new());
+        // FNV-1a: bytes that differ get another entry (a hash collision would need equal lengths too).
+        let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
+        let key = (hash, bytes.len());
+        if let Ok(cache) = CACHE.lock() {
+            if let Some((_, _, model)) = cache.iter().find(|(h, n, _)| (*h, *n) == key) {
+                return Ok(model.clone());
+            }
+        }
+        let model = Self::from_bytes(bytes)?;
+        if let Ok(mut cache) = CACHE.lock() {
+            if cache.len() >= 8 {
+                cache.remove(0);
+            }
+            cache.push((key.0, key.1, model.clone()));
+        }
+        Ok(model)
+    }
+
     /// Loads and optimises the ONNX model in `bytes` (weights must be embedded).
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, ModelError> {
         if bytes.is_empty() {
