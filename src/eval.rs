@@ -157,3 +157,59 @@ pub fn bench(
     }
     Ok(BenchReport::new(env_name, planner.name(), &per_step, trials, start.elapsed().as_secs_f64()))
 }
+
+/// Runs one trial of LSP with the stress estimator `estimator` (see
+/// [`crate::estimate::stress_estimator`]); the record's planner is `lsp:<estimator>`.
+pub fn run_stress_trial(source: &WorldSource, seed: u64, estimator: &str, config: SimConfig) -> Result<TrialRecord, String> {
+    let world = source.world(seed).map_err(|e| e.to_string())?;
+    let stress = crate::estimate::stress_estimator(estimator, &world, seed, config.inflation_m)?;
+    let planner = crate::plan::lsp::LspPlanner::new("lsp", &world, &config, stress);
+    let mut trial = Trial::with_planner(world, Box::new(planner), config).map_err(|e| e.to_string())?;
+    let stats = trial.run();
+    Ok(TrialRecord {
+        seed,
+        planner: format!("lsp:{estimator}"),
+        success: stats.success,
+        cost_cells: stats.cost_cells,
+        cost_m: stats.cost_m,
+        steps: stats.steps,
+        failure: stats.failure,
+    })
+}
+
+/// One planner's (or stress estimator's) soak results.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SoakSummary {
+    /// Trials run.
+    pub trials: usize,
+    /// Seeds and reasons of failed trials.
+    pub failures: Vec<(u64, String)>,
+    /// Largest cost / Known's cost on the same seed, and that seed.
+    pub worst_ratio_to_known: (f64, u64),
+    /// Most steps of a trial, and that seed.
+    pub longest_trial_steps: (u32, u64),
+}
+
+/// Summarises soak `records` against Known's records of the same seeds.
+pub fn summarise_soak(records: &[TrialRecord], known: &[TrialRecord]) -> BTreeMap<String, SoakSummary> {
+    let known_cost: BTreeMap<u64, f64> = known.iter().map(|r| (r.seed, r.cost_cells)).collect();
+    let mut out: BTreeMap<String, SoakSummary> = BTreeMap::new();
+    for r in records {
+        let s = out.entry(r.planner.clone()).or_insert(SoakSummary { trials: 0, failures: Vec::new(), worst_ratio_to_known: (0.0, r.seed), longest_trial_steps: (0, r.seed) });
+        s.trials += 1;
+        if let Some(f) = &r.failure {
+            s.failures.push((r.seed, f.clone()));
+        }
+        let ratio = r.cost_cells / known_cost.get(&r.seed).copied().unwrap_or(f64::NAN).max(1e-9);
+        if ratio > s.worst_ratio_to_known.0 {
+            s.worst_ratio_to_known = (ratio, r.seed);
+        }
+        if r.steps > s.longest_trial_steps.0 {
+            s.longest_trial_steps = (r.steps, r.seed);
+        }
+    }
+    for s in out.values_mut() {
+        s.failures.sort();
+    }
+    out
+}

@@ -167,3 +167,22 @@ fn university_floors_from_the_embedded_set_and_from_files() {
         assert!(String::from_utf8_lossy(&out.stderr).contains(expected), "{args:?}");
     }
 }
+
+#[test]
+fn soak_reports_every_item_against_known() {
+    let out = cli(&["soak", "--env", "jintersection", "--planners", "optimistic", "--estimators", "ps=1,nan", "--seeds", "0..4", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let items = report["items"].as_object().unwrap();
+    assert_eq!(items.keys().map(String::as_str).collect::<Vec<_>>(), ["known", "lsp:nan", "lsp:ps=1", "optimistic"]);
+    for (name, s) in items {
+        assert_eq!(s["trials"], 4, "{name}");
+        assert_eq!(s["failures"].as_array().unwrap().len(), 0, "{name}");
+        let ratio = s["worst_ratio_to_known"][0].as_f64().unwrap();
+        // Known against itself is exactly 1; nothing beats the planner that sees the whole map.
+        if name == "known" { assert_eq!(ratio, 1.0) } else { assert!(ratio >= 1.0, "{name}: {ratio}") }
+        assert!(s["longest_trial_steps"][0].as_u64().unwrap() > 50);
+    }
+    let bad = cli(&["soak", "--estimators", "psychic", "--seeds", "0..1"]);
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("unknown \"psychic\""));
+}

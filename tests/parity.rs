@@ -3,6 +3,8 @@
 //! Regenerate after an intended change of behaviour: `LSP_GNN_BLESS=1 cargo test --test parity`.
 
 use lsp_gnn::env::EnvKind;
+use lsp_gnn::estimate::learned::ModelKind;
+use lsp_gnn::estimate::models::embedded;
 use lsp_gnn::eval::{run_trial, WorldSource};
 use lsp_gnn::plan::PlannerKind;
 use lsp_gnn::sim::SimConfig;
@@ -14,8 +16,9 @@ fn native_results() -> Value {
     let mut trials = Vec::new();
     for kind in EnvKind::SYNTHETIC {
         for seed in [3u64, 8] {
-            // Learned planners where a model is embedded (J-Intersection so far).
-            let planners: &[PlannerKind] = if kind == EnvKind::JIntersection { &PlannerKind::ALL } else { &PlannerKind::MODEL_FREE };
+            // Learned planners where models are embedded.
+            let learned = embedded(kind, ModelKind::Gnn).is_some() && embedded(kind, ModelKind::Local).is_some();
+            let planners: &[PlannerKind] = if learned { &PlannerKind::ALL } else { &PlannerKind::MODEL_FREE };
             for &planner in planners {
                 let r = run_trial(&WorldSource::Generated(kind), seed, planner, SimConfig::default()).unwrap();
                 trials.push(json!({"env": kind.name(), "seed": seed, "planner": planner.name(),

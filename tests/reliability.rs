@@ -2,9 +2,8 @@
 //! adversarial (ps = 1 exactly on dead ends) — the robot reaches the goal within the travel
 //! budget on every seed of every environment.
 
-use lsp_gnn::env::{EnvKind, World};
-use lsp_gnn::estimate::oracle::OracleEstimator;
-use lsp_gnn::estimate::{ConstantEstimator, NanEstimator, RandomEstimator, SubgoalEstimator, SubgoalProperties};
+use lsp_gnn::env::EnvKind;
+use lsp_gnn::estimate::stress_estimator;
 use lsp_gnn::plan::lsp::LspPlanner;
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
@@ -15,19 +14,6 @@ use lsp_gnn::trial::Trial;
 fn seeds(kind: EnvKind) -> u64 {
     let default = if kind == EnvKind::JIntersection { 300 } else { 40 };
     std::env::var("LSP_GNN_RELIABILITY_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
-}
-
-fn estimator(name: &str, world: &World, seed: u64) -> Box<dyn SubgoalEstimator> {
-    let constant = |ps| Box::new(ConstantEstimator(SubgoalProperties { ps, rs: 50.0, re: 50.0 }));
-    match name {
-        "ps=0.5" => constant(0.5),
-        "ps=0" => constant(0.0),
-        "ps=1" => constant(1.0),
-        "random" => Box::new(RandomEstimator { seed, max_cost: 300.0 }),
-        "nan" => Box::new(NanEstimator),
-        "dead-ends" => Box::new(OracleEstimator::inverted(world, SimConfig::default().inflation_m)),
-        _ => unreachable!(),
-    }
 }
 
 fn check(kind: EnvKind, name: &'static str) {
@@ -41,7 +27,7 @@ fn check(kind: EnvKind, name: &'static str) {
                     let (mut failures, mut worst) = (Vec::new(), (0.0f64, 0u64));
                     for seed in (k..n).step_by(2) {
                         let world = kind.generate(seed).unwrap();
-                        let planner = LspPlanner::new("lsp", &world, &config, estimator(name, &world, seed));
+                        let planner = LspPlanner::new("lsp", &world, &config, stress_estimator(name, &world, seed, config.inflation_m).unwrap());
                         let mut trial = Trial::with_planner(world, Box::new(planner), config).unwrap();
                         let stats = trial.run();
                         if !stats.success {

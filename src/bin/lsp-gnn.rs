@@ -106,6 +106,29 @@ enum Command {
         #[command(flatten)]
         models: ModelArgs,
     },
+    /// The guarantee under load: many trials of planners and of LSP with stress estimators;
+    /// reports failures, the worst cost relative to Known and the longest trial.
+    Soak {
+        #[command(flatten)]
+        world: WorldArgs,
+        /// Comma-separated planners (Known always runs, as the reference).
+        #[arg(long, default_value = "optimistic,lsp-oracle")]
+        planners: String,
+        /// Comma-separated stress estimators for LSP: ps=0.5, ps=0, ps=1, random, nan, dead-ends (or none).
+        #[arg(long, default_value = "ps=0.5,ps=0,ps=1,random,nan,dead-ends")]
+        estimators: String,
+        /// Half-open seed range A..B.
+        #[arg(long, default_value = "0..100")]
+        seeds: String,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        #[command(flatten)]
+        models: ModelArgs,
+    },
     /// Pack amrl vector maps into the embedded floor file (src/env/floors.bin).
     PackFloors {
         /// Directory of NAME.vectormap.json files.
@@ -313,6 +336,72 @@ fn eval(args: EvalArgs) -> Result<()> {
     Ok(())
 }
 
+fn soak(world: &WorldArgs, planners: &str, estimators: &str, seeds: &str, json: bool, threads: Option<usize>, models: &ModelArgs) -> Result<()> {
+    let (env_name, source, config) = world.source()?;
+    let mut planners = parse_planners(planners)?;
+    planners.retain(|&p| p != PlannerKind::Known);
+    let estimators: Vec<&str> = estimators.split(',').map(str::trim).filter(|s| !s.is_empty() && *s != "none").collect();
+    for e in &estimators {
+        if !lsp_gnn::estimate::STRESS_ESTIMATORS.contains(e) {
+            bail!("--estimators: unknown {e:?} (expected: {})", lsp_gnn::estimate::STRESS_ESTIMATORS.join(", "));
+        }
+    }
+    let [a, b] = parse_seeds(seeds)?;
+    let models = models.load()?;
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
+    }
+    // Jobs: Known, each planner and each stress estimator, for every seed.
+    let items: Vec<Result<PlannerKind, &str>> =
+        std::iter::once(Ok(PlannerKind::Known)).chain(planners.iter().map(|&p| Ok(p))).chain(estimators.iter().map(|&e| Err(e))).collect();
+    let jobs: Vec<(u64, &Result<PlannerKind, &str>)> = (a..b).flat_map(|s| items.iter().map(move |i| (s, i))).collect();
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
+    let start = std::time::Instant::now();
+    // A panic anywhere is caught and counted: the soak reports it instead of dying.
+    let records: Vec<TrialRecord> = jobs
+        .par_iter()
+        .map(|&(seed, item)| {
+            let name = match item {
+                Ok(p) => p.name().to_string(),
+                Err(e) => format!("lsp:{e}"),
+            };
+            let run = std::panic::catch_unwind(|| match item {
+                Ok(p) => run_trial_with(&source, seed, *p, config, &models).map_err(|e| e.to_string()),
+                Err(e) => lsp_gnn::eval::run_stress_trial(&source, seed, e, config),
+            });
+            bar.inc(1);
+            match run {
+                Ok(Ok(r)) => Ok(r),
+                Ok(Err(e)) => Err(anyhow::anyhow!("seed {seed}, {name}: {e}")),
+                Err(_) => Ok(TrialRecord { seed, planner: name, success: false, cost_cells: 0.0, cost_m: 0.0, steps: 0, failure: Some("panicked".into()) }),
+            }
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    let known: Vec<TrialRecord> = records.iter().filter(|r| r.planner == "known").cloned().collect();
+    let summary = lsp_gnn::eval::summarise_soak(&records, &known);
+    let seconds = start.elapsed().as_secs_f64();
+    if json {
+        println!("{}", serde_json::json!({"env": env_name, "seeds": [a, b], "seconds": seconds, "items": summary}));
+    } else {
+        println!("{env_name}, seeds {a}..{b}: {} trials in {seconds:.1} s", records.len());
+        println!("{:<16} {:>7} {:>9} {:>22} {:>20}", "planner", "trials", "failures", "worst cost / Known", "longest trial");
+        for (name, s) in &summary {
+            let (ratio, rs) = s.worst_ratio_to_known;
+            let (steps, ls) = s.longest_trial_steps;
+            println!("{name:<16} {:>7} {:>9} {ratio:>13.2}× (seed {rs:>4}) {steps:>7} steps (seed {ls})", s.trials, s.failures.len());
+            for (seed, reason) in s.failures.iter().take(5) {
+                println!("  seed {seed} failed: {reason}");
+            }
+        }
+    }
+    if summary.values().any(|s| !s.failures.is_empty()) {
+        bail!("the soak had failures");
+    }
+    Ok(())
+}
+
 fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &PathBuf, threads: Option<usize>) -> Result<()> {
     use std::io::Write;
     let kind = EnvKind::parse(env)?;
@@ -406,6 +495,9 @@ fn main() -> Result<()> {
                 println!("{name:<10} {:>10.3} {:>10.3} {:>10.3}", s.median_ms, s.p90_ms, s.max_ms);
             }
             Ok(())
+        }
+        Command::Soak { world, planners, estimators, seeds, json, threads, models } => {
+            soak(&world, &planners, &estimators, &seeds, json, threads, &models)
         }
         Command::PackFloors { dir, out } => {
             let floors = lsp_gnn::env::university::read_vector_maps(&dir).map_err(anyhow::Error::msg)?;
