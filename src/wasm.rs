@@ -3,7 +3,7 @@
 
 use crate::env::map_json::{self, Encoding};
 use crate::env::{EnvKind, World};
-use crate::plan::PlannerKind;
+use crate::plan::{Models, PlannerKind};
 use crate::sim::SimConfig;
 use crate::trial::Trial;
 use serde::Serialize;
@@ -111,6 +111,24 @@ impl Session {
         let config_value = config_from(config)?;
         let world = map_json::from_json(map, config_value.inflation_m).map_err(|e| JsError::new(&e.to_string()))?;
         Self::on_world_with(world, planner, config_value, None)
+    }
+
+    /// Like the constructor, with a learned planner (`"lsp-gnn"` or `"lsp-local"`) running the
+    /// ONNX model in `model` (bytes; the contract is in the README) instead of the embedded one.
+    #[wasm_bindgen(js_name = withModel)]
+    pub fn with_model(env: &str, seed: f64, planner: &str, model: &[u8], config: JsValue) -> Result<Session, JsError> {
+        let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
+        let planner_kind = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
+        let bytes: std::sync::Arc<[u8]> = model.into();
+        let models = match planner_kind {
+            PlannerKind::LspGnn => Models { gnn: Some(bytes), local: None },
+            PlannerKind::LspLocal => Models { gnn: None, local: Some(bytes) },
+            other => return Err(JsError::new(&format!("planner {} takes no model (give lsp-gnn or lsp-local)", other.name()))),
+        };
+        let world = kind.generate(seed_from(seed)?).map_err(|e| JsError::new(&e.to_string()))?;
+        let config = if config.is_undefined() || config.is_null() { kind.sim_config() } else { config_from(config)? };
+        let trial = Trial::with_models(world, planner_kind, config, Some(kind), &models).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Session { trial })
     }
 
     fn on_world_with(world: World, planner: &str, config: SimConfig, env: Option<EnvKind>) -> Result<Session, JsError> {

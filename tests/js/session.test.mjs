@@ -125,3 +125,15 @@ test('university floors run in wasm with their own robot', () => {
   assert.ok(stats.costM >= 40 - 0.2, `${stats.costM} m`);
   session.free();
 });
+
+test('a learned planner runs a model given as bytes, and bad bytes are an error', () => {
+  const bytes = readFileSync(new URL('../../models/jintersection-gnn.onnx', import.meta.url));
+  const given = new lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes, undefined);
+  const embedded = new lsp.Session('jintersection', 3, 'lsp-gnn', undefined);
+  // The same model as the embedded one: the same trial.
+  assert.deepEqual(given.run(undefined), embedded.run(undefined));
+  given.free();
+  embedded.free();
+  assert.throws(() => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes.subarray(0, 100), undefined), /lsp-gnn model/);
+  assert.throws(() => lsp.Session.withModel('jintersection', 3, 'known', bytes, undefined), /takes no model/);
+});
