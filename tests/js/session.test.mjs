@@ -128,7 +128,7 @@ test('university floors run in wasm with their own robot', () => {
 
 test('a learned planner runs a model given as bytes, and bad bytes are an error', () => {
   const bytes = readFileSync(new URL('../../models/jintersection-gnn.onnx', import.meta.url));
-  const given = new lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes, undefined);
+  const given = lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes, undefined);
   const embedded = new lsp.Session('jintersection', 3, 'lsp-gnn', undefined);
   // The same model as the embedded one: the same trial.
   assert.deepEqual(given.run(undefined), embedded.run(undefined));
