@@ -1,6 +1,7 @@
 //! Frontiers and subgoals (paper §IV). A *frontier cell* is an unknown cell 8-adjacent to observed
-//! free space that the robot can reach; frontier cells within 2 cells of each other (Chebyshev)
-//! form one *frontier*, so 1–2 cell gaps do not split it; each frontier is one *subgoal*, placed at
+//! free space that the robot can reach; 8-connected frontier cells form one *frontier*, and
+//! fragments of fewer than 4 cells join the frontier within 2 cells (Chebyshev) of them, so 1–2
+//! cell gaps do not leave stray subgoals; each frontier is one *subgoal*, placed at
 //! its reachable cell nearest the frontier's mean. Subgoals keep their id while their frontier
 //! persists.
 //!
@@ -18,8 +19,10 @@ use crate::grid::Grid;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-/// How far apart (Chebyshev, cells) two frontier cells may be and still join one frontier.
+/// How far apart (Chebyshev, cells) a fragment of a frontier may be and still join it.
 pub const GROUPING_GAP: i64 = 2;
+/// Frontier components smaller than this join a neighbour across a gap (see [`group`]).
+pub const SMALL_FRONTIER: usize = 4;
 
 /// One subgoal: a frontier the robot can leave known space through.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -244,44 +247,90 @@ fn count_shared(a: &[usize], b: &[usize]) -> usize {
     n
 }
 
-/// Groups `cells` (row-major, ascending) into components whose members are within
-/// [`GROUPING_GAP`] cells (Chebyshev) of another member. Each group is sorted ascending.
+/// Groups `cells` (row-major, ascending) into frontiers: 8-connected components, then each small
+/// component (fewer than [`SMALL_FRONTIER`] cells: a fragment cut off by a 1–2 cell gap) joins
+/// the component of the nearest other cell within [`GROUPING_GAP`] (Chebyshev). Large components
+/// never join each other across a gap: where a hallway's frontier ends a cell or two from a door's
+/// (at a wall corner), they stay two subgoals instead of one placed in the door. Each group is
+/// sorted ascending.
 pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
     let mut label = vec![u32::MAX; width * height];
-    let mut is_cell = vec![false; width * height];
-    for &c in cells {
-        is_cell[c] = true;
-    }
-    let mut groups = Vec::new();
+    let mut components: Vec<Vec<usize>> = Vec::new();
     let mut stack = Vec::new();
+    let within = |c: usize, r: i64| {
+        let (x, y) = ((c % width) as i64, (c / width) as i64);
+        (-r..=r)
+            .flat_map(move |dy| (-r..=r).map(move |dx| (x + dx, y + dy)))
+            .filter(move |&(nx, ny)| nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height)
+            .map(move |(nx, ny)| ny as usize * width + nx as usize)
+    };
+    for &c in cells {
+        label[c] = u32::MAX - 1; // a frontier cell not yet in a component
+    }
     for &start in cells {
-        if label[start] != u32::MAX {
+        if label[start] != u32::MAX - 1 {
             continue;
         }
-        let id = groups.len() as u32;
+        let id = components.len() as u32;
         let mut members = vec![];
         label[start] = id;
         stack.push(start);
         while let Some(c) = stack.pop() {
             members.push(c);
+            for n in within(c, 1) {
+                if label[n] == u32::MAX - 1 {
+                    label[n] = id;
+                    stack.push(n);
+                }
+            }
+        }
+        components.push(members);
+    }
+    // Small components join the component of their nearest cell across a gap (union-find, so
+    // chains of fragments end up together).
+    let mut parent: Vec<usize> = (0..components.len()).collect();
+    fn root(parent: &mut [usize], mut k: usize) -> usize {
+        while parent[k] != k {
+            parent[k] = parent[parent[k]];
+            k = parent[k];
+        }
+        k
+    }
+    for k in 0..components.len() {
+        if components[k].len() >= SMALL_FRONTIER {
+            continue;
+        }
+        let mut best: Option<(i64, usize)> = None;
+        for &c in &components[k] {
             let (x, y) = ((c % width) as i64, (c / width) as i64);
-            for dy in -GROUPING_GAP..=GROUPING_GAP {
-                for dx in -GROUPING_GAP..=GROUPING_GAP {
-                    let (nx, ny) = (x + dx, y + dy);
-                    if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
-                        continue;
-                    }
-                    let n = ny as usize * width + nx as usize;
-                    if is_cell[n] && label[n] == u32::MAX {
-                        label[n] = id;
-                        stack.push(n);
+            for n in within(c, GROUPING_GAP) {
+                let other = label[n];
+                if other < u32::MAX - 1 && other as usize != k {
+                    let d = (n % width) as i64 - x;
+                    let e = (n / width) as i64 - y;
+                    let dist = d.abs().max(e.abs());
+                    if best.is_none_or(|(bd, bo)| (dist, other as usize) < (bd, bo)) {
+                        best = Some((dist, other as usize));
                     }
                 }
             }
         }
-        members.sort_unstable();
-        groups.push(members);
+        if let Some((_, other)) = best {
+            let (a, b) = (root(&mut parent, k), root(&mut parent, other));
+            parent[a.max(b)] = a.min(b);
+        }
     }
+    let mut merged: Vec<Vec<usize>> = vec![Vec::new(); components.len()];
+    for k in 0..components.len() {
+        let r = root(&mut parent, k);
+        let part = std::mem::take(&mut components[k]);
+        merged[r].extend(part);
+    }
+    let mut groups: Vec<Vec<usize>> = merged.into_iter().filter(|g| !g.is_empty()).collect();
+    for g in &mut groups {
+        g.sort_unstable();
+    }
+    groups.sort_by_key(|g| g[0]);
     groups
 }
 
@@ -321,6 +370,21 @@ mod tests {
         assert_eq!(subgoals[0].cells, vec![8, 13, 18]);
         // From (1,1): two steps right-down-ish: (1,1)->(2,2)? no: (1,1)->(2,1)->(3,2) = 70 + 99.
         assert_eq!(subgoals[0].robot_distance, STRAIGHT + DIAGONAL);
+    }
+
+    #[test]
+    fn long_frontiers_stay_apart_across_a_gap_fragments_join() {
+        let w = 12;
+        let at = |x: usize, y: usize| y * w + x;
+        // A hallway's frontier (x = 8, y = 0..6) ends two cells from a door's (y = 7, x = 2..7):
+        // two frontiers. A 2-cell fragment (x = 10, y = 2..4) one cell off the first joins it.
+        let mut cells: Vec<usize> = (0..6).map(|y| at(8, y)).chain((2..7).map(|x| at(x, 7))).chain([at(10, 2), at(10, 3)]).collect();
+        cells.sort_unstable();
+        let groups = group(&cells, w, 10);
+        assert_eq!(groups.len(), 2, "{groups:?}");
+        let hallway = groups.iter().find(|g| g.contains(&at(8, 0))).unwrap();
+        assert!(hallway.contains(&at(10, 2)) && hallway.contains(&at(10, 3)) && !hallway.contains(&at(6, 7)));
+        assert_eq!(hallway.len(), 8);
     }
 
     #[test]
