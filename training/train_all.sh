@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Data → models → parity fixtures for every environment, as committed in models/.
+# Run from the repository root: bash training/train_all.sh [DATA_DIR]
+# (needs the Python packages of training/requirements.txt and a release build of the CLI).
+set -euo pipefail
+data=${1:-/tmp/lsp-gnn-data}
+mkdir -p "$data"
+cargo build --release
+cli=./target/release/lsp-gnn
+
+# name  train seeds  val seeds    sample  gnn steps  batch  local steps
+plan=(
+  "jintersection 0..400   5000..5060   0.25 2000  32 2000"
+  "hallway       0..2000  20000..20100 0.2  24000 48 16000"
+  "university    0..600   20000..20060 0.2  16000 32 16000"
+)
+for row in "${plan[@]}"; do
+  read -r env train val sample gnn_steps batch local_steps <<<"$row"
+  $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
+  $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
+  python3 training/train.py --model gnn --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
+    --steps "$gnn_steps" --batch "$batch" --out "models/$env-gnn.onnx" | tee "$data/$env-gnn.log"
+  python3 training/train.py --model local --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
+    --steps "$local_steps" --out "models/$env-local.onnx" | tee "$data/$env-local.log"
+  python3 training/make_fixture.py "$env" "$data/$env-val.jsonl.gz"
+done
