@@ -1,0 +1,49 @@
+"""The export form of LSP-GNN (plain-torch GATv2 over a padded neighbour table, what tract runs)
+equals the training form (PyG's GATv2Conv) on random graphs with random weights.
+
+python3 training/test_export.py — prints SKIPPED (and exits 0) when torch or torch-geometric is
+not installed, so the README test command can run it everywhere without installing torch."""
+import sys
+import unittest
+
+try:
+    import torch
+    from models import ExportLspGnn, LspGnn, neighbour_table
+except ImportError as missing:  # torch is a 2.8 GB install: the tests do not require it
+    print(f"SKIPPED training/test_export.py: {missing}")
+    sys.exit(0)
+
+
+def random_graph(n, e, generator):
+    src = torch.randint(0, n, (e,), generator=generator)
+    dst = torch.randint(0, n, (e,), generator=generator)
+    keep = src != dst
+    edge_index = torch.stack([torch.cat([src[keep], dst[keep]]), torch.cat([dst[keep], src[keep]])])
+    edge_attr = torch.rand(edge_index.shape[1], 1, generator=generator)
+    x = torch.rand(n, 6, generator=generator)
+    return x, edge_index, edge_attr
+
+
+class ExportMatchesTraining(unittest.TestCase):
+    def test_random_graphs(self):
+        generator = torch.Generator().manual_seed(7)
+        torch.manual_seed(7)
+        model = LspGnn().eval()
+        # Non-trivial BatchNorm statistics, so the copied layers are exercised.
+        for module in model.modules():
+            if isinstance(module, torch.nn.BatchNorm1d):
+                module.running_mean.uniform_(-0.5, 0.5)
+                module.running_var.uniform_(0.5, 2.0)
+        exported = ExportLspGnn(model).eval()
+        with torch.no_grad():
+            for n, e in [(2, 1), (9, 20), (60, 150), (200, 400)]:
+                x, edge_index, edge_attr = random_graph(n, e, generator)
+                expected = model(x, edge_index, edge_attr)
+                nbr, eattr, mask = neighbour_table(n, edge_index, edge_attr)
+                got = exported(x, nbr, eattr, mask)
+                self.assertEqual(got.shape, (n, 3))
+                self.assertLess((got - expected).abs().max().item(), 1e-5, f"{n} nodes")
+
+
+if __name__ == "__main__":
+    unittest.main()
