@@ -23,7 +23,9 @@ const nativeOut = execFileSync(
   { encoding: "utf8", stdio: ["ignore", "pipe", "inherit"] },
 );
 const native = JSON.parse(nativeOut);
-const wasm = createRequire(import.meta.url)("../pkg-node/lsp_gnn.js").bench(values.env, values.planner, a, b);
+const lsp = createRequire(import.meta.url)("../pkg-node/lsp_gnn.js");
+const wasm = lsp.bench(values.env, values.planner, a, b);
+wasm.memory_bytes = lsp.memoryBytes();
 
 if (values.json) {
   console.log(JSON.stringify({ native, wasm }));
@@ -36,5 +38,6 @@ if (values.json) {
     console.log(`${stage.padEnd(10)} ${n.median_ms.toFixed(3).padStart(8)} / ${n.p90_ms.toFixed(3).padStart(7)} ${w.median_ms.toFixed(3).padStart(9)} / ${w.p90_ms.toFixed(3).padStart(7)}   ${ratio}`);
   }
   console.log(`trials/s: native ${native.trials_per_s.toFixed(2)}, wasm ${wasm.trials_per_s.toFixed(2)}`);
+  console.log(`wasm linear memory after the run (its peak): ${(wasm.memory_bytes / 2 ** 20).toFixed(1)} MiB`);
 }
 if (native.steps !== wasm.steps) throw new Error(`native took ${native.steps} steps, wasm ${wasm.steps}: the runs differ`);

@@ -321,3 +321,10 @@ pub fn bench(env: &str, planner: &str, seed_start: f64, seed_end: f64) -> Result
         .map_err(|e| JsError::new(&e.to_string()))?;
     to_js(&report)
 }
+
+/// Bytes of the module's linear memory. Wasm memory only grows, so after a trial this is the
+/// peak the trial needed (plus the module's static data).
+#[wasm_bindgen(js_name = memoryBytes)]
+pub fn memory_bytes() -> f64 {
+    (core::arch::wasm32::memory_size(0) * 65536) as f64
+}
