@@ -12,8 +12,8 @@ const screenshots = fileURLToPath(new URL('./screenshots', import.meta.url));
 const executablePath = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 let server, browser, base;
 const ALL = ['known', 'optimistic', 'lsp-local', 'lsp-gnn', 'lsp-oracle'];
-// Learned models exist for J-Intersection only so far; their hallway panels say so.
-const AVAILABLE = { jintersection: ALL, hallway: ['known', 'optimistic', 'lsp-oracle'] };
+// Every environment has its learned models embedded.
+const AVAILABLE = { jintersection: ALL, hallway: ALL };
 
 before(async () => {
   assert.ok(existsSync(`${root}/pkg/lsp_gnn.js`), 'www/pkg is missing: run `npm run build:web` first');
@@ -89,7 +89,7 @@ for (const env of ['jintersection', 'hallway']) {
     assert.ok(optimistic >= known, `Optimistic ${optimistic} is not cheaper than Known ${known}`);
     const lsp = Number(await page.locator('[data-planner="lsp-oracle"] .cost').textContent());
     assert.ok(lsp <= 1.05 * known + 1, `LSP with perfect predictions ${lsp} is within 5% of Known ${known}`);
-    if (PLANNERS.includes('lsp-gnn')) {
+    if (env === 'jintersection') {
       const gnn = Number(await page.locator('[data-planner="lsp-gnn"] .cost').textContent());
       assert.ok(gnn <= 1.05 * known + 1, `LSP-GNN ${gnn} is within 5% of Known ${known}`);
     }
