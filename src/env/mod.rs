@@ -5,6 +5,7 @@ pub mod floor;
 pub mod hallway;
 pub mod jintersection;
 pub mod map_json;
+pub mod procedural_floor;
 pub mod semantics;
 pub mod university;
 

@@ -1,5 +1,6 @@
 //! The University Building environment (paper §VI-C): real floors of university buildings
-//! (`../shared/maps/amrl-vectormaps`, embedded as `floors.bin`), rasterised at
+//! (`../shared/maps/amrl-vectormaps`, embedded as `floors.bin`) and procedural floors
+//! ([`super::procedural_floor`], a quarter of the seeds), rasterised at
 //! [`RESOLUTION_M`], labelled hallway / room ([`super::semantics`]), cluttered with
 //! furniture-like obstacles in rooms, with a start and goal far apart — all drawn from the seed.
 //!
@@ -149,8 +150,16 @@ pub fn floor_plan(name: &str) -> Result<&'static FloorPlan, WorldError> {
         .map_err(Clone::clone)
 }
 
-/// The world of `seed`: a training floor picked by the seed, cluttered, start and goal drawn.
+/// Every fourth seed (on average) builds a procedural floor instead of a real one.
+pub const PROCEDURAL_SHARE: f64 = 0.25;
+
+/// The world of `seed`: a training floor or (a quarter of seeds) a procedural floor, picked by
+/// the seed, cluttered, start and goal drawn.
 pub fn generate(seed: u64) -> Result<World, WorldError> {
+    if ChaCha8Rng::seed_from_u64(seed ^ 0x5052_4f43_4544).random_bool(PROCEDURAL_SHARE) {
+        // Procedural floors come labelled: nothing to derive.
+        return world_on(&super::procedural_floor::generate(seed), seed);
+    }
     generate_on(&training_floors(), seed)
 }
 
