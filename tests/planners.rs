@@ -126,3 +126,53 @@ fn learned_planners_on_unseen_jintersection_seeds() {
     assert!(gnn <= 1.03 * known, "LSP-GNN {gnn} vs Known {known}");
     assert!(local >= 1.2 * known, "LSP-Local {local} should be far above Known {known}");
 }
+
+#[test]
+fn learned_planners_on_unseen_hallway_seeds() {
+    // Paper Table II: LSP-GNN 141 vs non-learned 206 and LSP-Local 236. Seeds 10000.. are
+    // disjoint from the training seeds (0..2000).
+    let source = WorldSource::Generated(EnvKind::ParallelHallway);
+    let costs = |planner| -> Vec<f64> {
+        std::thread::scope(|scope| {
+            let halves: Vec<_> = [10_000u64..10_010, 10_010..10_020]
+                .into_iter()
+                .map(|seeds| {
+                    let source = &source;
+                    scope.spawn(move || {
+                        seeds
+                            .map(|seed| {
+                                let r = run_trial(source, seed, planner, SimConfig::default()).unwrap();
+                                assert!(r.success, "{planner:?} seed {seed}: {:?}", r.failure);
+                                r.cost_cells
+                            })
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            halves.into_iter().flat_map(|h| h.join().unwrap()).collect()
+        })
+    };
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (optimistic, gnn, local) = (costs(PlannerKind::Optimistic), costs(PlannerKind::LspGnn), costs(PlannerKind::LspLocal));
+    let (o, g, l) = (mean(&optimistic), mean(&gnn), mean(&local));
+    assert!(g <= 0.8 * o, "LSP-GNN {g} should be well below Optimistic {o}");
+    assert!(g < l, "LSP-GNN {g} should be below LSP-Local {l}");
+}
+
+#[test]
+fn every_planner_reaches_the_goal_on_held_out_university_floors() {
+    use lsp_gnn::env::university::HELD_OUT;
+    let source = WorldSource::Floors(HELD_OUT.to_vec());
+    let config = EnvKind::University.sim_config();
+    std::thread::scope(|scope| {
+        for planner in PlannerKind::ALL {
+            let source = &source;
+            scope.spawn(move || {
+                for seed in 0..4 {
+                    let r = lsp_gnn::eval::run_trial(source, seed, planner, config).unwrap();
+                    assert!(r.success, "{planner:?} seed {seed}: {:?}", r.failure);
+                }
+            });
+        }
+    });
+}

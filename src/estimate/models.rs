@@ -6,9 +6,11 @@ use crate::env::EnvKind;
 
 /// The embedded model of `kind` trained for `env`, if there is one.
 pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
-    match (env, kind) {
-        (EnvKind::JIntersection, ModelKind::Gnn) => Some(include_bytes!("../../models/jintersection-gnn.onnx")),
-        (EnvKind::JIntersection, ModelKind::Local) => Some(include_bytes!("../../models/jintersection-local.onnx")),
-        _ => None,
-    }
+    Some(match (env, kind) {
+        (EnvKind::JIntersection, ModelKind::Gnn) => include_bytes!("../../models/jintersection-gnn.onnx"),
+        (EnvKind::JIntersection, ModelKind::Local) => include_bytes!("../../models/jintersection-local.onnx"),
+        (EnvKind::ParallelHallway, ModelKind::Gnn) => include_bytes!("../../models/hallway-gnn.onnx"),
+        (EnvKind::ParallelHallway, ModelKind::Local) => include_bytes!("../../models/hallway-local.onnx"),
+        (EnvKind::University, _) => return None,
+    })
 }

@@ -1,12 +1,16 @@
 //! Shared by `tests/model_parity.rs` (native) and `tests/web.rs` (wasm): tract's outputs of an
-//! embedded model pair equal PyTorch's on the fixture graphs of its environment, within 1e-4.
+//! embedded model pair equal PyTorch's on the fixture graphs of its environment, within
+//! 1e-4 + 1e-4 × |value|.
 
 use lsp_gnn::env::EnvKind;
 use lsp_gnn::estimate::learned::{LearnedEstimator, ModelKind};
 use lsp_gnn::estimate::models::embedded;
 
 /// The fixtures written by `training/make_fixture.py`, one per environment with models.
-pub const FIXTURES: [(EnvKind, &str); 1] = [(EnvKind::JIntersection, include_str!("../fixtures/model_parity-jintersection.json"))];
+pub const FIXTURES: [(EnvKind, &str); 2] = [
+    (EnvKind::JIntersection, include_str!("../fixtures/model_parity-jintersection.json")),
+    (EnvKind::ParallelHallway, include_str!("../fixtures/model_parity-hallway.json")),
+];
 
 /// Checks both models of `env` against `fixture`; returns the number of outputs compared.
 pub fn check(env: EnvKind, fixture: &str) -> usize {
@@ -26,7 +30,11 @@ pub fn check(env: EnvKind, fixture: &str) -> usize {
             let got = model.outputs_of(&x, &local_x, &edges[0], &edges[1], &attr).unwrap();
             assert_eq!(got.len(), expected.len());
             for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
-                assert!((a - b).abs() <= 1e-4, "{env:?} {kind:?}: tract {a} vs torch {b}");
+                // f32 through eight layers summed in another order: 1e-4 plus 1e-4 of the value.
+                // The hallway GNN's outputs reach |15| (PyG and the export form already differ
+                // by 5e-5 in torch; tract by up to 2.7e-4 at -5.9): a logit off by 1e-3 moves
+                // ps by under 2.5e-4.
+                assert!((a - b).abs() <= 1e-4 + 1e-4 * b.abs(), "{env:?} {kind:?}: tract {a} vs torch {b}");
                 compared += 1;
             }
         }
