@@ -4,13 +4,14 @@
 use super::learned::ModelKind;
 use crate::env::EnvKind;
 
-/// The embedded model of `kind` trained for `env`, if there is one.
+/// The embedded model of `kind` trained for `env`.
 pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
     Some(match (env, kind) {
         (EnvKind::JIntersection, ModelKind::Gnn) => include_bytes!("../../models/jintersection-gnn.onnx"),
         (EnvKind::JIntersection, ModelKind::Local) => include_bytes!("../../models/jintersection-local.onnx"),
         (EnvKind::ParallelHallway, ModelKind::Gnn) => include_bytes!("../../models/hallway-gnn.onnx"),
         (EnvKind::ParallelHallway, ModelKind::Local) => include_bytes!("../../models/hallway-local.onnx"),
-        (EnvKind::University, _) => return None,
+        (EnvKind::University, ModelKind::Gnn) => include_bytes!("../../models/university-gnn.onnx"),
+        (EnvKind::University, ModelKind::Local) => include_bytes!("../../models/university-local.onnx"),
     })
 }

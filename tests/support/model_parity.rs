@@ -7,9 +7,10 @@ use lsp_gnn::estimate::learned::{LearnedEstimator, ModelKind};
 use lsp_gnn::estimate::models::embedded;
 
 /// The fixtures written by `training/make_fixture.py`, one per environment with models.
-pub const FIXTURES: [(EnvKind, &str); 2] = [
+pub const FIXTURES: [(EnvKind, &str); 3] = [
     (EnvKind::JIntersection, include_str!("../fixtures/model_parity-jintersection.json")),
     (EnvKind::ParallelHallway, include_str!("../fixtures/model_parity-hallway.json")),
+    (EnvKind::University, include_str!("../fixtures/model_parity-university.json")),
 ];
 
 /// Checks both models of `env` against `fixture`; returns the number of outputs compared.
