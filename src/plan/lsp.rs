@@ -186,6 +186,8 @@ impl Planner for LspPlanner {
         for &t in &targets {
             self.target_mask[t] = true;
         }
+        // The robot's own cell links the subgoals even when fresh walls put it in an inflated zone.
+        self.target_mask[robot] = true;
         let target_mask = &self.target_mask;
         let passable = |i: usize| target_mask[i];
         let mut between = vec![0.0; n * n];
@@ -203,6 +205,11 @@ impl Planner for LspPlanner {
             properties: props,
         };
         let (best_cost, mut order) = best_ordering(&problem);
+        if order.is_empty() {
+            // No ordering of finite cost (a subgoal cut off from the others): nearest first.
+            order = (0..n).collect();
+            order.sort_by(|&a, &b| problem.robot_distance[a].total_cmp(&problem.robot_distance[b]));
+        }
         // Stay with the subgoal chosen last step when the last step revealed nothing (no new
         // information, no change of mind: otherwise the robot can swing between two subgoals
         // forever as the nearest-two selection changes with its position), and else unless
@@ -213,7 +220,7 @@ impl Planner for LspPlanner {
             if order[0] != j {
                 let (stay_cost, stay_order) = best_ordering_from(&problem, j);
                 let nothing_new = observation.partial.newly_revealed.is_empty();
-                if nothing_new || stay_cost <= best_cost + self.switch_margin {
+                if !stay_order.is_empty() && (nothing_new || stay_cost <= best_cost + self.switch_margin) {
                     order = stay_order;
                 }
             }

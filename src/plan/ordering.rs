@@ -169,6 +169,17 @@ pub fn brute_force(problem: &OrderingProblem) -> (f64, Vec<usize>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn subgoals_cut_off_from_each_other_give_no_finite_order() {
+        // Both reachable from the robot, unreachable from each other: every order that visits
+        // both costs infinity, so the search returns no order and the planner falls back to the
+        // nearest subgoal (src/plan/lsp.rs).
+        let props = vec![SubgoalProperties { ps: 0.5, rs: 10.0, re: 10.0 }; 2];
+        let problem = OrderingProblem { robot_distance: vec![3.0, 5.0], between: vec![0.0, f64::INFINITY, f64::INFINITY, 0.0], properties: props };
+        assert!(best_ordering(&problem).1.is_empty());
+        assert!(best_ordering_from(&problem, 1).1.is_empty());
+    }
     use rand::{Rng, SeedableRng};
 
     fn random_problem(rng: &mut impl Rng, n: usize) -> OrderingProblem {
