@@ -1,8 +1,8 @@
 //! A 360° planar laser on a grid: which cells each beam passes through before a wall stops it.
 //!
 //! Beams are traced exactly through the grid (Amanatides–Woo traversal), so a beam visits every
-//! cell its line crosses, in order, up to the range. A beam stops at the first wall cell (which
-//! it reveals). Where a beam passes exactly through a cell corner it is stopped if either cell
+//! cell its line crosses, in order, up to the range. A beam stops at the first obstacle, which it
+//! reveals: a wall, or a cell outside the building (unknown in a true map, seen as a wall). Where a beam passes exactly through a cell corner it is stopped if either cell
 //! beside the corner is a wall, so no beam slips between two diagonal walls.
 
 use crate::env::Cell;
@@ -64,10 +64,11 @@ fn trace(truth: &Grid<Cell>, origin: Vec2, direction: Vec2, range: f32, reveal: 
             return;
         }
         if t_max_x == t_max_y {
-            // Through a corner: blocked if either side cell is a wall.
+            // Through a corner: blocked if either side cell is an obstacle (a wall, or the
+            // outside of the building, which a true map marks unknown).
             let mut blocked = false;
             for (cx, cy) in [(x + step_x, y), (x, y + step_y)] {
-                if inside(cx, cy) && truth[index(cx, cy)] == Cell::Wall {
+                if inside(cx, cy) && !truth[index(cx, cy)].is_free() {
                     reveal(index(cx, cy));
                     blocked = true;
                 }
@@ -91,7 +92,7 @@ fn trace(truth: &Grid<Cell>, origin: Vec2, direction: Vec2, range: f32, reveal: 
         }
         let cell = index(x, y);
         reveal(cell);
-        if truth[cell] == Cell::Wall {
+        if !truth[cell].is_free() {
             return;
         }
     }

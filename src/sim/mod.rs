@@ -81,10 +81,28 @@ impl PartialMap {
         let partial = &mut self.grid;
         let revealed = &mut self.newly_revealed;
         laser::scan(&world.grid, origin, range, config.beams, |cell| {
-            if partial[cell] == Cell::Unknown && world.grid[cell] != Cell::Unknown {
-                partial[cell] = world.grid[cell];
+            if partial[cell] == Cell::Unknown {
+                // The outside of the building (unknown in a true map) is seen as an obstacle.
+                partial[cell] = if world.grid[cell] == Cell::Unknown { Cell::Wall } else { world.grid[cell] };
                 revealed.push(cell);
             }
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::{Pose, World};
+    use glam::Vec2;
+
+    #[test]
+    fn the_outside_of_a_building_is_observed_as_a_wall_and_stops_beams() {
+        // One row: free, free, outside (unknown in the true map), free.
+        let grid = Grid::from_cells(4, 1, vec![Cell::HALLWAY, Cell::HALLWAY, Cell::Unknown, Cell::HALLWAY]).unwrap();
+        let world = World { grid, resolution: 0.4, start: Pose::at(Vec2::new(0.5, 0.5)), goal: Vec2::new(1.5, 0.5) };
+        let mut partial = PartialMap::new(&world);
+        partial.observe(&world, world.start.position, &SimConfig::default());
+        assert_eq!(partial.grid.cells(), &[Cell::HALLWAY, Cell::HALLWAY, Cell::Wall, Cell::Unknown]);
     }
 }
