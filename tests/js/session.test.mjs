@@ -90,9 +90,10 @@ test('a map exported as JSON runs again; bad inputs throw readable errors', () =
   map.goal = { x: 0.5, y: 0.5 };
   assert.throws(() => lsp.validateMap(JSON.stringify(map)), /goal \(0.5, 0.5\) is inside a wall/);
   assert.throws(() => new lsp.Session('hallway', 0, 'known', { step_m: -1 }), /step_m/);
-  assert.deepEqual(lsp.environments(), ['jintersection', 'hallway']);
+  assert.deepEqual(lsp.environments(), ['jintersection', 'hallway', 'university']);
   assert.deepEqual(lsp.planners(), ['known', 'optimistic', 'lsp-oracle', 'lsp-gnn', 'lsp-local']);
-  assert.throws(() => new lsp.Session('hallway', 0, 'lsp-gnn', undefined), /no lsp-gnn model for hallway/);
+  // A map file has no environment, so no embedded model to pick.
+  assert.throws(() => lsp.Session.fromMap(json, 'lsp-gnn', undefined), /lsp-gnn needs a trained model/);
 });
 
 test('bench times every planning step in wasm, stage by stage', () => {
