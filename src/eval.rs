@@ -62,6 +62,13 @@ pub struct TrialRecord {
     pub failure: Option<String>,
 }
 
+impl TrialRecord {
+    /// The record of a finished trial of `seed` by `planner`.
+    pub fn of(seed: u64, planner: String, stats: crate::trial::TrialStats) -> TrialRecord {
+        TrialRecord { seed, planner, success: stats.success, cost_cells: stats.cost_cells, cost_m: stats.cost_m, steps: stats.steps, failure: stats.failure }
+    }
+}
+
 /// Runs one trial to the end.
 pub fn run_trial(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig) -> Result<TrialRecord, TrialError> {
     run_trial_with(source, seed, planner, config, &Models::default())
@@ -70,16 +77,7 @@ pub fn run_trial(source: &WorldSource, seed: u64, planner: PlannerKind, config: 
 /// Like [`run_trial`], learned planners using `models` where given.
 pub fn run_trial_with(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig, models: &Models) -> Result<TrialRecord, TrialError> {
     let mut trial = Trial::with_models(source.world(seed)?, planner, config, source.env(), models)?;
-    let stats = trial.run();
-    Ok(TrialRecord {
-        seed,
-        planner: planner.name().to_string(),
-        success: stats.success,
-        cost_cells: stats.cost_cells,
-        cost_m: stats.cost_m,
-        steps: stats.steps,
-        failure: stats.failure,
-    })
+    Ok(TrialRecord::of(seed, planner.name().to_string(), trial.run()))
 }
 
 /// One planner's results over the seeds.
@@ -165,16 +163,7 @@ pub fn run_stress_trial(source: &WorldSource, seed: u64, estimator: &str, config
     let stress = crate::estimate::stress_estimator(estimator, &world, seed, config.inflation_m)?;
     let planner = crate::plan::lsp::LspPlanner::new("lsp", &world, &config, stress);
     let mut trial = Trial::with_planner(world, Box::new(planner), config).map_err(|e| e.to_string())?;
-    let stats = trial.run();
-    Ok(TrialRecord {
-        seed,
-        planner: format!("lsp:{estimator}"),
-        success: stats.success,
-        cost_cells: stats.cost_cells,
-        cost_m: stats.cost_m,
-        steps: stats.steps,
-        failure: stats.failure,
-    })
+    Ok(TrialRecord::of(seed, format!("lsp:{estimator}"), trial.run()))
 }
 
 /// One planner's (or stress estimator's) soak results.
