@@ -60,12 +60,14 @@ pub struct TrialRecord {
     pub steps: u32,
     /// The failure, if any.
     pub failure: Option<String>,
+    /// Plans whose predictions were unusable (NaN, a failed model) and explored without them.
+    pub estimate_failures: u32,
 }
 
 impl TrialRecord {
     /// The record of a finished trial of `seed` by `planner`.
     pub fn of(seed: u64, planner: String, stats: crate::trial::TrialStats) -> TrialRecord {
-        TrialRecord { seed, planner, success: stats.success, cost_cells: stats.cost_cells, cost_m: stats.cost_m, steps: stats.steps, failure: stats.failure }
+        TrialRecord { seed, planner, success: stats.success, cost_cells: stats.cost_cells, cost_m: stats.cost_m, steps: stats.steps, failure: stats.failure, estimate_failures: stats.estimate_failures }
     }
 }
 
@@ -95,6 +97,10 @@ pub struct PlannerSummary {
     pub costs_cells: Vec<f64>,
     /// Seeds and reasons of failed trials.
     pub failures: Vec<(u64, String)>,
+    /// Plans, over all trials, whose predictions were unusable (NaN, a failed model) and so
+    /// explored without them.
+    #[serde(default)]
+    pub estimate_failures: u64,
 }
 
 /// The `eval --json` object.
@@ -126,6 +132,7 @@ pub fn summarise(env: &str, seeds: [u64; 2], records: &[TrialRecord]) -> EvalRep
                 avg_cost_m: rs.iter().map(|r| r.cost_m).sum::<f64>() / n,
                 costs_cells: rs.iter().map(|r| r.cost_cells).collect(),
                 failures: rs.iter().filter_map(|r| r.failure.clone().map(|f| (r.seed, f))).collect(),
+                estimate_failures: rs.iter().map(|r| u64::from(r.estimate_failures)).sum(),
             };
             (name, summary)
         })

@@ -52,6 +52,10 @@ pub struct TrialStats {
     pub failure: Option<String>,
     /// The known shortest path, cells (the budget is a multiple of it).
     pub shortest_path_cells: f64,
+    /// Plans whose predictions were unusable (and so explored without them).
+    pub estimate_failures: u32,
+    /// The latest reason a plan's predictions were unusable.
+    pub estimate_error: Option<String>,
 }
 
 /// A running trial.
@@ -68,6 +72,8 @@ pub struct Trial {
     shortest_path_cells: f64,
     last_plan: Plan,
     stage_times: Option<StageTimes>,
+    estimate_failures: u32,
+    estimate_error: Option<String>,
 }
 
 impl Trial {
@@ -108,6 +114,8 @@ impl Trial {
             shortest_path_cells,
             last_plan: Plan::default(),
             stage_times: None,
+            estimate_failures: 0,
+            estimate_error: None,
         })
     }
 
@@ -161,6 +169,8 @@ impl Trial {
                 _ => None,
             },
             shortest_path_cells: self.shortest_path_cells,
+            estimate_failures: self.estimate_failures,
+            estimate_error: self.estimate_error.clone(),
         }
     }
 
@@ -201,6 +211,10 @@ impl Trial {
             resolution: self.world.resolution,
         };
         let planned = self.planner.plan(&observation);
+        if let Some(error) = self.planner.estimate_error() {
+            self.estimate_failures += 1;
+            self.estimate_error = Some(error.to_string());
+        }
         let planner_times = self.planner.stage_times();
         times.merge(&planner_times);
         times.add(Stage::Motion, clock.lap() - planner_times.total());

@@ -8,6 +8,7 @@ use crate::sim::SimConfig;
 use crate::trial::Trial;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 #[wasm_bindgen(start)]
 fn start() {
@@ -27,9 +28,64 @@ fn config_from(value: JsValue) -> Result<SimConfig, JsError> {
     if value.is_undefined() || value.is_null() {
         return Ok(SimConfig::default());
     }
+    if !value.is_object() || js_sys::Array::is_array(&value) {
+        return Err(JsError::new("config must be an object like { range_m: 12, step_m: 0.72 }"));
+    }
+    // serde-wasm-bindgen reads the declared fields only, so unknown keys are caught here.
+    for key in js_sys::Object::keys(value.unchecked_ref::<js_sys::Object>()).iter().filter_map(|k| k.as_string()) {
+        if !SimConfig::FIELDS.contains(&key.as_str()) {
+            return Err(JsError::new(&format!("config: unknown field {key:?}, expected one of {}", SimConfig::FIELDS.join(", "))));
+        }
+    }
     let config: SimConfig = serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("config: {e}")))?;
     config.validate().map_err(|e| JsError::new(&format!("config: {e}")))?;
     Ok(config)
+}
+
+// wasm-bindgen's glue trusts JS types: a number where `&str` or `&[u8]` is declared corrupts
+// memory instead of throwing. So every text and byte parameter arrives as a JsValue, checked here.
+
+/// `value` as text, or an error naming the parameter.
+fn text(value: &JsValue, what: &str) -> Result<String, JsError> {
+    value.as_string().ok_or_else(|| JsError::new(&format!("{what} must be a string (got {})", type_name(value))))
+}
+
+/// Like [`text`]; undefined and null are `None`.
+fn optional_text(value: &JsValue, what: &str) -> Result<Option<String>, JsError> {
+    if value.is_undefined() || value.is_null() { Ok(None) } else { text(value, what).map(Some) }
+}
+
+/// `value` as bytes (a Uint8Array), or an error naming the parameter.
+fn bytes(value: &JsValue, what: &str) -> Result<Vec<u8>, JsError> {
+    value
+        .dyn_ref::<js_sys::Uint8Array>()
+        .map(|array| array.to_vec())
+        .ok_or_else(|| JsError::new(&format!("{what} must be a Uint8Array (got {})", type_name(value))))
+}
+
+/// Like [`bytes`]; undefined and null are `None`.
+fn optional_bytes(value: &JsValue, what: &str) -> Result<Option<Vec<u8>>, JsError> {
+    if value.is_undefined() || value.is_null() { Ok(None) } else { bytes(value, what).map(Some) }
+}
+
+/// An f32 as the shortest decimal that reads back as it (0.4, not 0.4000000059604645).
+fn decimal(value: f32) -> f64 {
+    value.to_string().parse().unwrap_or(f64::from(value))
+}
+
+fn type_name(value: &JsValue) -> String {
+    value.js_typeof().as_string().unwrap_or_default()
+}
+
+/// The models of a learned planner given `model` bytes (none: the embedded ones).
+fn models_for(planner: PlannerKind, model: Option<Vec<u8>>) -> Result<Models, JsError> {
+    let Some(model) = model else { return Ok(Models::default()) };
+    let bytes: std::sync::Arc<[u8]> = model.into();
+    match planner {
+        PlannerKind::LspGnn => Ok(Models { gnn: Some(bytes), local: None }),
+        PlannerKind::LspLocal => Ok(Models { gnn: None, local: Some(bytes) }),
+        other => Err(JsError::new(&format!("planner {} takes no model (give lsp-gnn or lsp-local)", other.name()))),
+    }
 }
 
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
@@ -47,6 +103,8 @@ struct Stats {
     success: bool,
     failure: Option<String>,
     shortest_path_cells: f64,
+    estimate_failures: u32,
+    estimate_error: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -98,33 +156,59 @@ impl Session {
     /// `seed`, driven by `planner` (see `planners()`); `config` (optional) overrides the
     /// environment's robot: `{ beams, range_m, step_m, inflation_m, budget_factor }`.
     #[wasm_bindgen(constructor)]
-    pub fn new(env: &str, seed: f64, planner: &str, config: JsValue) -> Result<Session, JsError> {
-        let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "string")] env: JsValue,
+        seed: f64,
+        #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+        config: JsValue,
+    ) -> Result<Session, JsError> {
+        let (env, planner) = (text(&env, "env")?, text(&planner, "planner")?);
+        let kind = EnvKind::parse(&env).map_err(|e| JsError::new(&e.to_string()))?;
         let world = kind.generate(seed_from(seed)?).map_err(|e| JsError::new(&e.to_string()))?;
         let config = if config.is_undefined() || config.is_null() { kind.sim_config() } else { config_from(config)? };
-        Self::on_world_with(world, planner, config, Some(kind))
+        Self::on_world_with(world, &planner, config, Some(kind))
     }
 
-    /// A trial on a map in the JSON map format (see the README).
+    /// A trial on a map in the JSON map format (see the README). `env` (optional) names the
+    /// environment the map is like: its robot is the default `config` and its embedded models
+    /// drive the learned planners; `model` (optional, ONNX bytes) replaces the learned planner's
+    /// model.
     #[wasm_bindgen(js_name = fromMap)]
-    pub fn from_map(map: &str, planner: &str, config: JsValue) -> Result<Session, JsError> {
-        let config_value = config_from(config)?;
-        let world = map_json::from_json(map, config_value.inflation_m).map_err(|e| JsError::new(&e.to_string()))?;
-        Self::on_world_with(world, planner, config_value, None)
+    pub fn from_map(
+        #[wasm_bindgen(unchecked_param_type = "string")] map: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+        config: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "string | undefined")] env: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array | undefined")] model: JsValue,
+    ) -> Result<Session, JsError> {
+        let (map, planner) = (text(&map, "map")?, text(&planner, "planner")?);
+        let (env, model) = (optional_text(&env, "env")?, optional_bytes(&model, "model")?);
+        let kind = env.as_deref().map(EnvKind::parse).transpose().map_err(|e| JsError::new(&e.to_string()))?;
+        let config = match kind {
+            Some(kind) if config.is_undefined() || config.is_null() => kind.sim_config(),
+            _ => config_from(config)?,
+        };
+        let planner_kind = PlannerKind::parse(&planner).map_err(|e| JsError::new(&e))?;
+        let models = models_for(planner_kind, model)?;
+        let world = map_json::from_json(&map, config.inflation_m).map_err(|e| JsError::new(&e.to_string()))?;
+        let trial = Trial::with_models(world, planner_kind, config, kind, &models).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Session { trial })
     }
 
     /// Like the constructor, with a learned planner (`"lsp-gnn"` or `"lsp-local"`) running the
     /// ONNX model in `model` (bytes; the contract is in the README) instead of the embedded one.
     #[wasm_bindgen(js_name = withModel)]
-    pub fn with_model(env: &str, seed: f64, planner: &str, model: &[u8], config: JsValue) -> Result<Session, JsError> {
-        let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
-        let planner_kind = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
-        let bytes: std::sync::Arc<[u8]> = model.into();
-        let models = match planner_kind {
-            PlannerKind::LspGnn => Models { gnn: Some(bytes), local: None },
-            PlannerKind::LspLocal => Models { gnn: None, local: Some(bytes) },
-            other => return Err(JsError::new(&format!("planner {} takes no model (give lsp-gnn or lsp-local)", other.name()))),
-        };
+    pub fn with_model(
+        #[wasm_bindgen(unchecked_param_type = "string")] env: JsValue,
+        seed: f64,
+        #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array")] model: JsValue,
+        config: JsValue,
+    ) -> Result<Session, JsError> {
+        let (env, planner, model) = (text(&env, "env")?, text(&planner, "planner")?, bytes(&model, "model")?);
+        let kind = EnvKind::parse(&env).map_err(|e| JsError::new(&e.to_string()))?;
+        let planner_kind = PlannerKind::parse(&planner).map_err(|e| JsError::new(&e))?;
+        let models = models_for(planner_kind, Some(model))?;
         let world = kind.generate(seed_from(seed)?).map_err(|e| JsError::new(&e.to_string()))?;
         let config = if config.is_undefined() || config.is_null() { kind.sim_config() } else { config_from(config)? };
         let trial = Trial::with_models(world, planner_kind, config, Some(kind), &models).map_err(|e| JsError::new(&e.to_string()))?;
@@ -144,8 +228,12 @@ impl Session {
     }
 
     /// Steps until the trial ends (or `max_steps` more steps, if given); returns the stats.
-    pub fn run(&mut self, max_steps: Option<u32>) -> Result<JsValue, JsError> {
-        let mut left = max_steps.unwrap_or(u32::MAX);
+    pub fn run(&mut self, max_steps: Option<f64>) -> Result<JsValue, JsError> {
+        let mut left = match max_steps {
+            None => u64::MAX,
+            Some(n) if n >= 0.0 && n.fract() == 0.0 => n.min(u64::MAX as f64) as u64,
+            Some(n) => return Err(JsError::new(&format!("maxSteps {n} is not a whole number ≥ 0"))),
+        };
         while !self.trial.stats().done && left > 0 {
             self.trial.step();
             left -= 1;
@@ -153,7 +241,8 @@ impl Session {
         self.stats()
     }
 
-    /// `{ planner, steps, costCells, costM, done, success, failure, shortestPathCells }`.
+    /// `{ planner, steps, costCells, costM, done, success, failure, shortestPathCells,
+    /// estimateFailures, estimateError }`.
     pub fn stats(&self) -> Result<JsValue, JsError> {
         let s = self.trial.stats();
         to_js(&Stats {
@@ -165,6 +254,8 @@ impl Session {
             success: s.success,
             failure: s.failure,
             shortest_path_cells: s.shortest_path_cells,
+            estimate_failures: s.estimate_failures,
+            estimate_error: s.estimate_error,
         })
     }
 
@@ -182,8 +273,8 @@ impl Session {
 
     /// Metres per cell.
     #[wasm_bindgen(getter)]
-    pub fn resolution(&self) -> f32 {
-        self.trial.world().resolution
+    pub fn resolution(&self) -> f64 {
+        decimal(self.trial.world().resolution)
     }
 
     /// The robot's partial map, one byte per cell row-major: 0 unknown, 1 wall, 2 hallway,
@@ -281,16 +372,110 @@ impl Session {
 
 /// The generated world `env` of `seed` in the JSON map format (run-length rows).
 #[wasm_bindgen(js_name = generateMap)]
-pub fn generate_map(env: &str, seed: f64) -> Result<String, JsError> {
-    let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
+pub fn generate_map(#[wasm_bindgen(unchecked_param_type = "string")] env: JsValue, seed: f64) -> Result<String, JsError> {
+    let kind = EnvKind::parse(&text(&env, "env")?).map_err(|e| JsError::new(&e.to_string()))?;
     let world = kind.generate(seed_from(seed)?).map_err(|e| JsError::new(&e.to_string()))?;
     Ok(map_json::to_json(&world, Encoding::Rle))
 }
 
+/// A floor plan file as a world in the JSON map format: `format` is `"png"` (`data` the image,
+/// dark = wall, `pixelM` metres per pixel, default 0.05), `"ros"` (`data` the PGM image, `yaml` its
+/// map_server YAML) or `"vectormap"` (`data` an amrl vector map's JSON text). The floor is
+/// rasterised at the university resolution, labelled hallway/room, and `seed` adds clutter and
+/// draws a start and goal far apart, as for the University Building environment.
+#[wasm_bindgen(js_name = floorMap)]
+pub fn floor_map(
+    #[wasm_bindgen(unchecked_param_type = "'png' | 'ros' | 'vectormap'")] format: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array")] data: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string | undefined")] yaml: JsValue,
+    pixel_m: Option<f64>,
+    seed: f64,
+) -> Result<String, JsError> {
+    use crate::env::{floor, semantics, university};
+    let (format, data, yaml) = (text(&format, "format")?, bytes(&data, "data")?, optional_text(&yaml, "yaml")?);
+    let format = format.as_str();
+    let data = data.as_slice();
+    let pixel_m = match pixel_m {
+        Some(m) if !(m.is_finite() && m > 0.0) => return Err(JsError::new(&format!("pixelM {m} is not a positive number of metres"))),
+        other => other.map(|m| m as f32),
+    };
+    let error = |e: crate::env::WorldError| JsError::new(&format!("{format} floor: {e}"));
+    let resolution = university::RESOLUTION_M;
+    let mut plan = match format {
+        "png" => floor::from_png(data, pixel_m.unwrap_or(floor::DEFAULT_PNG_PIXEL_M), resolution).map_err(error)?,
+        "ros" => {
+            let yaml = yaml.ok_or_else(|| JsError::new("ros floor: the map_server YAML text is missing"))?;
+            floor::from_ros(data, &yaml, resolution).map_err(error)?
+        }
+        "vectormap" => {
+            let text = std::str::from_utf8(data).map_err(|_| JsError::new("vectormap floor: the file is not UTF-8 text"))?;
+            floor::from_vector_map(text, resolution, university::WALL_THICKNESS_M).map_err(error)?
+        }
+        other => return Err(JsError::new(&format!("floor format {other:?} is not one of png, ros, vectormap"))),
+    };
+    semantics::label(&mut plan.grid, plan.resolution);
+    let world = university::world_on(&plan, seed_from(seed)?).map_err(error)?;
+    Ok(map_json::to_json(&world, Encoding::Rle))
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct MapInfo {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    start: Point,
+    goal: Point,
+    shortest_path_cells: f64,
+}
+
+fn parse_map(map: &str, inflation_m: Option<f32>) -> Result<(World, f64), JsError> {
+    let inflation_m = inflation_m.unwrap_or(SimConfig::default().inflation_m);
+    if !(inflation_m.is_finite() && inflation_m >= 0.0) {
+        return Err(JsError::new(&format!("inflationM {inflation_m} is not a radius in metres (finite, at least 0)")));
+    }
+    let world = map_json::parse(map).map_err(|e| JsError::new(&e.to_string()))?;
+    let shortest = world.validate(inflation_m).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok((world, shortest))
+}
+
+/// `{ width, height, resolution, start, goal, shortestPathCells }` of a JSON map, validated for a
+/// robot of radius `inflationM` (default 0.4 m); throws the reason if it is not valid.
+#[wasm_bindgen(js_name = mapInfo)]
+pub fn map_info(#[wasm_bindgen(unchecked_param_type = "string")] map: JsValue, inflation_m: Option<f32>) -> Result<JsValue, JsError> {
+    let (world, shortest_path_cells) = parse_map(&text(&map, "map")?, inflation_m)?;
+    to_js(&MapInfo {
+        width: world.grid.width(),
+        height: world.grid.height(),
+        resolution: decimal(world.resolution),
+        start: Point { x: world.start.position.x, y: world.start.position.y, heading: world.start.heading },
+        goal: Point { x: world.goal.x, y: world.goal.y, heading: 0.0 },
+        shortest_path_cells,
+    })
+}
+
+/// The cells of a JSON map, coded as [`Session::partial_map`].
+#[wasm_bindgen(js_name = mapCells)]
+pub fn map_cells(#[wasm_bindgen(unchecked_param_type = "string")] map: JsValue) -> Result<Vec<u8>, JsError> {
+    let world = map_json::parse(&text(&map, "map")?).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(world.grid.cells().iter().map(|c| c.code()).collect())
+}
+
 /// Checks a JSON map; returns nothing when it is valid, else throws the reason.
 #[wasm_bindgen(js_name = validateMap)]
-pub fn validate_map(map: &str) -> Result<(), JsError> {
-    map_json::from_json(map, SimConfig::default().inflation_m).map(|_| ()).map_err(|e| JsError::new(&e.to_string()))
+pub fn validate_map(#[wasm_bindgen(unchecked_param_type = "string")] map: JsValue) -> Result<(), JsError> {
+    map_json::from_json(&text(&map, "map")?, SimConfig::default().inflation_m).map(|_| ()).map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// The robot of environment `env` (none: the default robot of drawn maps): `{ beams, range_m,
+/// step_m, inflation_m, budget_factor }`.
+#[wasm_bindgen(js_name = robotConfig)]
+pub fn robot_config(#[wasm_bindgen(unchecked_param_type = "string | undefined")] env: JsValue) -> Result<JsValue, JsError> {
+    let config = match optional_text(&env, "env")? {
+        Some(name) => EnvKind::parse(&name).map_err(|e| JsError::new(&e.to_string()))?.sim_config(),
+        None => SimConfig::default(),
+    };
+    to_js(&config)
 }
 
 /// Names of the generators.
@@ -309,9 +494,14 @@ pub fn planners() -> Vec<String> {
 /// `lsp-gnn bench --json`: `{ env, planner, steps, stages: { <stage>: { median_ms, p90_ms,
 /// max_ms }, …, total }, trials_per_s }`.
 #[wasm_bindgen]
-pub fn bench(env: &str, planner: &str, seed_start: f64, seed_end: f64) -> Result<JsValue, JsError> {
-    let kind = EnvKind::parse(env).map_err(|e| JsError::new(&e.to_string()))?;
-    let planner = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
+pub fn bench(
+    #[wasm_bindgen(unchecked_param_type = "string")] env: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+    seed_start: f64,
+    seed_end: f64,
+) -> Result<JsValue, JsError> {
+    let kind = EnvKind::parse(&text(&env, "env")?).map_err(|e| JsError::new(&e.to_string()))?;
+    let planner = PlannerKind::parse(&text(&planner, "planner")?).map_err(|e| JsError::new(&e))?;
     let (a, b) = (seed_from(seed_start)?, seed_from(seed_end)?);
     if b <= a {
         return Err(JsError::new(&format!("bench: the seed range {a}..{b} is empty")));

@@ -33,6 +33,11 @@ fn check(kind: EnvKind, name: &'static str) {
                         if !stats.success {
                             failures.push(format!("seed {seed}: {:?}", stats.failure));
                         }
+                        // NaN predictions are never planned with, and never silently dropped.
+                        let nan_reported = stats.estimate_error.as_deref().is_some_and(|e| e.contains("non-finite"));
+                        if (name == "nan") != (stats.estimate_failures > 0 && nan_reported) {
+                            failures.push(format!("seed {seed}: {} unusable estimates, last {:?}", stats.estimate_failures, stats.estimate_error));
+                        }
                         let ratio = stats.cost_cells / stats.shortest_path_cells;
                         if ratio > worst.0 {
                             worst = (ratio, seed);

@@ -71,7 +71,7 @@ enum Command {
     },
     /// Write training data: graphs and oracle labels of sampled steps (gzip JSON Lines).
     GenData {
-        /// Environment: jintersection or hallway.
+        /// Environment: jintersection, hallway or university.
         #[arg(long, default_value = "jintersection")]
         env: String,
         /// Half-open seed range A..B.
@@ -140,7 +140,7 @@ enum Command {
     },
     /// Export a generated world in the JSON map format.
     Map {
-        /// Environment: jintersection or hallway.
+        /// Environment: jintersection, hallway or university.
         #[arg(long, default_value = "jintersection")]
         env: String,
         /// Map seed.
@@ -171,7 +171,7 @@ struct WorldArgs {
     #[arg(long, conflicts_with = "map")]
     floor: Option<String>,
     /// Metres per pixel of a PNG floor plan.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = lsp_gnn::env::floor::DEFAULT_PNG_PIXEL_M)]
     pixel_m: f32,
 }
 
@@ -374,7 +374,7 @@ fn soak(world: &WorldArgs, planners: &str, estimators: &str, seeds: &str, json: 
             match run {
                 Ok(Ok(r)) => Ok(r),
                 Ok(Err(e)) => Err(anyhow::anyhow!("seed {seed}, {name}: {e}")),
-                Err(_) => Ok(TrialRecord { seed, planner: name, success: false, cost_cells: 0.0, cost_m: 0.0, steps: 0, failure: Some("panicked".into()) }),
+                Err(_) => Ok(TrialRecord { seed, planner: name, success: false, cost_cells: 0.0, cost_m: 0.0, steps: 0, failure: Some("panicked".into()), estimate_failures: 0 }),
             }
         })
         .collect::<Result<_>>()?;

@@ -13,6 +13,8 @@ pub const MAX_FILE_BYTES: usize = 64 << 20;
 /// Gaps narrower than this do not let the outside flood into the building, metres (wider than
 /// doors, so that floors whose outer walls have openings still keep their inside).
 pub const DOOR_WIDTH_M: f32 = 2.0;
+/// Metres per pixel assumed for a PNG floor plan unless told.
+pub const DEFAULT_PNG_PIXEL_M: f32 = 0.05;
 /// Empty margin kept around a vector map, metres.
 const MARGIN_M: f32 = 3.0;
 

@@ -97,6 +97,10 @@ impl Planner for LspPlanner {
         self.name
     }
 
+    fn estimate_error(&self) -> Option<&str> {
+        self.last_estimate_error()
+    }
+
     fn subgoals(&self) -> &[SubgoalView] {
         &self.view
     }

@@ -122,6 +122,11 @@ pub trait Planner: Send {
     fn stage_times(&self) -> StageTimes {
         StageTimes::default()
     }
+    /// Why the last plan could not use its estimator's predictions (NaN, wrong count, a failed
+    /// model), if it could not; the plan then explored without them.
+    fn estimate_error(&self) -> Option<&str> {
+        None
+    }
 }
 
 /// The planners this build provides.

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// Robot and trial parameters, in metres where physical.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimConfig {
     /// Laser beams over 360°.
     pub beams: u32,
@@ -32,6 +32,9 @@ impl Default for SimConfig {
 }
 
 impl SimConfig {
+    /// The field names, as files and JS objects spell them.
+    pub const FIELDS: [&'static str; 5] = ["beams", "range_m", "step_m", "inflation_m", "budget_factor"];
+
     /// Checks every field is a sane positive number; the error names the field.
     pub fn validate(&self) -> Result<(), String> {
         let positive = |name: &str, v: f64| {
@@ -95,6 +98,18 @@ mod tests {
     use super::*;
     use crate::env::{Pose, World};
     use glam::Vec2;
+
+    #[test]
+    fn field_names_are_the_serialised_ones_and_unknown_fields_are_refused() {
+        let value = serde_json::to_value(SimConfig::default()).unwrap();
+        let keys: Vec<&str> = value.as_object().unwrap().keys().map(String::as_str).collect();
+        let mut expected = SimConfig::FIELDS.to_vec();
+        expected.sort_unstable();
+        assert_eq!(keys, expected);
+        let error = serde_json::from_str::<SimConfig>(r#"{"range_m": 5, "speed": 2}"#).unwrap_err().to_string();
+        assert!(error.contains("unknown field `speed`"), "{error}");
+        assert_eq!(serde_json::from_str::<SimConfig>(r#"{"range_m": 5}"#).unwrap().range_m, 5.0);
+    }
 
     #[test]
     fn the_outside_of_a_building_is_observed_as_a_wall_and_stops_beams() {

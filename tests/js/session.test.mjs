@@ -138,3 +138,52 @@ test('a learned planner runs a model given as bytes, and bad bytes are an error'
   assert.throws(() => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes.subarray(0, 100), undefined), /lsp-gnn model/);
   assert.throws(() => lsp.Session.withModel('jintersection', 3, 'known', bytes, undefined), /takes no model/);
 });
+
+test('every export given wrong types or values throws an Error with a message; the module lives on', () => {
+  const map = lsp.generateMap('jintersection', 1);
+  const calls = {
+    'Session(number env)': () => new lsp.Session(7, 0, 'known', undefined),
+    'Session(NaN seed)': () => new lsp.Session('hallway', NaN, 'known', undefined),
+    'Session(config number)': () => new lsp.Session('hallway', 0, 'known', 5),
+    'Session(huge seed)': () => new lsp.Session('hallway', 2 ** 60, 'known', undefined),
+    'Session(config array)': () => new lsp.Session('hallway', 0, 'known', [1, 2]),
+    'Session(config unknown key)': () => new lsp.Session('hallway', 0, 'known', { speed: 3 }),
+    'Session(config NaN)': () => new lsp.Session('hallway', 0, 'known', { range_m: NaN }),
+    'Session(config string field)': () => new lsp.Session('hallway', 0, 'known', { beams: 'many' }),
+    'fromMap(object map)': () => lsp.Session.fromMap({ rows: [] }, 'known', undefined),
+    'fromMap(unknown env)': () => lsp.Session.fromMap(map, 'known', undefined, 'mars'),
+    'fromMap(model for known)': () => lsp.Session.fromMap(map, 'known', undefined, 'jintersection', new Uint8Array(4)),
+    'fromMap(corrupt model)': () => lsp.Session.fromMap(map, 'lsp-gnn', undefined, 'jintersection', new Uint8Array(4)),
+    'withModel(string model)': () => lsp.Session.withModel('jintersection', 1, 'lsp-gnn', 'model.onnx', undefined),
+    'generateMap(NaN seed)': () => lsp.generateMap('hallway', NaN),
+    'generateMap(negative seed)': () => lsp.generateMap('hallway', -1),
+    'floorMap(unknown format)': () => lsp.floorMap('bmp', new Uint8Array(4), undefined, undefined, 0),
+    'floorMap(empty png)': () => lsp.floorMap('png', new Uint8Array(0), undefined, undefined, 0),
+    'floorMap(png, negative pixel)': () => lsp.floorMap('png', new Uint8Array(8), undefined, -1, 0),
+    'floorMap(ros without yaml)': () => lsp.floorMap('ros', new Uint8Array(8), undefined, undefined, 0),
+    'floorMap(vectormap not utf8)': () => lsp.floorMap('vectormap', new Uint8Array([0xff, 0xfe]), undefined, undefined, 0),
+    'mapInfo(NaN inflation)': () => lsp.mapInfo(map, NaN),
+    'mapInfo(negative inflation)': () => lsp.mapInfo(map, -1),
+    'mapInfo(garbage)': () => lsp.mapInfo('][', undefined),
+    'mapCells(garbage)': () => lsp.mapCells('{}'),
+    'validateMap(garbage)': () => lsp.validateMap('null'),
+    'robotConfig(unknown env)': () => lsp.robotConfig('mars'),
+    'bench(NaN range)': () => lsp.bench('jintersection', 'known', NaN, 2),
+  };
+  for (const [name, call] of Object.entries(calls)) {
+    let thrown = null;
+    try {
+      const result = call();
+      result?.free?.();
+    } catch (error) {
+      thrown = error;
+    }
+    assert.ok(thrown instanceof Error, `${name}: expected an Error, got ${thrown === null ? 'a result' : String(thrown)}`);
+    assert.ok(!(thrown instanceof WebAssembly.RuntimeError), `${name}: a wasm trap (${thrown.message})`);
+    assert.ok(thrown.message.length > 10, `${name}: the message "${thrown.message}" says nothing`);
+  }
+  // After all that the module still runs trials.
+  const session = new lsp.Session('jintersection', 1, 'known', undefined);
+  assert.equal(session.run(undefined).success, true);
+  session.free();
+});
