@@ -8,6 +8,12 @@ use wasm_bindgen_test::*;
 
 const FIXTURE: &str = include_str!("fixtures/parity.json");
 
+fn js(text: &str) -> JsValue {
+    JsValue::from_str(text)
+}
+
+const NONE: JsValue = JsValue::UNDEFINED;
+
 #[wasm_bindgen_test]
 fn sessions_reproduce_native_costs() {
     let fixture: serde_json::Value = serde_json::from_str(FIXTURE).unwrap();
@@ -15,7 +21,7 @@ fn sessions_reproduce_native_costs() {
     assert!(trials.len() >= 8);
     for t in trials {
         let (env, seed, planner) = (t["env"].as_str().unwrap(), t["seed"].as_u64().unwrap(), t["planner"].as_str().unwrap());
-        let mut session = Session::new(env, seed as f64, planner, JsValue::UNDEFINED).unwrap();
+        let mut session = Session::new(js(env), seed as f64, js(planner), NONE).unwrap();
         let mut steps = 0u64;
         while !session.step() {
             steps += 1;
@@ -30,16 +36,21 @@ fn sessions_reproduce_native_costs() {
 
 #[wasm_bindgen_test]
 fn bad_inputs_are_errors_not_panics() {
-    assert!(Session::new("maze", 0.0, "known", JsValue::UNDEFINED).is_err());
-    assert!(Session::new("hallway", -1.0, "known", JsValue::UNDEFINED).is_err());
-    assert!(Session::new("hallway", 0.5, "known", JsValue::UNDEFINED).is_err());
-    assert!(Session::new("hallway", f64::NAN, "known", JsValue::UNDEFINED).is_err());
-    assert!(Session::new("hallway", 0.0, "teleport", JsValue::UNDEFINED).is_err());
-    assert!(Session::from_map("{", "known", JsValue::UNDEFINED).is_err());
-    let map = generate_map("jintersection", 1.0).unwrap();
-    assert!(Session::from_map(&map, "known", JsValue::UNDEFINED).is_ok());
+    assert!(Session::new(js("maze"), 0.0, js("known"), NONE).is_err());
+    assert!(Session::new(js("hallway"), -1.0, js("known"), NONE).is_err());
+    assert!(Session::new(js("hallway"), 0.5, js("known"), NONE).is_err());
+    assert!(Session::new(js("hallway"), f64::NAN, js("known"), NONE).is_err());
+    assert!(Session::new(js("hallway"), 0.0, js("teleport"), NONE).is_err());
+    assert!(Session::from_map(js("{"), js("known"), NONE, NONE, NONE).is_err());
+    let map = generate_map(js("jintersection"), 1.0).unwrap();
+    assert!(Session::from_map(js(&map), js("known"), NONE, NONE, NONE).is_ok());
     let walled = map.replace("\"x\": 75.0", "\"x\": 1.0");
-    assert!(Session::from_map(&walled, "known", JsValue::UNDEFINED).is_err());
+    assert!(Session::from_map(js(&walled), js("known"), NONE, NONE, NONE).is_err());
+    // Wrong JS types are errors too, not memory corruption.
+    assert!(Session::new(JsValue::from_f64(7.0), 0.0, js("known"), NONE).is_err());
+    assert!(Session::from_map(JsValue::NULL, js("known"), NONE, NONE, NONE).is_err());
+    assert!(Session::from_map(js(&map), js("lsp-gnn"), NONE, js("jintersection"), js("model.onnx")).is_err());
+    assert!(Session::new(js("hallway"), 0.0, js("known"), JsValue::from_f64(3.0)).is_err());
 }
 
 #[wasm_bindgen_test]
