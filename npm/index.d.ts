@@ -1,7 +1,10 @@
 // Types of the lsp-gnn package: the same API from `import … from 'lsp-gnn'` in browsers and Node.
 
-/** A map generator: J-Intersection, Parallel Hallway or University Building. */
-export type Environment = 'jintersection' | 'hallway' | 'university';
+/**
+ * A map generator: J-Intersection, Parallel Hallway, University Building, or random user-like maps
+ * (rooms, corridors, narrow gaps, open areas, unreachable pockets; they use the hallway models).
+ */
+export type Environment = 'jintersection' | 'hallway' | 'university' | 'random';
 
 /**
  * A planner: `known` sees the whole map (the lower bound), `optimistic` treats unknown space as

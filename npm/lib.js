@@ -52,7 +52,7 @@ function checkText(value, what) {
   return value;
 }
 
-/** Names of the map generators: `'jintersection'`, `'hallway'`, `'university'`. */
+/** Names of the map generators: `'jintersection'`, `'hallway'`, `'university'`, `'random'`. */
 export function environments() {
   return wasm().environments();
 }

@@ -1,28 +1,37 @@
-//! Native results for a few fixed trials, kept in `tests/fixtures/parity.json`. The wasm tests
-//! (`tests/web.rs`) and the node tests (`tests/js/`) check that wasm reproduces them bit for bit.
-//! Regenerate after an intended change of behaviour: `LSP_GNN_BLESS=1 cargo test --test parity`.
+//! Native results for a few fixed trials of every environment and planner, kept in
+//! `tests/fixtures/parity.json`: cost, steps and a fingerprint of the whole trajectory. The wasm
+//! tests (`tests/web.rs`) and the node tests (`tests/js/`) check that wasm reproduces them bit for
+//! bit. Regenerate after an intended change of behaviour:
+//! `LSP_GNN_BLESS=1 cargo test --release --test parity`.
 
 use lsp_gnn::env::EnvKind;
-use lsp_gnn::estimate::learned::ModelKind;
-use lsp_gnn::estimate::models::embedded;
-use lsp_gnn::eval::{run_trial, WorldSource};
 use lsp_gnn::plan::PlannerKind;
-use lsp_gnn::sim::SimConfig;
+use lsp_gnn::trial::Trial;
 use serde_json::{json, Value};
+
+#[path = "support/fingerprint.rs"]
+mod fingerprint;
 
 const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/parity.json");
 
+/// Seeds per environment: two of each generated environment, one university floor (its trials
+/// are the longest).
+fn seeds(kind: EnvKind) -> &'static [u64] {
+    if kind == EnvKind::University { &[3] } else { &[3, 8] }
+}
+
 fn native_results() -> Value {
     let mut trials = Vec::new();
-    for kind in EnvKind::SYNTHETIC {
-        for seed in [3u64, 8] {
-            // Learned planners where models are embedded.
-            let learned = embedded(kind, ModelKind::Gnn).is_some() && embedded(kind, ModelKind::Local).is_some();
-            let planners: &[PlannerKind] = if learned { &PlannerKind::ALL } else { &PlannerKind::MODEL_FREE };
-            for &planner in planners {
-                let r = run_trial(&WorldSource::Generated(kind), seed, planner, SimConfig::default()).unwrap();
+    for kind in EnvKind::ALL {
+        for &seed in seeds(kind) {
+            for planner in PlannerKind::ALL {
+                let world = kind.generate(seed).unwrap();
+                let mut trial = Trial::in_env(world, planner, kind.sim_config(), Some(kind)).unwrap();
+                let r = trial.run();
+                let flat: Vec<f32> = trial.trajectory().iter().flat_map(|p| [p.x, p.y]).collect();
                 trials.push(json!({"env": kind.name(), "seed": seed, "planner": planner.name(),
-                    "success": r.success, "steps": r.steps, "cost_cells": r.cost_cells}));
+                    "success": r.success, "steps": r.steps, "cost_cells": r.cost_cells,
+                    "trajectory_points": flat.len() / 2, "trajectory_fingerprint": fingerprint::of(&flat)}));
             }
         }
     }

@@ -1,6 +1,7 @@
 //! The LSP guarantee: whatever the estimates — constant, random, all ps = 0, all ps = 1, NaN, or
 //! adversarial (ps = 1 exactly on dead ends) — the robot reaches the goal within the travel
-//! budget on every seed of every environment.
+//! budget on every seed of every environment, random user-like maps included; so do the learned
+//! planners on random maps, shapes they were never trained on.
 
 use lsp_gnn::env::EnvKind;
 use lsp_gnn::estimate::stress_estimator;
@@ -8,23 +9,24 @@ use lsp_gnn::plan::lsp::LspPlanner;
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
 
-/// Seeds per environment and estimator: 300 on J-Intersection; on Parallel Hallway 40 by default,
-/// because an adversarial hallway trial takes ~1,500 steps (the README test command must stay
-/// short); `LSP_GNN_RELIABILITY_SEEDS` sets both (the 300-seed hallway run is in the README).
+/// Seeds per environment and estimator: 300 on J-Intersection and random maps; on Parallel
+/// Hallway 40 by default, because an adversarial hallway trial takes ~1,500 steps (the README test
+/// command must stay short); `LSP_GNN_RELIABILITY_SEEDS` sets all (the 300-seed hallway run is in
+/// the README).
 fn seeds(kind: EnvKind) -> u64 {
-    let default = if kind == EnvKind::JIntersection { 300 } else { 40 };
+    let default = if kind == EnvKind::ParallelHallway { 40 } else { 300 };
     std::env::var("LSP_GNN_RELIABILITY_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
 }
 
 fn check(kind: EnvKind, name: &'static str) {
     let config = SimConfig::default();
     let n = seeds(kind);
-    // Per worker: failures, and the worst (cost / shortest path, seed).
-    let results: Vec<(Vec<String>, (f64, u64))> = std::thread::scope(|scope| {
+    // Per worker: failures, the worst (cost / shortest path, seed), trials reporting NaN.
+    let results: Vec<(Vec<String>, (f64, u64), usize)> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..2u64)
             .map(|k| {
                 scope.spawn(move || {
-                    let (mut failures, mut worst) = (Vec::new(), (0.0f64, 0u64));
+                    let (mut failures, mut worst, mut reported) = (Vec::new(), (0.0f64, 0u64), 0usize);
                     for seed in (k..n).step_by(2) {
                         let world = kind.generate(seed).unwrap();
                         let planner = LspPlanner::new("lsp", &world, &config, stress_estimator(name, &world, seed, config.inflation_m).unwrap());
@@ -33,17 +35,20 @@ fn check(kind: EnvKind, name: &'static str) {
                         if !stats.success {
                             failures.push(format!("seed {seed}: {:?}", stats.failure));
                         }
-                        // NaN predictions are never planned with, and never silently dropped.
+                        // NaN predictions are never planned with, and never silently dropped
+                        // (a trial whose goal is in sight from the start never asks for any).
                         let nan_reported = stats.estimate_error.as_deref().is_some_and(|e| e.contains("non-finite"));
-                        if (name == "nan") != (stats.estimate_failures > 0 && nan_reported) {
+                        let wrong = if name == "nan" { stats.estimate_failures > 0 && !nan_reported } else { stats.estimate_failures > 0 };
+                        if wrong {
                             failures.push(format!("seed {seed}: {} unusable estimates, last {:?}", stats.estimate_failures, stats.estimate_error));
                         }
+                        reported += usize::from(nan_reported);
                         let ratio = stats.cost_cells / stats.shortest_path_cells;
                         if ratio > worst.0 {
                             worst = (ratio, seed);
                         }
                     }
-                    (failures, worst)
+                    (failures, worst, reported)
                 })
             })
             .collect();
@@ -53,6 +58,10 @@ fn check(kind: EnvKind, name: &'static str) {
     let failures: Vec<&String> = results.iter().flat_map(|r| &r.0).collect();
     eprintln!("{kind:?} {name}: {n} seeds, {} failures, worst cost {:.2}× the shortest path (seed {})", failures.len(), worst.0, worst.1);
     assert!(failures.is_empty(), "{kind:?} with {name}: {} failures, e.g. {:?}", failures.len(), &failures[..failures.len().min(3)]);
+    if name == "nan" {
+        let reported: usize = results.iter().map(|r| r.2).sum();
+        assert!(reported as u64 >= n * 9 / 10, "{kind:?}: only {reported} of {n} NaN trials reported their unusable estimates");
+    }
 }
 
 macro_rules! reliability {
@@ -72,4 +81,28 @@ reliability! {
     hallway_random: EnvKind::ParallelHallway, "random";
     hallway_nan: EnvKind::ParallelHallway, "nan";
     hallway_dead_ends: EnvKind::ParallelHallway, "dead-ends";
+    random_constant: EnvKind::Random, "ps=0.5";
+    random_all_zero: EnvKind::Random, "ps=0";
+    random_all_one: EnvKind::Random, "ps=1";
+    random_random: EnvKind::Random, "random";
+    random_nan: EnvKind::Random, "nan";
+    random_dead_ends: EnvKind::Random, "dead-ends";
+}
+
+#[test]
+fn every_planner_reaches_the_goal_on_random_maps() {
+    use lsp_gnn::plan::PlannerKind;
+    let n = seeds(EnvKind::Random);
+    let mut failures = Vec::new();
+    for seed in 0..n {
+        let world = EnvKind::Random.generate(seed).unwrap();
+        for planner in PlannerKind::ALL {
+            let mut trial = Trial::in_env(world.clone(), planner, EnvKind::Random.sim_config(), Some(EnvKind::Random)).unwrap();
+            let stats = trial.run();
+            if !stats.success || stats.estimate_failures > 0 {
+                failures.push(format!("seed {seed} {}: {:?} {:?}", planner.name(), stats.failure, stats.estimate_error));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{} failures on {n} random maps, e.g. {:?}", failures.len(), &failures[..failures.len().min(3)]);
 }

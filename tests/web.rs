@@ -1,5 +1,6 @@
-//! In wasm (`wasm-pack test --node`): a Session driven to the goal reproduces the native cost
-//! and step count of the same seed, bit for bit (fixture written by `tests/parity.rs`).
+//! In wasm (`wasm-pack test --node`): a Session driven to the goal reproduces the native cost,
+//! step count and trajectory of the same seed, bit for bit, for every environment and planner
+//! (fixture written by `tests/parity.rs`).
 #![cfg(target_arch = "wasm32")]
 
 use lsp_gnn::wasm::{generate_map, Session};
@@ -7,6 +8,9 @@ use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
 const FIXTURE: &str = include_str!("fixtures/parity.json");
+
+#[path = "support/fingerprint.rs"]
+mod fingerprint;
 
 fn js(text: &str) -> JsValue {
     JsValue::from_str(text)
@@ -18,7 +22,7 @@ const NONE: JsValue = JsValue::UNDEFINED;
 fn sessions_reproduce_native_costs() {
     let fixture: serde_json::Value = serde_json::from_str(FIXTURE).unwrap();
     let trials = fixture["trials"].as_array().unwrap();
-    assert!(trials.len() >= 8);
+    assert!(trials.len() >= 25, "every environment and planner");
     for t in trials {
         let (env, seed, planner) = (t["env"].as_str().unwrap(), t["seed"].as_u64().unwrap(), t["planner"].as_str().unwrap());
         let mut session = Session::new(js(env), seed as f64, js(planner), NONE).unwrap();
@@ -31,6 +35,9 @@ fn sessions_reproduce_native_costs() {
         assert_eq!(stats["steps"].as_u64(), t["steps"].as_u64(), "{env} {seed} {planner}");
         assert_eq!(steps + 1, t["steps"].as_u64().unwrap());
         assert_eq!(stats["costCells"].as_f64(), t["cost_cells"].as_f64(), "{env} {seed} {planner}: cost differs from native");
+        let trajectory = session.trajectory();
+        assert_eq!(Some(trajectory.len() as u64 / 2), t["trajectory_points"].as_u64(), "{env} {seed} {planner}");
+        assert_eq!(fingerprint::of(&trajectory), t["trajectory_fingerprint"].as_str().unwrap(), "{env} {seed} {planner}: trajectory differs from native");
     }
 }
 

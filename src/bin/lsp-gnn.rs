@@ -71,7 +71,7 @@ enum Command {
     },
     /// Write training data: graphs and oracle labels of sampled steps (gzip JSON Lines).
     GenData {
-        /// Environment: jintersection, hallway or university.
+        /// Environment: jintersection, hallway, university or random.
         #[arg(long, default_value = "jintersection")]
         env: String,
         /// Half-open seed range A..B.
@@ -140,7 +140,7 @@ enum Command {
     },
     /// Export a generated world in the JSON map format.
     Map {
-        /// Environment: jintersection, hallway or university.
+        /// Environment: jintersection, hallway, university or random.
         #[arg(long, default_value = "jintersection")]
         env: String,
         /// Map seed.
@@ -158,7 +158,7 @@ enum Command {
 /// Where the worlds come from.
 #[derive(clap::Args, Clone, Debug)]
 struct WorldArgs {
-    /// Environment: jintersection, hallway or university.
+    /// Environment: jintersection, hallway, university or random.
     #[arg(long, default_value = "jintersection")]
     env: String,
     /// A map file instead of the generator: a JSON map (the same world for every seed), or a

@@ -6,6 +6,7 @@ pub mod hallway;
 pub mod jintersection;
 pub mod map_json;
 pub mod procedural_floor;
+pub mod random_map;
 pub mod semantics;
 pub mod university;
 
@@ -130,11 +131,14 @@ pub enum EnvKind {
     ParallelHallway,
     /// Paper §VI-C: real university floors with hallway/room labels and clutter.
     University,
+    /// Random user-like maps for stress tests ([`random_map`]); the learned planners use the
+    /// Parallel Hallway models (same cells and robot).
+    Random,
 }
 
 impl EnvKind {
     /// Every generator.
-    pub const ALL: [EnvKind; 3] = [EnvKind::JIntersection, EnvKind::ParallelHallway, EnvKind::University];
+    pub const ALL: [EnvKind; 4] = [EnvKind::JIntersection, EnvKind::ParallelHallway, EnvKind::University, EnvKind::Random];
     /// The procedural environments of paper §V–VI-B (small maps: the many-seed tests use them).
     pub const SYNTHETIC: [EnvKind; 2] = [EnvKind::JIntersection, EnvKind::ParallelHallway];
 
@@ -144,6 +148,7 @@ impl EnvKind {
             EnvKind::JIntersection => "jintersection",
             EnvKind::ParallelHallway => "hallway",
             EnvKind::University => "university",
+            EnvKind::Random => "random",
         }
     }
 
@@ -153,6 +158,7 @@ impl EnvKind {
             "jintersection" | "j" => Ok(EnvKind::JIntersection),
             "hallway" | "parallelhallway" => Ok(EnvKind::ParallelHallway),
             "university" | "universitybuilding" => Ok(EnvKind::University),
+            "random" => Ok(EnvKind::Random),
             _ => Err(WorldError::UnknownEnvironment(name.to_string())),
         }
     }
@@ -163,6 +169,7 @@ impl EnvKind {
             EnvKind::JIntersection => Ok(jintersection::generate(seed)),
             EnvKind::ParallelHallway => Ok(hallway::generate(seed)),
             EnvKind::University => university::generate(seed),
+            EnvKind::Random => random_map::generate(seed),
         }
     }
 
@@ -179,7 +186,7 @@ impl EnvKind {
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum WorldError {
     /// The environment name is not one of the generators.
-    #[error("unknown environment {0:?} (expected one of: jintersection, hallway, university)")]
+    #[error("unknown environment {0:?} (expected one of: jintersection, hallway, university, random)")]
     UnknownEnvironment(String),
     /// Zero or too many cells.
     #[error("grid size {width}×{height} is not allowed (needs 1 to {max} cells)")]

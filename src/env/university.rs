@@ -180,14 +180,23 @@ pub fn world_on(plan: &FloorPlan, seed: u64) -> Result<World, WorldError> {
     let mut grid = plan.grid.clone();
     let resolution = plan.resolution;
     add_clutter(&mut grid, resolution, &mut rng);
+    let (start, goal) = far_apart(&grid, INFLATION_M / resolution, (MIN_SHORTEST_PATH_M / resolution) as f64, &mut rng)
+        .ok_or(WorldError::NotConnected { inflation_m: INFLATION_M })?;
+    let world = World { start: Pose::at(grid.center(start)), goal: grid.center(goal), grid, resolution };
+    world.validate(INFLATION_M)?;
+    Ok(world)
+}
+
+/// A start and a goal cell in the largest part of `grid` a robot of radius `radius_cells` can
+/// drive through, the goal at least `min_cells` away along the known shortest path where such a
+/// pair turns up in 16 random starts, else the farthest pair found; `None` if nothing is drivable.
+pub(super) fn far_apart(grid: &Grid<Cell>, radius_cells: f32, min_cells: f64, rng: &mut ChaCha8Rng) -> Option<(usize, usize)> {
     let (w, h) = (grid.width(), grid.height());
-    let inflation = Inflation::of(w, h, INFLATION_M / resolution, |i| !grid[i].is_free());
-    // Start and goal lie in the largest part of the floor the robot can drive through.
+    let inflation = Inflation::of(w, h, radius_cells, |i| !grid[i].is_free());
     let open = largest_component(w, h, |i| !inflation.is_blocked(i));
     if open.is_empty() {
-        return Err(WorldError::NotConnected { inflation_m: INFLATION_M });
+        return None;
     }
-    let min_cells = (MIN_SHORTEST_PATH_M / resolution) as f64;
     let mut mapper = DistanceMapper::new();
     let mut best: Option<(f64, usize, usize)> = None;
     for _ in 0..16 {
@@ -204,10 +213,7 @@ pub fn world_on(plan: &FloorPlan, seed: u64) -> Result<World, WorldError> {
             best = Some((to_cells(field[goal]), start, goal));
         }
     }
-    let (_, start, goal) = best.ok_or(WorldError::NotConnected { inflation_m: INFLATION_M })?;
-    let world = World { start: Pose::at(grid.center(start)), goal: grid.center(goal), grid, resolution };
-    world.validate(INFLATION_M)?;
-    Ok(world)
+    best.map(|(_, start, goal)| (start, goal))
 }
 
 /// The cells of the largest 4-connected set of cells where `open` holds (4-connected is the

@@ -9,8 +9,8 @@ pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
     Some(match (env, kind) {
         (EnvKind::JIntersection, ModelKind::Gnn) => include_bytes!("../../models/jintersection-gnn.onnx"),
         (EnvKind::JIntersection, ModelKind::Local) => include_bytes!("../../models/jintersection-local.onnx"),
-        (EnvKind::ParallelHallway, ModelKind::Gnn) => include_bytes!("../../models/hallway-gnn.onnx"),
-        (EnvKind::ParallelHallway, ModelKind::Local) => include_bytes!("../../models/hallway-local.onnx"),
+        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Gnn) => include_bytes!("../../models/hallway-gnn.onnx"),
+        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Local) => include_bytes!("../../models/hallway-local.onnx"),
         (EnvKind::University, ModelKind::Gnn) => include_bytes!("../../models/university-gnn.onnx"),
         (EnvKind::University, ModelKind::Local) => include_bytes!("../../models/university-local.onnx"),
     })

@@ -9,14 +9,28 @@ const require = createRequire(import.meta.url);
 const lsp = require('../../pkg-node/lsp_gnn.js');
 const fixture = JSON.parse(readFileSync(new URL('../fixtures/parity.json', import.meta.url), 'utf8'));
 
-test('a trial runs to the goal with the native cost', () => {
+/** FNV-1a over the f32 bit patterns (little-endian), as tests/support/fingerprint.rs. */
+function fingerprint(points) {
+  let hash = 0xcbf29ce484222325n;
+  for (const byte of new Uint8Array(Float32Array.from(points).buffer)) {
+    hash = ((hash ^ BigInt(byte)) * 0x100000001b3n) & 0xffffffffffffffffn;
+  }
+  return hash.toString(16).padStart(16, '0');
+}
+
+test('a trial runs to the goal with the native cost and trajectory', () => {
+  assert.equal(fingerprint([]), 'cbf29ce484222325');
   for (const t of fixture.trials) {
     const session = new lsp.Session(t.env, t.seed, t.planner, undefined);
     const stats = session.run(undefined);
-    assert.equal(stats.success, t.success, `${t.env} ${t.seed} ${t.planner}`);
-    assert.equal(stats.steps, t.steps);
-    assert.equal(stats.costCells, t.cost_cells);
+    const what = `${t.env} ${t.seed} ${t.planner}`;
+    assert.equal(stats.success, t.success, what);
+    assert.equal(stats.steps, t.steps, what);
+    assert.equal(stats.costCells, t.cost_cells, what);
     assert.equal(stats.planner, t.planner);
+    const trajectory = session.trajectory();
+    assert.equal(trajectory.length / 2, t.trajectory_points, what);
+    assert.equal(fingerprint(trajectory), t.trajectory_fingerprint, `${what}: the trajectory differs from native`);
     session.free();
   }
 });
@@ -90,7 +104,7 @@ test('a map exported as JSON runs again; bad inputs throw readable errors', () =
   map.goal = { x: 0.5, y: 0.5 };
   assert.throws(() => lsp.validateMap(JSON.stringify(map)), /goal \(0.5, 0.5\) is inside a wall/);
   assert.throws(() => new lsp.Session('hallway', 0, 'known', { step_m: -1 }), /step_m/);
-  assert.deepEqual(lsp.environments(), ['jintersection', 'hallway', 'university']);
+  assert.deepEqual(lsp.environments(), ['jintersection', 'hallway', 'university', 'random']);
   assert.deepEqual(lsp.planners(), ['known', 'optimistic', 'lsp-oracle', 'lsp-gnn', 'lsp-local']);
   // A map file has no environment, so no embedded model to pick.
   assert.throws(() => lsp.Session.fromMap(json, 'lsp-gnn', undefined), /lsp-gnn needs a trained model/);

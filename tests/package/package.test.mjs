@@ -28,7 +28,7 @@ const CORRIDOR = JSON.stringify({
 
 test('init is idempotent and the names are the documented ones', async () => {
   await init();
-  assert.deepEqual(environments(), ['jintersection', 'hallway', 'university']);
+  assert.deepEqual(environments(), ['jintersection', 'hallway', 'university', 'random']);
   assert.deepEqual(planners(), ['known', 'optimistic', 'lsp-oracle', 'lsp-gnn', 'lsp-local']);
 });
 
