@@ -235,6 +235,14 @@ pub enum WorldError {
         /// Row coordinate.
         y: f32,
     },
+    /// Start and goal in one cell: nothing to plan.
+    #[error("start and goal are in the same cell ({x}, {y}): nothing to plan")]
+    StartIsGoal {
+        /// Goal x, cell units.
+        x: f32,
+        /// Goal y, cell units.
+        y: f32,
+    },
     /// No path for the inflated robot.
     #[error("start and goal are not connected for a robot of radius {inflation_m} m (walls are inflated by it; passages narrower than about twice that are closed)")]
     NotConnected {
@@ -273,6 +281,9 @@ impl World {
         }
         let start = self.checked_cell("start", self.start.position)?;
         let goal = self.checked_cell("goal", self.goal)?;
+        if start == goal {
+            return Err(WorldError::StartIsGoal { x: self.goal.x, y: self.goal.y });
+        }
         let inflation = self.inflation(inflation_m);
         let mut mapper = DistanceMapper::new();
         let field = mapper.distance_field(w, h, |i| !inflation.is_blocked(i), &[goal]);
@@ -365,6 +376,10 @@ mod tests {
         let mut w = corridor(3);
         w.resolution = -1.0;
         assert_eq!(w.validate(0.75), Err(WorldError::BadResolution(-1.0)));
+        let mut w = corridor(3);
+        w.goal = w.start.position + Vec2::new(0.2, 0.1);
+        let error = w.validate(0.75).unwrap_err();
+        assert!(matches!(error, WorldError::StartIsGoal { .. }) && error.to_string().contains("same cell"), "{error}");
     }
 
     #[test]

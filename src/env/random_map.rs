@@ -12,8 +12,9 @@ use rand_chacha::ChaCha8Rng;
 
 /// The start→goal shortest path is at least this long where the map allows, cells.
 pub const MIN_SHORTEST_PATH: f64 = 40.0;
-/// Narrowest corridor a robot passes at 0.4 m cells with 0.75 m radius, cells.
-pub const MIN_PASSABLE_WIDTH: i64 = 5;
+/// Narrowest corridor the 0.75 m robot passes at 0.4 m cells (its centre line is 2 cells from
+/// the wall cells' centres), cells.
+pub const MIN_PASSABLE_WIDTH: i64 = 3;
 
 const HALLWAY: Cell = Cell::Free(SemanticClass::Hallway);
 const ROOM: Cell = Cell::Free(SemanticClass::Room);
@@ -67,13 +68,13 @@ pub fn generate(seed: u64) -> Result<World, WorldError> {
     // across that leaves a gap the robot cannot pass.
     for pair in rooms.windows(2) {
         let ((ax, ay), (bx, by)) = (pair[0].centre(), pair[1].centre());
-        let width = rng.random_range(MIN_PASSABLE_WIDTH..=MIN_PASSABLE_WIDTH + 4);
+        let width = rng.random_range(MIN_PASSABLE_WIDTH..=MIN_PASSABLE_WIDTH + 5);
         let half = width / 2;
         let (cx, cy) = if rng.random_bool(0.5) { (bx, ay) } else { (ax, by) };
         fill_rect(&mut grid, ax.min(cx) - half, ay.min(cy) - half, ax.max(cx) + half + 1, ay.max(cy) + half + 1, HALLWAY);
         fill_rect(&mut grid, cx.min(bx) - half, cy.min(by) - half, cx.max(bx) + half + 1, cy.max(by) + half + 1, HALLWAY);
         if rng.random_bool(0.2) {
-            // A wall across the first leg, with a gap of 1–4 cells.
+            // A wall across the first leg, with a gap of 1–2 cells.
             let gap = rng.random_range(1..MIN_PASSABLE_WIDTH);
             if ay == cy {
                 let x = (ax + cx) / 2;
@@ -157,5 +158,6 @@ mod tests {
         assert!(sizes.len() > 40, "grid sizes vary: {} distinct", sizes.len());
         assert!(pockets >= 10, "only {pockets} of 60 maps have free space the robot cannot reach");
         assert!(narrow > 0);
+        eprintln!("{pockets} of 60 random maps have free space the robot cannot reach");
     }
 }
