@@ -88,6 +88,10 @@ fn bad_arguments_fail_with_a_message() {
         (vec!["eval", "--seeds", "5..5"], "the range is empty"),
         (vec!["eval", "--seeds", "x..5"], "is not a seed"),
         (vec!["eval", "--map", "/nonexistent/map.json"], "reading /nonexistent/map.json"),
+        (vec!["eval", "--shard", "3/2"], "expected i/n with 0 <= i < n"),
+        (vec!["eval", "--floor", "XYZ"], "no such floor"),
+        (vec!["eval", "--planners", "lsp-gnn", "--gnn-model", "/nonexistent/model.onnx"], "/nonexistent/model.onnx"),
+        (vec!["soak", "--estimators", "ps=7"], "ps=7"),
     ] {
         let out = cli(&args);
         assert!(!out.status.success(), "{args:?} should fail");

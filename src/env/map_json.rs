@@ -321,6 +321,7 @@ mod tests {
             (with_rows(ok_rows, (2.5, 2.5), (4.5, -1.0)), "goal (4.5, -1) is outside"),
             (with_rows(ok_rows, (0.5, 0.5), (4.5, 2.5)), "start (0.5, 0.5) is inside a wall"),
             (with_rows(ok_rows, (2.5, 2.5), (6.5, 2.5)), "goal (6.5, 2.5) is inside a wall"),
+            (with_rows(ok_rows, (2.5, 2.5), (2.7, 2.2)), "start and goal are in the same cell"),
             (with_rows(&rows(&["#########", "#...#...#", "#...#...#", "#...#...#", "#########"]), (2.5, 2.5), (6.5, 2.5)), "not connected"),
             (with_rows("[]", (0.0, 0.0), (0.0, 0.0)), "rows is empty"),
             (with_rows(r#"["",""]"#, (0.0, 0.0), (0.0, 0.0)), "at least one column"),
