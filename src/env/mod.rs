@@ -322,6 +322,27 @@ impl World {
     }
 }
 
+/// A rectangle `[x0, x1) × [y0, y1)` of cells (the generators' building block).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Rect {
+    pub(crate) x0: i64,
+    pub(crate) y0: i64,
+    pub(crate) x1: i64,
+    pub(crate) y1: i64,
+}
+
+impl Rect {
+    pub(crate) fn w(&self) -> i64 {
+        self.x1 - self.x0
+    }
+    pub(crate) fn h(&self) -> i64 {
+        self.y1 - self.y0
+    }
+    pub(crate) fn centre(&self) -> (i64, i64) {
+        ((self.x0 + self.x1) / 2, (self.y0 + self.y1) / 2)
+    }
+}
+
 /// Paints the rectangle `[x0, x1) × [y0, y1)` (clipped to the grid) with `cell`.
 pub fn fill_rect(grid: &mut Grid<Cell>, x0: i64, y0: i64, x1: i64, y1: i64, cell: Cell) {
     for y in y0.max(0)..y1.min(grid.height() as i64) {

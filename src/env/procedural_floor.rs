@@ -7,7 +7,7 @@
 
 use super::floor::FloorPlan;
 use super::university::RESOLUTION_M;
-use super::{fill_rect, Cell, SemanticClass};
+use super::{fill_rect, Cell, Rect, SemanticClass};
 use crate::grid::Grid;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -16,24 +16,6 @@ const ROOM: Cell = Cell::Free(SemanticClass::Room);
 /// Metres → cells.
 fn cells(m: f32) -> i64 {
     (m / RESOLUTION_M).round() as i64
-}
-
-/// A rectangle `[x0, x1) × [y0, y1)` of cells.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Rect {
-    x0: i64,
-    y0: i64,
-    x1: i64,
-    y1: i64,
-}
-
-impl Rect {
-    fn w(&self) -> i64 {
-        self.x1 - self.x0
-    }
-    fn h(&self) -> i64 {
-        self.y1 - self.y0
-    }
 }
 
 /// The floor plan of `seed`.

@@ -5,6 +5,7 @@
 //! 0.4 m cells and the default 0.75 m robot, like J-Intersection and Parallel Hallway.
 
 use super::university::far_apart;
+use super::Rect;
 use super::{fill_rect, Cell, Pose, SemanticClass, World, WorldError, DEFAULT_INFLATION_M, DEFAULT_RESOLUTION_M};
 use crate::grid::Grid;
 use rand::{Rng, SeedableRng};
@@ -18,19 +19,6 @@ pub const MIN_PASSABLE_WIDTH: i64 = 3;
 
 const HALLWAY: Cell = Cell::Free(SemanticClass::Hallway);
 const ROOM: Cell = Cell::Free(SemanticClass::Room);
-
-struct Rect {
-    x0: i64,
-    y0: i64,
-    x1: i64,
-    y1: i64,
-}
-
-impl Rect {
-    fn centre(&self) -> (i64, i64) {
-        ((self.x0 + self.x1) / 2, (self.y0 + self.y1) / 2)
-    }
-}
 
 /// The random map of `seed`.
 pub fn generate(seed: u64) -> Result<World, WorldError> {
