@@ -106,3 +106,42 @@ fn every_planner_reaches_the_goal_on_random_maps() {
     }
     assert!(failures.is_empty(), "{} failures on {n} random maps, e.g. {:?}", failures.len(), &failures[..failures.len().min(3)]);
 }
+
+/// Regression (random seeds 445 and 516): on steps that drove straight to a goal in sight, LSP
+/// skipped its incremental frontier update; when the goal later proved unreachable in known space
+/// the stale frontier put a subgoal on the robot's own cell and the robot stopped ("gave no
+/// move"). Every subgoal planned with must be a frontier of the map the plan saw.
+#[test]
+fn subgoals_are_frontiers_of_the_map_each_plan_saw() {
+    use lsp_gnn::env::Cell;
+    use lsp_gnn::plan::PlannerKind;
+    let config = EnvKind::Random.sim_config();
+    let mut checked = 0;
+    for seed in [445, 516, 0, 1, 2, 3] {
+        let world = EnvKind::Random.generate(seed).unwrap();
+        let planners: Vec<(String, Trial)> = ["dead-ends", "random"]
+            .iter()
+            .map(|&name| {
+                let planner = LspPlanner::new("lsp", &world, &config, stress_estimator(name, &world, seed, config.inflation_m).unwrap());
+                (format!("lsp:{name}"), Trial::with_planner(world.clone(), Box::new(planner), config).unwrap())
+            })
+            .chain([PlannerKind::LspGnn, PlannerKind::LspLocal].map(|kind| {
+                (kind.name().to_string(), Trial::in_env(world.clone(), kind, config, Some(EnvKind::Random)).unwrap())
+            }))
+            .collect();
+        for (name, mut trial) in planners {
+            while !trial.stats().done {
+                let seen = trial.partial().grid.clone();
+                trial.step();
+                for view in trial.subgoals() {
+                    let stale = view.subgoal.cells.iter().filter(|&&c| seen[c] != Cell::Unknown).count();
+                    assert_eq!(stale, 0, "seed {seed} {name}, step {}: subgoal {} has {stale} known cells", trial.stats().steps, view.subgoal.id);
+                    checked += 1;
+                }
+            }
+            let stats = trial.stats();
+            assert!(stats.success, "seed {seed} {name}: {:?}", stats.failure);
+        }
+    }
+    assert!(checked > 1000, "only {checked} subgoals checked");
+}

@@ -74,6 +74,11 @@ impl FrontierSet {
         Self::default()
     }
 
+    /// The frontier cells as of the last update, ascending.
+    pub fn cells(&self) -> &[usize] {
+        &self.cells
+    }
+
     /// Applies the cells revealed since the last update; returns the frontier cells, ascending.
     pub fn update(&mut self, partial: &Grid<Cell>, newly_revealed: &[usize]) -> &[usize] {
         let (w, h) = (partial.width() as i64, partial.height() as i64);

@@ -128,7 +128,11 @@ impl Planner for LspPlanner {
         let known = |i: usize| known_mask[i];
         let is_wall = |i: usize| partial[i] == Cell::Wall;
         self.view.clear();
+        // Every observation updates the frontier, also on steps that drive straight to the goal:
+        // the set is incremental, and a skipped update would leave stale frontier cells behind.
         clock.lap_into(&mut self.times, Stage::Observe);
+        self.frontier.update(partial, &observation.partial.newly_revealed);
+        clock.lap_into(&mut self.times, Stage::Frontiers);
 
         // The goal in known space: go straight to it.
         if partial[goal].is_free() {
@@ -140,7 +144,7 @@ impl Planner for LspPlanner {
         }
 
         let robot_field = self.robot_mapper.distance_field(w, h, known, &[robot]);
-        let frontier = self.frontier.update(partial, &observation.partial.newly_revealed);
+        let frontier = self.frontier.cells();
         let subgoals = self.tracker.update_with(partial, frontier, robot_field, known);
         if subgoals.is_empty() {
             return Err(PlanError::NoPath { planner: self.name, x: p.x, y: p.y });
