@@ -167,6 +167,8 @@ export interface Subgoal extends Point {
   order: number | null;
   /** Frontier cells it stands for. */
   cells: number;
+  /** Travel distance from the robot through known space, cells. */
+  distance: number;
 }
 
 /** A node of the skeleton graph. */

@@ -124,6 +124,7 @@ struct SubgoalInfo {
     re: f32,
     order: Option<usize>,
     cells: usize,
+    distance: f64,
 }
 
 #[derive(Serialize)]
@@ -317,8 +318,9 @@ impl Session {
         }).collect()
     }
 
-    /// The subgoals of the last plan: `[{ id, x, y, ps, rs, re, order, cells }]` (cell units;
-    /// `order` is the place in the chosen visiting order, 0 = current target, or null).
+    /// The subgoals of the last plan: `[{ id, x, y, ps, rs, re, order, cells, distance }]` (cell
+    /// units; `order` is the place in the chosen visiting order, 0 = current target, or null;
+    /// `distance` the travel distance from the robot through known space).
     pub fn subgoals(&self) -> Result<JsValue, JsError> {
         let list: Vec<SubgoalInfo> = self
             .trial
@@ -333,9 +335,16 @@ impl Session {
                 re: v.properties.re,
                 order: v.order,
                 cells: v.subgoal.cells.len(),
+                distance: crate::grid::distance::to_cells(v.subgoal.robot_distance),
             })
             .collect();
         to_js(&list)
+    }
+
+    /// Row-major indices of the frontier cells behind the last plan's subgoals.
+    #[wasm_bindgen(js_name = frontierCells)]
+    pub fn frontier_cells(&self) -> Vec<u32> {
+        self.trial.subgoals().iter().flat_map(|v| v.subgoal.cells.iter().map(|&c| c as u32)).collect()
     }
 
     /// The skeleton graph of the current observation: `{ nodes: [{ x, y, kind, class, degree,

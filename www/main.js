@@ -1,285 +1,223 @@
-// The page: a small state machine (loading → ready ⇄ running ⇄ paused → finished) driving one
-// wasm Session per planner, and one draw function per canvas layer.
-import init, { Session } from './pkg/lsp_gnn.js';
-
-const PLANNERS = [
-  { id: 'known', title: 'Known (full map)' },
-  { id: 'optimistic', title: 'Optimistic (non-learned)' },
-  { id: 'lsp-local', title: 'LSP-Local (learned, local)' },
-  { id: 'lsp-gnn', title: 'LSP-GNN (learned, graph)' },
-  { id: 'lsp-oracle', title: 'LSP, oracle predictions' },
-];
-// Cell codes → RGB, as src/render.rs: unknown, wall, hallway, room, red, blue.
-const PALETTE = [[24, 24, 30], [60, 60, 70], [236, 236, 228], [214, 200, 160], [226, 92, 80], [82, 128, 226]];
-const faint = (rgb) => rgb.map((c) => Math.round((c + 2 * 150) / 3));
-let SCALE = 4; // canvas pixels per cell for vector overlays (2 on large university floors)
+// The page: three views over one map. Map (generate, draw, import, export) → Watch (the planners
+// side by side, stepped together) and Batch (many seeds in a worker, table and plots).
+import init, * as wasm from './pkg/lsp_gnn.js';
+import { MapModel } from './map.js';
+import { Editor } from './editor.js';
+import { importFiles, download, mapPng } from './files.js';
+import { Watch, LAYERS } from './watch.js';
+import { Batch } from './batch.js';
 
 const $ = (id) => document.getElementById(id);
 const ui = {
-  env: $('env'), seed: $('seed'), random: $('random'), play: $('play'), step: $('step'), reset: $('reset'),
-  speed: $('speed'), speedValue: $('speed-value'), showTruth: $('show-truth'), showPlan: $('show-plan'),
-  showSubgoals: $('show-subgoals'), showGraph: $('show-graph'),
-  message: $('message'), panels: $('panels'),
+  env: $('env'), seed: $('seed'), generate: $('generate'), random: $('random'),
+  blankWidth: $('blank-width'), blankHeight: $('blank-height'), blankResolution: $('blank-resolution'), blank: $('blank'),
+  brush: $('brush'), undo: $('undo'), redo: $('redo'), clear: $('clear'),
+  import: $('import'), pixelM: $('pixel-m'), like: $('like'), drop: $('drop'), mapInfo: $('map-info'),
+  message: $('message'), watchThis: $('watch-this'),
+  play: $('play'), step: $('step'), reset: $('reset'), speed: $('speed'), speedValue: $('speed-value'),
+  batchEnv: $('batch-env'), batchCount: $('batch-count'), batchFirst: $('batch-first'),
+  batchRun: $('batch-run'), batchCancel: $('batch-cancel'),
 };
-
-const app = { state: 'loading', panels: [], lastTime: 0, pending: 0 };
-
-function setState(state) {
-  app.state = state;
-  document.body.dataset.state = state;
-  ui.play.textContent = state === 'running' ? '⏸ Pause' : '▶ Play';
-  ui.play.disabled = state === 'finished' || state === 'loading';
-  ui.step.disabled = state === 'finished' || state === 'loading' || state === 'running';
-}
+const app = { map: null, tab: 'map', loadedMap: null, loadedVersion: -1, loadedJson: null };
 
 function showError(error) {
   ui.message.textContent = error instanceof Error ? error.message : String(error);
 }
-
-function buildPanels() {
-  ui.panels.replaceChildren();
-  app.panels = PLANNERS.map((planner) => {
-    const section = document.createElement('section');
-    section.className = 'panel';
-    section.dataset.planner = planner.id;
-    section.innerHTML = `<h2><span>${planner.title}</span><span class="status"></span></h2>
-      <canvas></canvas>
-      <div class="stats"><span>steps <b class="steps">0</b></span>
-      <span>cost <b class="cost">0.0</b> cells (<b class="cost-m">0.0</b> m)</span>
-      <span class="relative"></span></div>`;
-    ui.panels.append(section);
-    const panel = {
-      planner, section, session: null, canvas: section.querySelector('canvas'),
-      grid: document.createElement('canvas'), image: null,
-      status: section.querySelector('.status'), steps: section.querySelector('.steps'),
-      cost: section.querySelector('.cost'), costM: section.querySelector('.cost-m'),
-      relative: section.querySelector('.relative'),
-    };
-    attachHover(panel);
-    return panel;
-  });
-}
-
-// Hovering a subgoal shows its properties.
-function attachHover(panel) {
-  panel.canvas.addEventListener('mousemove', (event) => {
-    const rect = panel.canvas.getBoundingClientRect();
-    const x = ((event.clientX - rect.left) / rect.width) * panel.canvas.width / SCALE;
-    const y = ((event.clientY - rect.top) / rect.height) * panel.canvas.height / SCALE;
-    const near = (panel.lastSubgoals ?? []).find((s) => Math.hypot(s.x - x, s.y - y) < 3);
-    panel.canvas.title = near
-      ? `subgoal ${near.id}: ps ${near.ps.toFixed(2)}, rs ${near.rs.toFixed(1)}, re ${near.re.toFixed(1)} cells` +
-        (near.order === null ? ' (not searched)' : `, visiting order ${near.order}`)
-      : '';
-  });
-}
-
-function reset() {
+function clearMessage() {
   ui.message.textContent = '';
-  for (const panel of app.panels) panel.session?.free();
-  const env = ui.env.value;
+}
+
+// ---- Map view ---------------------------------------------------------------------------------
+
+const editor = new Editor($('editor'), () => describeMap());
+
+function setMap(map) {
+  app.map = map;
+  ui.like.value = map.like;
+  editor.setMap(map);
+  describeMap();
+}
+
+/** The map's size and whether the robot of the chosen models can drive from start to goal. */
+function describeMap() {
+  const map = app.map;
+  const size = `${map.width} × ${map.height} cells at ${map.resolution} m`;
+  try {
+    const info = wasm.mapInfo(map.toJson(), wasm.robotConfig(ui.like.value).inflation_m);
+    ui.mapInfo.textContent = `${size}; shortest path start → goal ${(info.shortestPathCells * map.resolution).toFixed(1)} m`;
+    ui.mapInfo.className = 'ok';
+    return true;
+  } catch (error) {
+    ui.mapInfo.textContent = `${size}; not ready to run: ${error.message}`;
+    ui.mapInfo.className = 'problem';
+    return false;
+  }
+}
+
+function generate() {
+  clearMessage();
   const seed = Number(ui.seed.value);
-  const errors = [];
-  for (const panel of app.panels) {
-    panel.session = null;
-    panel.section.dataset.status = 'unavailable';
-    try {
-      panel.session = new Session(env, seed, panel.planner.id, undefined);
-    } catch (error) {
-      // One planner that cannot run here (e.g. no trained model yet) leaves the others running.
-      errors.push(error);
-      panel.status.className = 'status status-failed';
-      panel.status.textContent = 'unavailable';
-      panel.relative.textContent = error.message;
-      panel.canvas.width = 0;
-      continue;
-    }
-    const { width, height } = panel.session;
-    SCALE = width * height > 150000 ? 2 : 4;
-    panel.grid.width = width;
-    panel.grid.height = height;
-    panel.image = new ImageData(width, height);
-    panel.truth = panel.session.trueMap();
-    panel.canvas.width = width * SCALE;
-    panel.canvas.height = height * SCALE;
-  }
-  const running = app.panels.filter((p) => p.session);
-  if (running.length === 0) {
-    showError(errors[0]);
-    setState('loading');
-  } else {
-    setState('ready');
-  }
-  render();
-}
-
-// Layer 1+2: the true map (faint) under the robot's partial map.
-function drawMap(panel) {
-  const partial = panel.session.partialMap();
-  const data = panel.image.data;
-  const showTruth = ui.showTruth.checked;
-  for (let i = 0; i < partial.length; i++) {
-    const code = partial[i];
-    const rgb = code !== 0 ? PALETTE[code] : showTruth ? faint(PALETTE[panel.truth[i]]) : PALETTE[0];
-    data[4 * i] = rgb[0]; data[4 * i + 1] = rgb[1]; data[4 * i + 2] = rgb[2]; data[4 * i + 3] = 255;
-  }
-  panel.grid.getContext('2d').putImageData(panel.image, 0, 0);
-  const ctx = panel.canvas.getContext('2d');
-  ctx.imageSmoothingEnabled = false;
-  ctx.drawImage(panel.grid, 0, 0, panel.canvas.width, panel.canvas.height);
-}
-
-function polyline(ctx, flat, colour, width) {
-  if (flat.length < 4) return;
-  ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.lineJoin = 'round';
-  ctx.beginPath();
-  ctx.moveTo(flat[0] * SCALE, flat[1] * SCALE);
-  for (let i = 2; i < flat.length; i += 2) ctx.lineTo(flat[i] * SCALE, flat[i + 1] * SCALE);
-  ctx.stroke();
-}
-
-function disc(ctx, p, radius, colour) {
-  ctx.fillStyle = colour;
-  ctx.beginPath(); ctx.arc(p.x * SCALE, p.y * SCALE, radius, 0, 2 * Math.PI); ctx.fill();
-}
-
-// ps in [0, 1] → red (0) … green (1).
-const psColour = (ps) => `rgb(${Math.round(220 * (1 - ps))}, ${Math.round(60 + 140 * ps)}, 60)`;
-
-// Layer: subgoals, coloured by ps; the current target ringed.
-function drawSubgoals(ctx, panel) {
-  panel.lastSubgoals = panel.session.subgoals();
-  for (const s of panel.lastSubgoals) {
-    disc(ctx, s, 5, psColour(s.ps));
-    if (s.order === 0) {
-      ctx.strokeStyle = '#111'; ctx.lineWidth = 2;
-      ctx.beginPath(); ctx.arc(s.x * SCALE, s.y * SCALE, 9, 0, 2 * Math.PI); ctx.stroke();
-    }
+  try {
+    setMap(MapModel.fromJson(wasm.generateMap(ui.env.value, seed), wasm, ui.env.value));
+    ui.batchEnv.value = ui.env.value;
+    ui.batchFirst.value = String(seed);
+  } catch (error) {
+    showError(error);
   }
 }
 
-// Layer: the skeleton graph the GNN reads (goal edges left out).
-function drawGraph(ctx, panel) {
-  const graph = panel.session.graph();
-  panel.lastGraph = graph;
-  const goal = graph.nodes.length - 1;
-  ctx.strokeStyle = 'rgba(40, 40, 60, 0.7)'; ctx.lineWidth = 1.5;
-  for (const [a, b] of graph.edges) {
-    if (a === goal || b === goal) continue;
-    ctx.beginPath();
-    ctx.moveTo(graph.nodes[a].x * SCALE, graph.nodes[a].y * SCALE);
-    ctx.lineTo(graph.nodes[b].x * SCALE, graph.nodes[b].y * SCALE);
-    ctx.stroke();
-  }
-  for (const n of graph.nodes) {
-    if (n.kind === 'structural') disc(ctx, n, 3.5, '#222');
-    else if (n.kind === 'subgoal') disc(ctx, n, 3.5, '#f58c00');
+async function load(files) {
+  clearMessage();
+  try {
+    setMap(await importFiles(files, wasm, { seed: Number(ui.seed.value) || 0, pixelM: Number(ui.pixelM.value) }));
+  } catch (error) {
+    showError(error);
   }
 }
 
-// Layers: graph, planned route, subgoals, trajectory, robot and goal.
-function drawOverlay(panel) {
-  const ctx = panel.canvas.getContext('2d');
-  if (ui.showGraph.checked && panel.planner.id.startsWith('lsp')) drawGraph(ctx, panel);
-  if (ui.showSubgoals.checked) drawSubgoals(ctx, panel);
-  if (ui.showPlan.checked) {
-    ctx.setLineDash([6, 5]);
-    polyline(ctx, panel.session.plannedPath(), '#d07a00', 2);
-    ctx.setLineDash([]);
+ui.generate.addEventListener('click', generate);
+ui.env.addEventListener('change', generate);
+ui.seed.addEventListener('change', generate);
+ui.random.addEventListener('click', () => { ui.seed.value = String(Math.floor(Math.random() * 1e6)); generate(); });
+ui.blank.addEventListener('click', () => {
+  clearMessage();
+  try {
+    setMap(MapModel.blank(Number(ui.blankWidth.value), Number(ui.blankHeight.value), Number(ui.blankResolution.value), ui.like.value));
+  } catch (error) {
+    showError(error);
   }
-  polyline(ctx, panel.session.trajectory(), '#148c3c', 3);
-  disc(ctx, panel.session.goal(), 7, '#c828c8');
-  const robot = panel.session.robot();
-  disc(ctx, robot, 6, '#0b5d2a');
-  ctx.strokeStyle = '#fff'; ctx.lineWidth = 2;
-  ctx.beginPath();
-  ctx.moveTo(robot.x * SCALE, robot.y * SCALE);
-  ctx.lineTo((robot.x + 2.5 * Math.cos(robot.heading)) * SCALE, (robot.y + 2.5 * Math.sin(robot.heading)) * SCALE);
-  ctx.stroke();
-}
-
-function drawStats(panel, knownCost) {
-  const s = panel.session.stats();
-  panel.steps.textContent = s.steps;
-  panel.cost.textContent = s.costCells.toFixed(1);
-  panel.costM.textContent = s.costM.toFixed(1);
-  const status = s.success ? 'succeeded' : s.done ? 'failed' : 'running';
-  panel.status.className = `status status-${status}`;
-  panel.status.textContent = s.success ? 'reached the goal' : s.done ? 'failed' : 'driving';
-  panel.status.title = s.failure ?? '';
-  panel.section.dataset.status = status;
-  panel.relative.textContent = s.done && knownCost > 0 ? `${(s.costCells / knownCost).toFixed(2)}× Known` : '';
-  return s;
-}
-
-function render() {
-  const known = app.panels.find((p) => p.planner.id === 'known')?.session?.stats();
-  const knownCost = known?.done ? known.costCells : 0;
-  for (const panel of app.panels) {
-    if (!panel.session) continue;
-    drawMap(panel);
-    drawOverlay(panel);
-    drawStats(panel, knownCost);
-  }
-}
-
-function stepAll() {
-  let allDone = true;
-  if (!app.panels.some((p) => p.session)) return true;
-  for (const panel of app.panels) {
-    if (!panel.session) continue;
-    allDone = panel.session.step() && allDone;
-  }
-  return allDone;
-}
-
-function frame(time) {
-  if (app.state !== 'running') return;
-  const elapsed = Math.min(250, time - (app.lastTime || time));
-  app.lastTime = time;
-  app.pending += (elapsed / 1000) * Number(ui.speed.value);
-  let done = false;
-  // Cap the work per frame so the page stays responsive at any speed.
-  for (let n = 0; app.pending >= 1 && n < 40 && !done; n++, app.pending -= 1) done = stepAll();
-  render();
-  if (done) setState('finished');
-  else requestAnimationFrame(frame);
-}
-
-function play() {
-  if (app.state === 'running') { setState('paused'); return; }
-  if (app.state !== 'ready' && app.state !== 'paused') return;
-  setState('running');
-  app.lastTime = 0;
-  app.pending = 1;
-  requestAnimationFrame(frame);
-}
-
-ui.play.addEventListener('click', play);
-ui.step.addEventListener('click', () => {
-  if (app.state !== 'ready' && app.state !== 'paused') return;
-  const done = stepAll();
-  render();
-  setState(done ? 'finished' : 'paused');
 });
-ui.reset.addEventListener('click', reset);
-ui.env.addEventListener('change', reset);
-ui.seed.addEventListener('change', reset);
-ui.random.addEventListener('click', () => { ui.seed.value = Math.floor(Math.random() * 1e6); reset(); });
-ui.speed.addEventListener('input', () => { ui.speedValue.textContent = ui.speed.value; });
-ui.showTruth.addEventListener('change', render);
-ui.showPlan.addEventListener('change', render);
-ui.showSubgoals.addEventListener('change', render);
-ui.showGraph.addEventListener('change', render);
+for (const radio of document.querySelectorAll('input[name=tool]')) {
+  radio.addEventListener('change', () => { editor.tool = radio.value; });
+}
+ui.brush.addEventListener('change', () => { editor.brush = Number(ui.brush.value); });
+const undo = () => { if (app.map.undo()) { editor.draw(); describeMap(); } };
+const redo = () => { if (app.map.redo()) { editor.draw(); describeMap(); } };
+ui.undo.addEventListener('click', undo);
+ui.redo.addEventListener('click', redo);
+ui.clear.addEventListener('click', () => { app.map.checkpoint(); app.map.clear(); editor.draw(); describeMap(); });
+ui.like.addEventListener('change', () => { app.map.like = ui.like.value; app.map.version++; describeMap(); });
+ui.import.addEventListener('change', () => { if (ui.import.files.length) load(ui.import.files); ui.import.value = ''; });
+ui.drop.addEventListener('dragover', (e) => { e.preventDefault(); ui.drop.classList.add('over'); });
+ui.drop.addEventListener('dragleave', () => ui.drop.classList.remove('over'));
+ui.drop.addEventListener('drop', (e) => { e.preventDefault(); ui.drop.classList.remove('over'); load(e.dataTransfer.files); });
+$('export-json').addEventListener('click', () => download('map.json', app.map.toJson(), 'application/json'));
+$('export-png').addEventListener('click', async () => download('map.png', await mapPng(app.map)));
+$('export-ros').addEventListener('click', () => {
+  const { pgm, yaml } = app.map.toRos('map');
+  download('map.pgm', pgm, 'image/x-portable-graymap');
+  download('map.yaml', yaml, 'text/yaml');
+});
+
+// ---- Watch view -------------------------------------------------------------------------------
+
+// One compile of the wasm module, shared with the workers (instantiating a compiled module is quick).
+const module = await WebAssembly.compile(await (await fetch(new URL('./pkg/lsp_gnn_bg.wasm', import.meta.url))).arrayBuffer());
+await init({ module_or_path: module });
+
+const watch = new Watch(module, { panels: $('panels'), summary: $('summary'), tooltip: $('tooltip'), frameTime: $('frame-time') }, (state) => {
+  document.body.dataset.state = state;
+  ui.play.textContent = state === 'running' ? '⏸ Pause' : '▶ Play';
+  ui.play.disabled = state === 'finished' || state === 'loading';
+  ui.step.disabled = state === 'finished' || state === 'loading' || state === 'running';
+});
+watch.onError = showError;
+
+const chosenPlanners = (container) => [...container.querySelectorAll('input:checked')].map((i) => i.value);
+
+/** Sessions for the current map; false (with the reason shown) when the map cannot be run. */
+async function loadWatch() {
+  clearMessage();
+  if (!describeMap()) {
+    showError(`This map cannot be run yet — ${ui.mapInfo.textContent.split('not ready to run: ')[1]}`);
+    return false;
+  }
+  app.loadedJson = app.map.toJson();
+  app.loadedVersion = app.map.version;
+  app.loadedMap = app.map;
+  const error = await watch.load(app.loadedJson, app.map.like, chosenPlanners($('planner-toggles')));
+  if (error) showError(`Some planners cannot run on this map: ${error.message}`);
+  return true;
+}
+
+ui.play.addEventListener('click', () => watch.play());
+ui.step.addEventListener('click', () => watch.step());
+ui.reset.addEventListener('click', () => loadWatch());
+ui.speed.addEventListener('input', () => { ui.speedValue.textContent = ui.speed.value; watch.speed = Number(ui.speed.value); });
+for (const box of $('planner-toggles').querySelectorAll('input')) box.addEventListener('change', () => loadWatch());
+for (const box of $('layer-toggles').querySelectorAll('input')) {
+  box.addEventListener('change', () => {
+    if (box.checked) watch.layers.add(box.value); else watch.layers.delete(box.value);
+    watch.render();
+  });
+}
+
+// ---- Batch view -------------------------------------------------------------------------------
+
+const batch = new Batch({ progress: $('batch-progress'), status: $('batch-status'), table: $('batch-table'), plots: $('batch-plots'), downloads: $('batch-downloads') });
+ui.batchRun.addEventListener('click', async () => {
+  clearMessage();
+  const count = Number(ui.batchCount.value), first = Number(ui.batchFirst.value);
+  const planners = chosenPlanners($('batch-planners'));
+  if (!Number.isInteger(count) || count < 1 || count > 1000) return showError(`trials ${ui.batchCount.value} is not a whole number from 1 to 1000`);
+  if (!Number.isSafeInteger(first) || first < 0) return showError(`seed ${ui.batchFirst.value} is not a whole number ≥ 0`);
+  if (planners.length === 0) return showError('choose at least one planner for the batch');
+  ui.batchRun.disabled = true;
+  ui.batchCancel.disabled = false;
+  await batch.run({ env: ui.batchEnv.value, planners, first, count, module });
+  ui.batchRun.disabled = false;
+  ui.batchCancel.disabled = true;
+});
+ui.batchCancel.addEventListener('click', () => batch.cancel());
+$('batch-csv').addEventListener('click', () => batch.downloadCsv());
+$('batch-json').addEventListener('click', () => batch.downloadJson());
+
+// ---- Tabs, keys, start ------------------------------------------------------------------------
+
+function showTab(tab) {
+  const stale = app.loadedMap !== app.map || app.loadedVersion !== app.map.version;
+  if (tab === 'watch' && stale && !describeMap()) {
+    showError(`This map cannot be run yet — ${ui.mapInfo.textContent.split('not ready to run: ')[1]}`);
+    tab = 'map';
+  } else if (tab === 'watch' && stale) {
+    loadWatch();
+  }
+  if (tab !== 'watch' && watch.state === 'running') {
+    watch.stop();
+    watch.setState('paused');
+  }
+  app.tab = tab;
+  document.body.dataset.tab = tab;
+  for (const button of document.querySelectorAll('[role=tab]')) button.setAttribute('aria-selected', String(button.dataset.tab === tab));
+  for (const view of ['map', 'watch', 'batch']) $(`view-${view}`).hidden = view !== tab;
+}
+for (const button of document.querySelectorAll('[role=tab]')) button.addEventListener('click', () => showTab(button.dataset.tab));
+ui.watchThis.addEventListener('click', () => { app.loadedVersion = -1; showTab('watch'); });
+
+document.addEventListener('keydown', (event) => {
+  const target = event.target;
+  if (target instanceof HTMLSelectElement || (target instanceof HTMLInputElement && !['checkbox', 'radio', 'range'].includes(target.type))) return;
+  const ctrl = event.ctrlKey || event.metaKey;
+  if (app.tab === 'map' && ctrl && event.key.toLowerCase() === 'z') { event.preventDefault(); if (event.shiftKey) redo(); else undo(); }
+  else if (app.tab === 'map' && ctrl && event.key.toLowerCase() === 'y') { event.preventDefault(); redo(); }
+  else if (app.tab === 'watch' && !ctrl && event.key === ' ') { event.preventDefault(); watch.play(); }
+  else if (app.tab === 'watch' && !ctrl && (event.key === 'ArrowRight' || event.key === 's')) { event.preventDefault(); watch.step(); }
+  else if (app.tab === 'watch' && !ctrl && event.key === 'r') { event.preventDefault(); loadWatch(); }
+});
 
 const params = new URLSearchParams(location.search);
 if (params.has('env')) ui.env.value = params.get('env');
 if (params.has('seed')) ui.seed.value = params.get('seed');
-if (params.has('speed')) { ui.speed.value = params.get('speed'); ui.speedValue.textContent = ui.speed.value; }
+if (params.has('speed')) { ui.speed.value = params.get('speed'); ui.speedValue.textContent = ui.speed.value; watch.speed = Number(ui.speed.value); }
+if (params.has('planners')) {
+  const wanted = params.get('planners').split(',');
+  for (const box of $('planner-toggles').querySelectorAll('input')) box.checked = wanted.includes(box.value);
+}
+for (const layer of LAYERS) watch.layers.add(layer);
 
-await init();
-buildPanels();
-reset();
-// For tests and the console: the LSP panel's subgoals as last drawn.
-window.__lspSubgoals = () => app.panels.find((p) => p.planner.id === 'lsp-oracle')?.lastSubgoals ?? [];
-window.__lspGraph = () => app.panels.find((p) => p.planner.id === 'lsp-oracle')?.lastGraph ?? null;
+generate();
+if (!app.map) setMap(MapModel.blank(60, 40, 0.4, 'hallway'));
+showTab(params.get('tab') ?? 'map');
+document.body.dataset.ready = 'true';
+// For tests and the console.
+window.__lsp = { app, watch, batch, editor };

@@ -76,6 +76,14 @@ test('lsp-oracle exposes its subgoals with properties and the chosen order', () 
   const path = session.plannedPath();
   assert.equal(path[path.length - 2], targets[0].x);
   assert.equal(path[path.length - 1], targets[0].y);
+  // ...and its length is the target's travel distance (octile steps between cell centres).
+  let length = 0;
+  for (let i = 2; i < path.length; i += 2) length += Math.hypot(path[i] - path[i - 2], path[i + 1] - path[i - 1]);
+  assert.ok(Math.abs(length - targets[0].distance) < 0.01 * length + 0.01, `route ${length} vs distance ${targets[0].distance}`);
+  // The frontier cells are those the subgoals stand for, each a cell of the map.
+  const frontier = session.frontierCells();
+  assert.equal(frontier.length, subgoals.reduce((n, s) => n + s.cells, 0));
+  assert.ok(frontier.every((c) => c < session.width * session.height));
   assert.deepEqual(new lsp.Session('hallway', 5, 'known', undefined).subgoals(), []);
 });
 

@@ -1,0 +1,29 @@
+// Runs batch trials off the main thread: { module, env, planners, first, count } in (`module`: the
+// page's compiled wasm), one message per finished trial out, then { type: 'done' }. Cancelling
+// terminates the worker.
+import init, { Session } from './pkg/lsp_gnn.js';
+
+self.onmessage = async ({ data }) => {
+  try {
+    await init({ module_or_path: data.module });
+    const { env, planners, first, count } = data;
+    const total = count * planners.length;
+    let finished = 0;
+    for (let seed = first; seed < first + count; seed++) {
+      for (const planner of planners) {
+        const session = new Session(env, seed, planner, undefined);
+        try {
+          const s = session.run(undefined);
+          finished++;
+          self.postMessage({ type: 'trial', finished, total, trial: { seed, planner, success: s.success, failure: s.failure ?? null,
+            steps: s.steps, costCells: s.costCells, costM: s.costM, shortestPathCells: s.shortestPathCells } });
+        } finally {
+          session.free();
+        }
+      }
+    }
+    self.postMessage({ type: 'done' });
+  } catch (error) {
+    self.postMessage({ type: 'error', message: error instanceof Error ? error.message : String(error) });
+  }
+};
