@@ -114,7 +114,7 @@ export class Editor {
 }
 
 function marker(ctx, p, scale, colour, letter) {
-  const r = Math.max(5, 1.2 * scale);
+  const r = Math.max(5, Math.min(0.9 * scale, 14));
   ctx.fillStyle = colour;
   ctx.beginPath(); ctx.arc(p.x * scale, p.y * scale, r, 0, 2 * Math.PI); ctx.fill();
   ctx.fillStyle = '#fff';
