@@ -10,7 +10,7 @@ export const PLANNERS = [
   { id: 'lsp-gnn', title: 'LSP-GNN (learned, graph)' },
   { id: 'lsp-oracle', title: 'LSP, oracle predictions' },
 ];
-export const LAYERS = ['truth', 'frontiers', 'subgoals', 'graph', 'route', 'trajectory'];
+export const LAYERS = ['truth', 'partial', 'frontiers', 'subgoals', 'graph', 'route', 'trajectory'];
 const faint = (rgb) => rgb.map((c) => Math.round((c + 2 * 150) / 3));
 // Opaque pixels as one 32-bit word each (ImageData bytes are R, G, B, A; words little-endian).
 const rgba = ([r, g, b]) => ((255 << 24) | (b << 16) | (g << 8) | r) >>> 0;
@@ -165,9 +165,13 @@ export class Watch {
     const { partial, frontier } = panel.snap;
     const pixels = panel.pixels;
     const unseen = this.layers.has('truth') ? FAINT_RGBA : SEEN_RGBA.map(() => SEEN_RGBA[0]);
-    for (let i = 0; i < partial.length; i++) {
-      const code = partial[i];
-      pixels[i] = code !== 0 ? SEEN_RGBA[code] : unseen[panel.truth[i]];
+    if (this.layers.has('partial')) {
+      for (let i = 0; i < partial.length; i++) {
+        const code = partial[i];
+        pixels[i] = code !== 0 ? SEEN_RGBA[code] : unseen[panel.truth[i]];
+      }
+    } else {
+      for (let i = 0; i < partial.length; i++) pixels[i] = unseen[panel.truth[i]];
     }
     if (this.layers.has('frontiers')) for (const c of frontier) pixels[c] = FRONTIER_RGBA;
     panel.grid.getContext('2d').putImageData(panel.image, 0, 0);

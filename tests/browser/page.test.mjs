@@ -190,6 +190,15 @@ test('importing a bad file shows a readable error; a JSON map and a ROS map impo
   await page.setInputFiles('#import', join(dir, 'map.json'));
   await page.waitForFunction((n) => window.__lsp.app.map.cells.length === n, before.cells.length);
   assert.deepEqual((await mapOf(page)).cells, before.cells);
+  // Dropping a file on the map imports it like the file chooser.
+  await page.click('#blank');
+  await page.evaluate((text) => {
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([text], 'dropped.json', { type: 'application/json' }));
+    document.getElementById('drop').dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+  }, json);
+  await page.waitForFunction((n) => window.__lsp.app.map.cells.length === n, before.cells.length);
+  assert.deepEqual((await mapOf(page)).cells, before.cells);
   // The real GDC2 ROS floor (PGM + YAML) dropped together.
   const gdc = fileURLToPath(new URL('../../../shared/maps/ros-gdc2/', import.meta.url));
   if (existsSync(join(gdc, '2.pgm'))) {
@@ -285,6 +294,11 @@ test('subgoals, frontiers and the graph are drawn; hovering a subgoal shows ps, 
   assert.ok(without.colours < withLayers.colours, `fewer colours without frontiers and graph (${without.colours} vs ${withLayers.colours})`);
   await page.check('#layer-toggles input[value=frontiers]');
   await page.check('#layer-toggles input[value=graph]');
+  // Without the partial map layer the panel shows only the faint true map: fewer colours again.
+  await page.uncheck('#layer-toggles input[value=partial]');
+  const truthOnly = await canvasSummary(page, '[data-planner="lsp-gnn"] canvas');
+  assert.ok(truthOnly.colours < withLayers.colours, `the partial map layer adds colours (${truthOnly.colours} vs ${withLayers.colours})`);
+  await page.check('#layer-toggles input[value=partial]');
   await page.screenshot({ path: `${screenshots}/subgoals.png`, fullPage: true });
   // R resets to step 0.
   await page.keyboard.press('r');
