@@ -27,8 +27,16 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
         mask[y * width] = false;
         mask[y * width + width - 1] = false;
     }
-    // Candidates: foreground pixels; shrinks as pixels are removed or found stable.
-    let mut candidates: Vec<usize> = (0..mask.len()).filter(|&i| mask[i]).collect();
+    // Only a foreground pixel with a background 8-neighbour can be deletable (the test needs at
+    // most 6 foreground neighbours), so the candidates are the boundary: at the start, then the
+    // foreground neighbours of every removed pixel. Same result as testing every pixel, in time
+    // proportional to the boundary rather than the area per iteration.
+    let neighbours = |i: usize| [i - width - 1, i - width, i - width + 1, i - 1, i + 1, i + width - 1, i + width, i + width + 1];
+    let mut listed = vec![false; mask.len()];
+    let mut candidates: Vec<usize> = (0..mask.len()).filter(|&i| mask[i] && neighbours(i).iter().any(|&n| !mask[n])).collect();
+    for &i in &candidates {
+        listed[i] = true;
+    }
     let mut remove = Vec::new();
     loop {
         let mut changed = false;
@@ -41,6 +49,14 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
             }
             for &i in &remove {
                 mask[i] = false;
+            }
+            for &i in &remove {
+                for n in neighbours(i) {
+                    if mask[n] && !listed[n] {
+                        listed[n] = true;
+                        candidates.push(n);
+                    }
+                }
             }
             changed |= !remove.is_empty();
         }
@@ -116,6 +132,55 @@ mod tests {
             }
         }
         count
+    }
+
+    /// Zhang–Suen as published: every foreground pixel tested in every sub-iteration.
+    fn thin_reference(mask: &mut [bool], w: usize, h: usize) {
+        for i in 0..w * h {
+            if i % w == 0 || i % w == w - 1 || i / w == 0 || i / w == h - 1 {
+                mask[i] = false;
+            }
+        }
+        loop {
+            let mut changed = false;
+            for pass in 0..2 {
+                let remove: Vec<usize> = (0..w * h).filter(|&i| mask[i] && deletable(mask, w, i, pass)).collect();
+                remove.iter().for_each(|&i| mask[i] = false);
+                changed |= !remove.is_empty();
+            }
+            if !changed {
+                return;
+            }
+        }
+    }
+
+    #[test]
+    fn boundary_candidates_thin_exactly_like_the_published_algorithm() {
+        // Random blobs of varied density on varied grids (a fixed LCG, so the test is stable).
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) as u32
+        };
+        for case in 0..300 {
+            let (w, h) = (3 + (next() % 40) as usize, 3 + (next() % 40) as usize);
+            let density = 40 + next() % 55;
+            // Rectangles of foreground on background, then salt: open areas, corridors and holes.
+            let mut mask = vec![false; w * h];
+            for _ in 0..1 + next() % 6 {
+                let (x0, y0) = ((next() as usize) % w, (next() as usize) % h);
+                let (x1, y1) = ((x0 + (next() as usize) % w).min(w - 1), (y0 + (next() as usize) % h).min(h - 1));
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        mask[y * w + x] = next() % 100 < density;
+                    }
+                }
+            }
+            let mut expected = mask.clone();
+            thin_reference(&mut expected, w, h);
+            thin(&mut mask, w, h);
+            assert_eq!(mask, expected, "case {case}: {w}×{h}");
+        }
     }
 
     #[test]
