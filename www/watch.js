@@ -11,7 +11,7 @@ export const PLANNERS = [
   { id: 'lsp-oracle', title: 'LSP, oracle predictions' },
 ];
 export const LAYERS = ['truth', 'partial', 'frontiers', 'subgoals', 'graph', 'route', 'trajectory'];
-const faint = (rgb) => rgb.map((c) => Math.round((c + 2 * 150) / 3));
+const faint = (rgb) => rgb.map((c) => Math.round((c + 3 * 140) / 4)); // washed out towards grey
 // Opaque pixels as one 32-bit word each (ImageData bytes are R, G, B, A; words little-endian).
 const rgba = ([r, g, b]) => ((255 << 24) | (b << 16) | (g << 8) | r) >>> 0;
 const SEEN_RGBA = PALETTE.map(rgba);
