@@ -229,7 +229,7 @@ export class Watch {
     panel.costM.textContent = st.costM.toFixed(1);
     const status = st.success ? 'succeeded' : st.done ? 'failed' : 'running';
     panel.status.className = `status status-${status}`;
-    panel.status.textContent = st.success ? 'reached the goal' : st.done ? 'failed' : 'driving';
+    panel.status.textContent = st.success ? 'reached the goal' : st.done ? 'failed' : st.steps === 0 ? 'at the start' : 'driving';
     panel.status.title = st.failure ?? '';
     panel.section.dataset.status = status;
     panel.relative.textContent = st.done && knownCost > 0 ? `${(st.costCells / knownCost).toFixed(2)}× Known` : st.failure ?? '';
