@@ -8,6 +8,21 @@ import { Watch, LAYERS } from './watch.js';
 import { Batch } from './batch.js';
 
 const $ = (id) => document.getElementById(id);
+
+// The environment lists and planner check boxes, written once here for every view.
+const ENVIRONMENTS = [['jintersection', 'J-Intersection'], ['hallway', 'Parallel Hallway'], ['university', 'University Building'], ['random', 'Random map']];
+const CHOICES = [['known', 'Known', true], ['optimistic', 'Optimistic', true], ['lsp-local', 'LSP-Local', true], ['lsp-gnn', 'LSP-GNN', true], ['lsp-oracle', 'LSP oracle', false]];
+for (const id of ['env', 'like', 'batch-env']) {
+  for (const [value, label] of ENVIRONMENTS) $(id).append(new Option(label, value));
+}
+for (const id of ['planner-toggles', 'batch-planners']) {
+  for (const [value, label, checked] of CHOICES) {
+    const box = Object.assign(document.createElement('input'), { type: 'checkbox', value, checked });
+    const wrap = document.createElement('label');
+    wrap.append(box, ` ${label}`);
+    $(id).append(wrap);
+  }
+}
 const ui = {
   env: $('env'), seed: $('seed'), generate: $('generate'), random: $('random'),
   blankWidth: $('blank-width'), blankHeight: $('blank-height'), blankResolution: $('blank-resolution'), blank: $('blank'),
