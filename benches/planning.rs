@@ -1,10 +1,13 @@
 //! Hot kernels of a planning step: the laser, the distance fields, one whole LSP plan on the
-//! hallway map at a mid-trial state, and the ordering search for N = 6, 8, 10, 12 subgoals.
+//! hallway map at a mid-trial state, the skeleton graph and the two networks' inference there,
+//! and the ordering search for N = 6, 8, 10, 12 subgoals.
 //! Run: `cargo bench --bench planning`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use lsp_gnn::env::EnvKind;
-use lsp_gnn::estimate::{ConstantEstimator, SubgoalProperties};
+use lsp_gnn::estimate::learned::{LearnedEstimator, ModelKind};
+use lsp_gnn::estimate::{models, ConstantEstimator, SubgoalProperties};
+use lsp_gnn::graph;
 use lsp_gnn::grid::distance::DistanceMapper;
 use lsp_gnn::plan::lsp::LspPlanner;
 use lsp_gnn::plan::ordering::{best_ordering, OrderingProblem};
@@ -52,6 +55,23 @@ fn kernels(c: &mut Criterion) {
     });
 }
 
+/// The skeleton graph of the mid-trial state and the embedded hallway networks run on it.
+fn graph_and_inference(c: &mut Criterion) {
+    let config = SimConfig::default();
+    let (world, partial, pose) = mid_trial();
+    let radius = config.inflation_m / world.resolution;
+    let (subgoals, graph) = graph::observe(&partial.grid, pose.position, world.goal, radius);
+    println!("graph at the mid-trial state: {} nodes, {} subgoals", graph.nodes.len(), subgoals.len());
+    c.bench_function("skeleton graph (thinning, nodes, edges), hallway mid-trial", |b| {
+        b.iter(|| black_box(graph::build(&partial.grid, &subgoals, world.goal).nodes.len()))
+    });
+    for (kind, name) in [(ModelKind::Gnn, "GNN inference (tract), hallway mid-trial graph"), (ModelKind::Local, "Local inference (tract), same graph")] {
+        let bytes = models::embedded(EnvKind::ParallelHallway, kind).unwrap();
+        let model = LearnedEstimator::from_bytes(kind, bytes).unwrap();
+        c.bench_function(name, |b| b.iter(|| black_box(model.outputs(&graph).unwrap().len())));
+    }
+}
+
 fn random_problem(rng: &mut impl Rng, n: usize) -> OrderingProblem {
     let points: Vec<(f64, f64)> = (0..n).map(|_| (rng.random_range(0.0..200.0), rng.random_range(0.0..200.0))).collect();
     let d = |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
@@ -76,5 +96,5 @@ fn ordering(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, kernels, ordering);
+criterion_group!(benches, kernels, graph_and_inference, ordering);
 criterion_main!(benches);

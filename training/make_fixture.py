@@ -7,12 +7,13 @@ import sys
 import torch
 
 from load_data import load
-from models import LspGnn, LspLocal
+from models import LspGnn, LspLocal, saved_width
 
-gnn, local = LspGnn(), LspLocal()
 env, val = sys.argv[1], sys.argv[2]
-gnn.load_state_dict(torch.load(f"models/{env}-gnn.pt"))
-local.load_state_dict(torch.load(f"models/{env}-local.pt"))
+gnn_weights, local_weights = torch.load(f"models/{env}-gnn.pt"), torch.load(f"models/{env}-local.pt")
+gnn, local = LspGnn(width=saved_width(gnn_weights)), LspLocal(width=saved_width(local_weights))
+gnn.load_state_dict(gnn_weights)
+local.load_state_dict(local_weights)
 gnn.eval()
 local.eval()
 graphs = load(val)

@@ -6,7 +6,7 @@ import torch
 from torch import nn
 from torch_geometric.nn import GATv2Conv
 
-WIDTH = 8
+WIDTH = 8  # the paper's hidden dimension
 COST_SCALE = 100.0
 
 
@@ -17,12 +17,12 @@ def block(n_in, n_out):
 class LspGnn(nn.Module):
     """3 per-node layers, 4 GATv2 layers with the 1-d edge feature, a per-node output layer."""
 
-    def __init__(self, n_in=6):
+    def __init__(self, n_in=6, width=WIDTH):
         super().__init__()
-        self.local = nn.Sequential(block(n_in, WIDTH), block(WIDTH, WIDTH), block(WIDTH, WIDTH))
-        self.convs = nn.ModuleList([GATv2Conv(WIDTH, WIDTH, edge_dim=1, fill_value="mean") for _ in range(4)])
-        self.norms = nn.ModuleList([nn.BatchNorm1d(WIDTH) for _ in range(4)])
-        self.out = nn.Linear(WIDTH, 3)
+        self.local = nn.Sequential(block(n_in, width), block(width, width), block(width, width))
+        self.convs = nn.ModuleList([GATv2Conv(width, width, edge_dim=1, fill_value="mean") for _ in range(4)])
+        self.norms = nn.ModuleList([nn.BatchNorm1d(width) for _ in range(4)])
+        self.out = nn.Linear(width, 3)
 
     def forward(self, x, edge_index, edge_attr):
         h = self.local(x)
@@ -34,13 +34,18 @@ class LspGnn(nn.Module):
 class LspLocal(nn.Module):
     """The same without message passing: the GATv2 layers become per-node layers (7 inputs)."""
 
-    def __init__(self, n_in=7):
+    def __init__(self, n_in=7, width=WIDTH):
         super().__init__()
-        self.net = nn.Sequential(*[block(n_in if k == 0 else WIDTH, WIDTH) for k in range(7)])
-        self.out = nn.Linear(WIDTH, 3)
+        self.net = nn.Sequential(*[block(n_in if k == 0 else width, width) for k in range(7)])
+        self.out = nn.Linear(width, 3)
 
     def forward(self, x):
         return self.out(self.net(x))
+
+
+def saved_width(state_dict):
+    """The hidden width of saved LspGnn or LspLocal weights (the output layer's input size)."""
+    return state_dict["out.weight"].shape[1]
 
 
 class ExportGatv2(nn.Module):

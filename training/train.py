@@ -68,6 +68,7 @@ def main():
     p.add_argument("--steps", type=int, default=3000)
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: torch's default)")
     p.add_argument("--batch", type=int, default=32)
+    p.add_argument("--width", type=int, default=8, help="hidden width of every layer (the paper: 8)")
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     a = p.parse_args()
@@ -77,7 +78,7 @@ def main():
     train, val = load(a.train), load(a.val)
     loader = DataLoader(train, batch_size=a.batch, shuffle=True)
     val_loader = DataLoader(val, batch_size=256)
-    model = LspGnn() if a.model == "gnn" else LspLocal()
+    model = LspGnn(width=a.width) if a.model == "gnn" else LspLocal(width=a.width)
     opt = torch.optim.Adam(model.parameters(), lr=1e-3)
     # The paper: ×0.6 every 10k of 50k steps; scaled to the run's length.
     sched = torch.optim.lr_scheduler.StepLR(opt, step_size=max(1, a.steps // 5), gamma=0.6)
