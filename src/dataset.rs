@@ -29,7 +29,7 @@ pub struct Sample {
     pub step: u32,
     /// The planner that drove the trial.
     pub planner: String,
-    /// Node features, `[num_nodes][6]`: red, blue, other, degree/4, is_subgoal, is_goal.
+    /// Node features, `[num_nodes][6]`: red or room, blue, other, degree/4, is_subgoal, is_goal.
     pub x: Vec<[f32; 6]>,
     /// LSP-Local inputs, `[num_nodes][7]`: `x` plus distance to goal / 100 cells.
     pub local_x: Vec<[f32; 7]>,

@@ -18,8 +18,9 @@
 //! 5. The goal node, joined to every other node by an edge whose length is the node's distance to
 //!    the goal through known-free and unknown space (walls not inflated).
 //!
-//! Features (see [`Graph::node_features`]): `[red, blue, other, degree / 4, is_subgoal, is_goal]`,
-//! the class read from the *partial* map (as observed); degree counts graph neighbours other than
+//! Features (see [`Graph::node_features`]): `[red/room, blue, other, degree / 4, is_subgoal,
+//! is_goal]`, the class read from the *partial* map (as observed): red or blue paint in the
+//! generated environments, room (first channel) or hallway (`other`) on university floors; degree counts graph neighbours other than
 //! the goal node. Edge feature: length / [`EDGE_SCALE`]. LSP-Local's inputs add the distance to the
 //! goal / [`EDGE_SCALE`].
 
@@ -114,9 +115,9 @@ impl Graph {
             .iter()
             .zip(degree)
             .map(|(n, d)| {
-                let [red, blue, other] = class_one_hot(n.class);
+                let [red_or_room, blue, other] = class_one_hot(n.class);
                 let flag = |k| if n.kind == k { 1.0 } else { 0.0 };
-                [red, blue, other, d as f32 / DEGREE_SCALE, flag(NodeKind::Subgoal), flag(NodeKind::Goal)]
+                [red_or_room, blue, other, d as f32 / DEGREE_SCALE, flag(NodeKind::Subgoal), flag(NodeKind::Goal)]
             })
             .collect()
     }
@@ -145,10 +146,12 @@ impl Graph {
     }
 }
 
-/// `[red, blue, other]` of a class.
+/// `[red or room, blue, other]` of a class. No environment has both paint and rooms, so the
+/// first channel carries red where cells are painted and room on university floors (where
+/// hallways are `other`): the paper's semantic feature, in the same 6 inputs for every model.
 pub fn class_one_hot(class: Option<SemanticClass>) -> [f32; 3] {
     match class {
-        Some(SemanticClass::Red) => [1.0, 0.0, 0.0],
+        Some(SemanticClass::Red | SemanticClass::Room) => [1.0, 0.0, 0.0],
         Some(SemanticClass::Blue) => [0.0, 1.0, 0.0],
         _ => [0.0, 0.0, 1.0],
     }
@@ -613,5 +616,21 @@ mod tests {
         let local = graph.local_features();
         let right = graph.nodes.iter().position(|n| n.kind == NodeKind::Subgoal && n.position.x > 7.0).unwrap();
         assert!(local[right][6] < 0.02, "{:?}", local[right]);
+    }
+
+    #[test]
+    fn rooms_and_hallways_are_told_apart() {
+        // A hallway (left) opening into a room (right): frontiers at both ends.
+        let rows = ["?#############?", "?......rrrrrrr?", "?......rrrrrrr?", "?......rrrrrrr?", "?#############?"];
+        let (_, graph) = of(&rows, Vec2::new(14.5, 2.5));
+        let features = graph.node_features();
+        let subgoal_class = |right: bool| {
+            let i = graph.nodes.iter().position(|n| n.kind == NodeKind::Subgoal && (n.position.x > 7.0) == right).unwrap();
+            [features[i][0], features[i][1], features[i][2]]
+        };
+        assert_eq!(subgoal_class(true), [1.0, 0.0, 0.0], "the room's frontier");
+        assert_eq!(subgoal_class(false), [0.0, 0.0, 1.0], "the hallway's frontier");
+        assert_eq!(class_one_hot(Some(SemanticClass::Room)), class_one_hot(Some(SemanticClass::Red)));
+        assert_ne!(class_one_hot(Some(SemanticClass::Room)), class_one_hot(Some(SemanticClass::Hallway)));
     }
 }
