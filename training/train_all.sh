@@ -12,7 +12,7 @@ cli=./target/release/lsp-gnn
 plan=(
   "jintersection 0..400   5000..5060   0.25 2000  32 2000"
   "hallway       0..2000  20000..20100 0.2  24000 48 16000"
-  "university    0..600   20000..20060 0.2  16000 32 16000"
+  "university    0..2000  20000..20080 0.2  12000 48 16000"
 )
 for row in "${plan[@]}"; do
   read -r env train val sample gnn_steps batch local_steps <<<"$row"

@@ -95,9 +95,15 @@ impl OnnxModel {
         if bytes.len() > MAX_MODEL_BYTES {
             return Err(ModelError::Load(format!("{} bytes is over the {MAX_MODEL_BYTES}-byte limit", bytes.len())));
         }
-        let model = tract_onnx::onnx()
-            .model_for_read(&mut Cursor::new(bytes))
-            .map_err(|e| ModelError::Load(format!("{e:#}")))?;
+        let onnx = tract_onnx::onnx();
+        let proto = onnx.proto_model_for_read(&mut Cursor::new(bytes)).map_err(|e| ModelError::Load(format!("{e:#}")))?;
+        // tract panics on a graph output that nothing produces (found by fuzzing): refuse it first.
+        if let Some(graph) = &proto.graph {
+            if let Some(name) = dangling_output(graph) {
+                return Err(ModelError::Load(format!("graph output \"{name}\" is not produced by any node, input or initializer")));
+            }
+        }
+        let model = onnx.model_for_proto_model(&proto).map_err(|e| ModelError::Load(format!("{e:#}")))?;
         let input_names = model.input_outlets().map_err(|e| ModelError::Load(e.to_string()))?
             .iter()
             .map(|o| model.node(o.node).name.clone())
@@ -165,6 +171,27 @@ impl OnnxModel {
     }
 }
 
+/// The first output of `graph`, or of a graph nested in a node's attributes, whose name no
+/// input, initializer or node output of that graph defines.
+fn dangling_output(graph: &tract_onnx::pb::GraphProto) -> Option<String> {
+    let defined: std::collections::HashSet<&str> = graph
+        .input
+        .iter()
+        .map(|v| v.name.as_str())
+        .chain(graph.initializer.iter().map(|t| t.name.as_str()))
+        .chain(graph.node.iter().flat_map(|n| n.output.iter().map(String::as_str)))
+        .collect();
+    if let Some(output) = graph.output.iter().find(|o| !defined.contains(o.name.as_str())) {
+        return Some(output.name.clone());
+    }
+    graph
+        .node
+        .iter()
+        .flat_map(|n| n.attribute.iter())
+        .flat_map(|a| a.g.iter().chain(a.graphs.iter()))
+        .find_map(dangling_output)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -189,6 +216,17 @@ mod tests {
         assert!(OnnxModel::from_bytes(&[]).unwrap_err().to_string().contains("empty"));
         assert!(matches!(OnnxModel::from_bytes(b"not a model at all"), Err(ModelError::Load(_))));
         assert!(matches!(OnnxModel::from_bytes(&AFFINE[..AFFINE.len() / 2]), Err(ModelError::Load(_))));
+    }
+
+    #[test]
+    fn an_output_nothing_produces_is_an_error_not_a_panic() {
+        // Found by `cargo fuzz run onnx` (fuzz/artifacts): the graph's output is named "y" but
+        // no node writes "y"; tract 0.23 panics on it ("no entry found for key").
+        const CRASH: &[u8] = include_bytes!("../../tests/fixtures/fuzz/onnx-dangling-output.onnx");
+        let error = OnnxModel::from_bytes(CRASH).unwrap_err().to_string();
+        assert!(error.contains("graph output") && error.contains("not produced"), "{error}");
+        // The well-formed model still loads.
+        assert!(OnnxModel::from_bytes(AFFINE).is_ok());
     }
 
     #[test]
