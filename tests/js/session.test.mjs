@@ -159,6 +159,13 @@ test('a learned planner runs a model given as bytes, and bad bytes are an error'
   embedded.free();
   assert.throws(() => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes.subarray(0, 100), undefined), /lsp-gnn model/);
   assert.throws(() => lsp.Session.withModel('jintersection', 3, 'known', bytes, undefined), /takes no model/);
+  // The model the fuzzer found (a graph output no node produces) made tract panic: now an Error,
+  // and the module still runs trials.
+  const dangling = readFileSync(new URL('../fixtures/fuzz/onnx-dangling-output.onnx', import.meta.url));
+  assert.throws(() => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', dangling, undefined), /graph output "y" is not produced/);
+  const after = new lsp.Session('jintersection', 3, 'known', undefined);
+  assert.equal(after.run(undefined).success, true);
+  after.free();
 });
 
 test('every export given wrong types or values throws an Error with a message; the module lives on', () => {
