@@ -20,8 +20,8 @@
 //!
 //! Features (see [`Graph::node_features`]): `[red/room, blue, other, degree / 4, is_subgoal,
 //! is_goal]`, the class read from the *partial* map (as observed): red or blue paint in the
-//! generated environments, room (first channel) or hallway (`other`) on university floors; degree counts graph neighbours other than
-//! the goal node. Edge feature: length / [`EDGE_SCALE`]. LSP-Local's inputs add the distance to the
+//! generated environments, room (first channel) or hallway (`other`) on university floors;
+//! degree counts graph neighbours other than the goal node. Edge feature: length / [`EDGE_SCALE`]. LSP-Local's inputs add the distance to the
 //! goal / [`EDGE_SCALE`].
 
 pub mod skeleton;
