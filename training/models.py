@@ -59,13 +59,18 @@ class ExportGatv2(nn.Module):
         self.bias = nn.Parameter(conv.bias.detach().clone())
 
     def forward(self, h, nbr, eattr, mask):
+        # Flat [N·K, C] rows throughout: same-shape elementwise ops and row gathers, which tract
+        # runs far faster than broadcasts over [N, K, C].
+        n, k = nbr.shape
         xl = self.lin_l(h)
         xr = self.lin_r(h)
-        e = xl[nbr] + xr.unsqueeze(1) + self.lin_edge(eattr.unsqueeze(-1))
-        score = (nn.functional.leaky_relu(e, 0.2) * self.att).sum(-1)
+        xj = torch.index_select(xl, 0, nbr.reshape(-1))
+        xi = torch.index_select(xr, 0, nbr[:, :1].expand(n, k).reshape(-1))
+        e = xj + xi + self.lin_edge(eattr.reshape(-1, 1))
+        score = (nn.functional.leaky_relu(e, 0.2) @ self.att.unsqueeze(1)).reshape(n, k)
         score = score.masked_fill(mask < 0.5, -1e9)
         alpha = torch.softmax(score, dim=1) * mask
-        return (alpha.unsqueeze(-1) * xl[nbr]).sum(1) + self.bias
+        return (alpha.reshape(-1, 1) * xj).reshape(n, k, -1).sum(1) + self.bias
 
 
 class ExportLspGnn(nn.Module):
