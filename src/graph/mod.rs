@@ -166,15 +166,18 @@ pub fn build(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2) -> Graph {
     builder.attach_subgoals(subgoals);
     builder.prune();
     let mut graph = builder.finish();
-    // Goal distances through everything not known to be a wall.
+    // Goal distances through everything not known to be a wall, searched only until every node
+    // is settled (exact there, as a full field).
     let goal_cell = partial.index_of_point(goal);
+    let node_cells: Vec<Option<usize>> = graph.nodes.iter().map(|n| partial.index_of_point(n.position)).collect();
+    let targets: Vec<usize> = node_cells.iter().flatten().copied().collect();
     let mut mapper = DistanceMapper::new();
     let field = match goal_cell {
-        Some(g) => mapper.distance_field(w, h, |i| partial[i] != Cell::Wall, &[g]).to_vec(),
-        None => vec![UNREACHABLE; w * h],
+        Some(g) => mapper.distance_field_until(w, h, |i| partial[i] != Cell::Wall, &[g], &targets),
+        None => &[][..],
     };
-    for node in &mut graph.nodes {
-        let d = partial.index_of_point(node.position).map(|c| field[c]).unwrap_or(UNREACHABLE);
+    for (node, cell) in graph.nodes.iter_mut().zip(node_cells) {
+        let d = cell.and_then(|c| field.get(c).copied()).unwrap_or(UNREACHABLE);
         node.goal_distance = if d == UNREACHABLE { node.position.distance(goal) } else { to_cells(d) as f32 };
     }
     let goal_index = graph.nodes.len();
