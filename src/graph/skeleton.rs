@@ -67,29 +67,55 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
     }
 }
 
-/// The Zhang–Suen test for pixel `i` in sub-iteration `pass` (0 or 1).
+/// The Zhang–Suen test for pixel `i` in sub-iteration `pass` (0 or 1): one lookup of its
+/// 8-neighbourhood in [`DELETABLE`].
 fn deletable(mask: &[bool], width: usize, i: usize, pass: usize) -> bool {
-    // Neighbours P2..P9 clockwise from north.
     let w = width;
-    let p = [
-        mask[i - w],     // P2 north
-        mask[i - w + 1], // P3 north-east
-        mask[i + 1],     // P4 east
-        mask[i + w + 1], // P5 south-east
-        mask[i + w],     // P6 south
-        mask[i + w - 1], // P7 south-west
-        mask[i - 1],     // P8 west
-        mask[i - w - 1], // P9 north-west
-    ];
-    let b = p.iter().filter(|&&v| v).count();
-    if !(2..=6).contains(&b) {
+    // Neighbours P2..P9 clockwise from north, as bits 0..7.
+    let code = mask[i - w] as usize
+        | (mask[i - w + 1] as usize) << 1
+        | (mask[i + 1] as usize) << 2
+        | (mask[i + w + 1] as usize) << 3
+        | (mask[i + w] as usize) << 4
+        | (mask[i + w - 1] as usize) << 5
+        | (mask[i - 1] as usize) << 6
+        | (mask[i - w - 1] as usize) << 7;
+    DELETABLE[pass][code]
+}
+
+/// [`deletable_by_rule`] for every neighbourhood code and both sub-iterations.
+const DELETABLE: [[bool; 256]; 2] = {
+    let mut table = [[false; 256]; 2];
+    let mut code = 0;
+    while code < 256 {
+        table[0][code] = deletable_by_rule(code as u8, 0);
+        table[1][code] = deletable_by_rule(code as u8, 1);
+        code += 1;
+    }
+    table
+};
+
+/// The published test on a neighbourhood code (bit k = P(k+2), clockwise from north).
+const fn deletable_by_rule(code: u8, pass: usize) -> bool {
+    const fn p_of(code: u8, k: u32) -> bool {
+        code >> (k % 8) & 1 == 1
+    }
+    let b = code.count_ones();
+    if b < 2 || b > 6 {
         return false;
     }
-    let a = (0..8).filter(|&k| !p[k] && p[(k + 1) % 8]).count();
+    let mut a = 0;
+    let mut k = 0;
+    while k < 8 {
+        if !p_of(code, k) && p_of(code, k + 1) {
+            a += 1;
+        }
+        k += 1;
+    }
     if a != 1 {
         return false;
     }
-    let (p2, p4, p6, p8) = (p[0], p[2], p[4], p[6]);
+    let (p2, p4, p6, p8) = (p_of(code, 0), p_of(code, 2), p_of(code, 4), p_of(code, 6));
     if pass == 0 {
         !(p2 && p4 && p6) && !(p4 && p6 && p8)
     } else {
@@ -134,6 +160,17 @@ mod tests {
         count
     }
 
+    /// The Zhang–Suen test written out as published, pixel by pixel (independent of the table).
+    fn deletable_reference(mask: &[bool], w: usize, i: usize, pass: usize) -> bool {
+        // P2..P9 clockwise from north.
+        let p = [mask[i - w], mask[i - w + 1], mask[i + 1], mask[i + w + 1], mask[i + w], mask[i + w - 1], mask[i - 1], mask[i - w - 1]];
+        let b = p.iter().filter(|&&v| v).count();
+        let a = (0..8).filter(|&k| !p[k] && p[(k + 1) % 8]).count();
+        let (p2, p4, p6, p8) = (p[0], p[2], p[4], p[6]);
+        let side = if pass == 0 { !(p2 && p4 && p6) && !(p4 && p6 && p8) } else { !(p2 && p4 && p8) && !(p2 && p6 && p8) };
+        (2..=6).contains(&b) && a == 1 && side
+    }
+
     /// Zhang–Suen as published: every foreground pixel tested in every sub-iteration.
     fn thin_reference(mask: &mut [bool], w: usize, h: usize) {
         for i in 0..w * h {
@@ -144,7 +181,7 @@ mod tests {
         loop {
             let mut changed = false;
             for pass in 0..2 {
-                let remove: Vec<usize> = (0..w * h).filter(|&i| mask[i] && deletable(mask, w, i, pass)).collect();
+                let remove: Vec<usize> = (0..w * h).filter(|&i| mask[i] && deletable_reference(mask, w, i, pass)).collect();
                 remove.iter().for_each(|&i| mask[i] = false);
                 changed |= !remove.is_empty();
             }
