@@ -12,7 +12,7 @@ cli=./target/release/lsp-gnn
 plan=(
   "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8"
   "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8"
-  "university    0..2000  20000..20080 0.2  12000 48 16000 32 8"
+  "university    0..2000  20000..20080 0.2  12000 48 16000 32 32"
 )
 for row in "${plan[@]}"; do
   read -r env train val sample gnn_steps batch local_steps gnn_width local_width <<<"$row"
