@@ -137,7 +137,7 @@ impl Planner for LspPlanner {
         // The goal in known space: go straight to it.
         if partial[goal].is_free() {
             let to_goal = |i: usize| known(i) || i == goal;
-            let field = self.subgoal_mapper.distance_field(w, h, to_goal, &[goal]);
+            let field = self.subgoal_mapper.distance_field_until(w, h, to_goal, &[goal], &[robot]);
             if let Some(path) = route(field, w, h, to_goal, is_wall, robot, self.radius, &mut self.scratch) {
                 return Ok(Plan { path });
             }

@@ -51,7 +51,8 @@ impl Planner for OptimisticPlanner {
         }
         let (inflation, goal_cell) = (&self.inflation, self.goal_cell);
         let passable = |i: usize| !inflation.is_blocked(i) || i == goal_cell;
-        let field = self.mapper.distance_field(self.width, self.height, passable, &[goal_cell]);
+        // Searched only until the robot's cell is settled: exact along every descent from it.
+        let field = self.mapper.distance_field_until(self.width, self.height, passable, &[goal_cell], &[robot]);
         route(field, self.width, self.height, passable, |i| partial[i] == Cell::Wall, robot, self.radius, &mut self.scratch)
             .map(|path| Plan { path })
             .ok_or(PlanError::NoPath { planner: "optimistic", x: p.x, y: p.y })
