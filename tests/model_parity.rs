@@ -16,10 +16,23 @@ fn tract_matches_pytorch_on_fixture_graphs() {
     }
 }
 
+/// The form GNN models were exported in before 2026-12-15 (a padded table of incoming neighbours,
+/// the same weights as the embedded J-Intersection GNN) still loads and gives PyTorch's outputs.
+#[test]
+fn a_neighbour_table_model_still_matches_pytorch() {
+    let old_form = include_bytes!("fixtures/jintersection-gnn-neighbour-table.onnx");
+    let (env, fixture) = support::FIXTURES[0];
+    assert_eq!(env, EnvKind::JIntersection);
+    assert!(support::check_model(env, ModelKind::Gnn, old_form, fixture) > 50);
+}
+
 #[test]
 fn a_mismatched_model_is_a_clear_error() {
     let gnn = embedded(EnvKind::JIntersection, ModelKind::Gnn).unwrap();
     let err = LearnedEstimator::from_bytes(ModelKind::Local, gnn).err().unwrap().to_string();
-    assert!(err.contains("inputs are [x, nbr, eattr, mask], a Local model needs [x]"), "{err}");
+    assert!(err.contains("inputs are [x, src, dst, eattr], a Local model needs [x]"), "{err}");
+    let local = embedded(EnvKind::JIntersection, ModelKind::Local).unwrap();
+    let err = LearnedEstimator::from_bytes(ModelKind::Gnn, local).err().unwrap().to_string();
+    assert!(err.contains("inputs are [x], a GNN model needs [x, src, dst, eattr] or [x, nbr, eattr, mask]"), "{err}");
     assert!(LearnedEstimator::from_bytes(ModelKind::Gnn, &gnn[..gnn.len() / 3]).is_err());
 }

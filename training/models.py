@@ -73,21 +73,60 @@ class ExportGatv2(nn.Module):
         return (alpha.reshape(-1, 1) * xj).reshape(n, k, -1).sum(1) + self.bias
 
 
-class ExportLspGnn(nn.Module):
-    """LspGnn's weights in the tract-friendly form (eval mode)."""
+class ExportGatv2Edges(ExportGatv2):
+    """The same GATv2 over an edge list: src [E], dst [E] (int64, edges src -> dst, the N self
+    loops included) and eattr [E]. The per-target softmax and sum are scatters (ScatterElements
+    max / add), so the work grows with E rather than with N times the largest in-degree (the goal
+    node's in-degree is N)."""
 
-    def __init__(self, model: LspGnn):
+    def forward(self, h, src, dst, eattr):
+        xl = self.lin_l(h)
+        xj = torch.index_select(xl, 0, src)
+        xi = torch.index_select(self.lin_r(h), 0, dst)
+        e = xj + xi + self.lin_edge(eattr.unsqueeze(1))
+        score = (nn.functional.leaky_relu(e, 0.2) @ self.att.unsqueeze(1)).squeeze(1)
+        # Every node has its self loop, so the per-target maximum starts from any real score.
+        top = torch.full_like(h[:, 0], -1e30).scatter_reduce(0, dst, score, reduce="amax")
+        ex = torch.exp(score - torch.index_select(top, 0, dst))
+        denominator = torch.zeros_like(top).scatter_add(0, dst, ex)
+        alpha = ex / torch.index_select(denominator, 0, dst)
+        weighted = alpha.unsqueeze(1) * xj
+        out = torch.zeros_like(xl).scatter_add(0, dst.unsqueeze(1).expand_as(weighted), weighted)
+        return out + self.bias
+
+
+class ExportLspGnn(nn.Module):
+    """LspGnn's weights in the tract-friendly form (eval mode): over the padded neighbour table
+    (`edges=False`, inputs x, nbr, eattr, mask) or over the edge list (inputs x, src, dst, eattr;
+    what train.py exports)."""
+
+    def __init__(self, model: LspGnn, edges=True):
         super().__init__()
         self.local = model.local
-        self.convs = nn.ModuleList([ExportGatv2(c) for c in model.convs])
+        self.convs = nn.ModuleList([(ExportGatv2Edges if edges else ExportGatv2)(c) for c in model.convs])
         self.norms = model.norms
         self.out = model.out
 
-    def forward(self, x, nbr, eattr, mask):
+    def forward(self, x, g1, g2, g3):
+        # (nbr, eattr, mask) or (src, dst, eattr)
         h = self.local(x)
         for conv, norm in zip(self.convs, self.norms):
-            h = nn.functional.leaky_relu(norm(conv(h, nbr, eattr, mask)), 0.1)
+            h = nn.functional.leaky_relu(norm(conv(h, g1, g2, g3)), 0.1)
         return self.out(h)
+
+
+def edge_list(num_nodes, edge_index, edge_attr):
+    """src, dst, eattr for ExportGatv2Edges from a PyG edge list (edges j -> i): the self loops
+    first (node i's carries the mean of its incoming edge attributes, 0 without any), then every
+    edge that is not a self loop, in order."""
+    src, dst = edge_index
+    attr = edge_attr.reshape(-1)
+    keep = src != dst
+    src, dst, attr = src[keep], dst[keep], attr[keep]
+    count = torch.zeros(num_nodes).index_add(0, dst, torch.ones_like(attr))
+    mean = torch.zeros(num_nodes).index_add(0, dst, attr) / count.clamp(min=1)
+    loops = torch.arange(num_nodes)
+    return torch.cat([loops, src]), torch.cat([loops, dst]), torch.cat([mean, attr])
 
 
 def neighbour_table(num_nodes, edge_index, edge_attr):

@@ -1,5 +1,5 @@
-"""The export form of LSP-GNN (plain-torch GATv2 over a padded neighbour table, what tract runs)
-equals the training form (PyG's GATv2Conv) on random graphs with random weights.
+"""The export forms of LSP-GNN (plain-torch GATv2 over an edge list, what train.py exports and
+tract runs, and over a padded neighbour table, the form of older models) equal the training form (PyG's GATv2Conv) on random graphs with random weights.
 
 python3 training/test_export.py — prints SKIPPED (and exits 0) when torch or torch-geometric is
 not installed, so the README test command can run it everywhere without installing torch."""
@@ -8,7 +8,7 @@ import unittest
 
 try:
     import torch
-    from models import ExportLspGnn, LspGnn, neighbour_table
+    from models import ExportLspGnn, LspGnn, edge_list, neighbour_table
 except ImportError as missing:  # torch is a 2.8 GB install: the tests do not require it
     print(f"SKIPPED training/test_export.py: {missing}")
     sys.exit(0)
@@ -34,15 +34,25 @@ class ExportMatchesTraining(unittest.TestCase):
             if isinstance(module, torch.nn.BatchNorm1d):
                 module.running_mean.uniform_(-0.5, 0.5)
                 module.running_var.uniform_(0.5, 2.0)
-        exported = ExportLspGnn(model).eval()
+        over_edges, over_table = ExportLspGnn(model).eval(), ExportLspGnn(model, edges=False).eval()
         with torch.no_grad():
             for n, e in [(2, 1), (9, 20), (60, 150), (200, 400)]:
                 x, edge_index, edge_attr = random_graph(n, e, generator)
                 expected = model(x, edge_index, edge_attr)
-                nbr, eattr, mask = neighbour_table(n, edge_index, edge_attr)
-                got = exported(x, nbr, eattr, mask)
-                self.assertEqual(got.shape, (n, 3))
-                self.assertLess((got - expected).abs().max().item(), 1e-5, f"{n} nodes")
+                for form, got in [
+                    ("edge list", over_edges(x, *edge_list(n, edge_index, edge_attr))),
+                    ("neighbour table", over_table(x, *neighbour_table(n, edge_index, edge_attr))),
+                ]:
+                    self.assertEqual(got.shape, (n, 3))
+                    self.assertLess((got - expected).abs().max().item(), 1e-5, f"{form}, {n} nodes")
+
+    def test_edge_list_puts_self_loops_first_with_the_mean_attribute(self):
+        # Edges 1->0 (0.2), 2->0 (0.6), 0->1 (0.4), and a self loop 2->2 that is dropped.
+        edge_index = torch.tensor([[1, 2, 0, 2], [0, 0, 1, 2]])
+        src, dst, eattr = edge_list(3, edge_index, torch.tensor([0.2, 0.6, 0.4, 0.9]))
+        self.assertEqual(src.tolist(), [0, 1, 2, 1, 2, 0])
+        self.assertEqual(dst.tolist(), [0, 1, 2, 0, 0, 1])
+        self.assertEqual([round(a, 6) for a in eattr.tolist()], [0.4, 0.4, 0.0, 0.2, 0.6, 0.4])
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ from torch import nn
 from torch_geometric.loader import DataLoader
 
 from load_data import load
-from models import COST_SCALE, ExportLspGnn, LspGnn, LspLocal, neighbour_table
+from models import COST_SCALE, ExportLspGnn, LspGnn, LspLocal, edge_list
 
 
 def losses(model, kind, batch):
@@ -46,16 +46,16 @@ def export(model, kind, example, path):
     model.eval()
     if kind == "gnn":
         wrapped = ExportLspGnn(model).eval()
-        nbr, eattr, mask = neighbour_table(example.num_nodes, example.edge_index, example.edge_attr)
-        args = (example.x, nbr, eattr, mask)
-        names = ["x", "nbr", "eattr", "mask"]
-        n, k = torch.export.Dim("N"), torch.export.Dim("K")
-        shapes = {"x": {0: n}, "nbr": {0: n, 1: k}, "eattr": {0: n, 1: k}, "mask": {0: n, 1: k}}
+        src, dst, eattr = edge_list(example.num_nodes, example.edge_index, example.edge_attr)
+        args = (example.x, src, dst, eattr)
+        names = ["x", "src", "dst", "eattr"]
+        n, e = torch.export.Dim("N"), torch.export.Dim("E")
+        shapes = ({0: n}, {0: e}, {0: e}, {0: e})
     else:
         wrapped = model
         args = (example.local_x,)
         names = ["x"]
-        shapes = {"x": {0: torch.export.Dim("N")}}
+        shapes = ({0: torch.export.Dim("N")},)
     torch.onnx.export(wrapped, args, path, input_names=names, output_names=["out"], dynamic_shapes=shapes,
                       dynamo=True, opset_version=18, external_data=False)
 

@@ -1,8 +1,10 @@
 //! Learned subgoal properties: LSP-GNN (graph network over the skeleton graph) and LSP-Local
 //! (per-node network) run by tract from ONNX bytes. The model contract (see `training/`):
-//! - GNN inputs `x [N,6]` f32 node features, `nbr [N,K]` i64 incoming neighbours (entry 0 the
-//!   node itself, padding repeats it), `eattr [N,K]` f32 edge features (the self loop gets the
-//!   mean of the node's incoming edge features), `mask [N,K]` f32 (1 real, 0 padding);
+//! - GNN inputs `x [N,6]` f32 node features and the graph as an edge list: `src [E]`, `dst [E]`
+//!   i64 (edges `src → dst`, the N self loops first), `eattr [E]` f32 edge features (a self loop
+//!   gets the mean of the node's incoming edge features); or, the form models exported before
+//!   2026-12-15 take, a padded table of incoming neighbours: `nbr [N,K]` i64 (entry 0 the node
+//!   itself, padding repeats it), `eattr [N,K]` f32 and `mask [N,K]` f32 (1 real, 0 padding);
 //!   Local input `x [N,7]`;
 //! - output `out [N,3]`: ps logit, rs / 100 cells, re / 100 cells.
 //!
@@ -25,9 +27,22 @@ pub enum ModelKind {
     Local,
 }
 
+/// How a GNN model takes the graph (module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum GraphInput {
+    /// `x, src, dst, eattr`.
+    EdgeList,
+    /// `x, nbr, eattr, mask`.
+    NeighbourTable,
+}
+
+const EDGE_LIST_INPUTS: [&str; 4] = ["x", "src", "dst", "eattr"];
+const NEIGHBOUR_TABLE_INPUTS: [&str; 4] = ["x", "nbr", "eattr", "mask"];
+
 /// An estimator backed by an ONNX model.
 pub struct LearnedEstimator {
     kind: ModelKind,
+    graph_input: GraphInput,
     model: OnnxModel,
     times: StageTimes,
 }
@@ -36,19 +51,21 @@ impl LearnedEstimator {
     /// Loads `bytes` as a model of `kind`, checking its inputs match the contract.
     pub fn from_bytes(kind: ModelKind, bytes: &[u8]) -> Result<Self, ModelError> {
         let model = OnnxModel::from_bytes_cached(bytes)?;
-        let expected: &[&str] = match kind {
-            ModelKind::Gnn => &["x", "nbr", "eattr", "mask"],
-            ModelKind::Local => &["x"],
+        let names = model.input_names();
+        let graph_input = match kind {
+            ModelKind::Gnn if names == EDGE_LIST_INPUTS => Some(GraphInput::EdgeList),
+            ModelKind::Gnn if names == NEIGHBOUR_TABLE_INPUTS => Some(GraphInput::NeighbourTable),
+            ModelKind::Local if names == ["x"] => Some(GraphInput::EdgeList),
+            _ => None,
         };
-        if model.input_names() != expected {
-            return Err(ModelError::Interface(format!(
-                "inputs are [{}], a {} model needs [{}]",
-                model.input_names().join(", "),
-                if kind == ModelKind::Gnn { "GNN" } else { "Local" },
-                expected.join(", ")
-            )));
-        }
-        Ok(Self { kind, model, times: StageTimes::default() })
+        let Some(graph_input) = graph_input else {
+            let expected = match kind {
+                ModelKind::Gnn => format!("a GNN model needs [{}] or [{}]", EDGE_LIST_INPUTS.join(", "), NEIGHBOUR_TABLE_INPUTS.join(", ")),
+                ModelKind::Local => "a Local model needs [x]".to_string(),
+            };
+            return Err(ModelError::Interface(format!("inputs are [{}], {expected}", names.join(", "))));
+        };
+        Ok(Self { kind, graph_input, model, times: StageTimes::default() })
     }
 
     /// Raw outputs `[N][3]` of the model on `graph`.
@@ -62,14 +79,23 @@ impl LearnedEstimator {
         let n = x.len();
         let inputs = match self.kind {
             ModelKind::Gnn => {
-                let x: Vec<f32> = x.iter().flatten().copied().collect();
-                let (nbr, eattr, mask, k) = neighbour_table_of_edges(n, src, dst, attr);
-                vec![
-                    InputTensor::F32(FloatTensor { shape: vec![n, 6], values: x }),
-                    InputTensor::I64(vec![n, k], nbr),
-                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: eattr }),
-                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: mask }),
-                ]
+                let x = InputTensor::F32(FloatTensor { shape: vec![n, 6], values: x.iter().flatten().copied().collect() });
+                match self.graph_input {
+                    GraphInput::EdgeList => {
+                        let (src, dst, eattr) = edge_list_with_self_loops(n, src, dst, attr);
+                        let e = src.len();
+                        vec![x, InputTensor::I64(vec![e], src), InputTensor::I64(vec![e], dst), InputTensor::F32(FloatTensor { shape: vec![e], values: eattr })]
+                    }
+                    GraphInput::NeighbourTable => {
+                        let (nbr, eattr, mask, k) = neighbour_table_of_edges(n, src, dst, attr);
+                        vec![
+                            x,
+                            InputTensor::I64(vec![n, k], nbr),
+                            InputTensor::F32(FloatTensor { shape: vec![n, k], values: eattr }),
+                            InputTensor::F32(FloatTensor { shape: vec![n, k], values: mask }),
+                        ]
+                    }
+                }
             }
             ModelKind::Local => {
                 let x: Vec<f32> = local_x.iter().flatten().copied().collect();
@@ -83,6 +109,26 @@ impl LearnedEstimator {
         }
         Ok(out.values.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
     }
+}
+
+/// The edge-list input of `n` nodes with directed edges `src[e] -> dst[e]` of feature `attr[e]`:
+/// `(src, dst, eattr)` with node i's self loop at position i (feature: the mean of its incoming
+/// edge features, 0 without any), then every other edge in order (self loops in the list are
+/// dropped, as are edges naming a node ≥ n).
+pub fn edge_list_with_self_loops(n: usize, src: &[usize], dst: &[usize], attr: &[f32]) -> (Vec<i64>, Vec<i64>, Vec<f32>) {
+    let (mut sum, mut count) = (vec![0f32; n], vec![0usize; n]);
+    let (mut s, mut d, mut a): (Vec<i64>, Vec<i64>, Vec<f32>) = ((0..n as i64).collect(), (0..n as i64).collect(), Vec::with_capacity(n + src.len()));
+    for ((&j, &i), &f) in src.iter().zip(dst).zip(attr) {
+        if i != j && i < n && j < n {
+            sum[i] += f;
+            count[i] += 1;
+            s.push(j as i64);
+            d.push(i as i64);
+        }
+    }
+    a.extend(sum.iter().zip(&count).map(|(&t, &c)| if c == 0 { 0.0 } else { t / c as f32 }));
+    a.extend(src.iter().zip(dst).zip(attr).filter(|((&j, &i), _)| i != j && i < n && j < n).map(|(_, &f)| f));
+    (s, d, a)
 }
 
 /// The padded incoming-neighbour table of `graph`: `(nbr, eattr, mask, K)`, row-major `[N][K]`.
@@ -150,5 +196,29 @@ impl SubgoalEstimator for LearnedEstimator {
                 Ok(SubgoalProperties { ps: 1.0 / (1.0 + (-logit).exp()), rs: (rs * COST_SCALE).max(0.0), re: (re * COST_SCALE).max(0.0) })
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edge_list_puts_self_loops_first_with_the_mean_attribute() {
+        // Edges 1→0 (0.2), 2→0 (0.6), 0→1 (0.4), a self loop 2→2 (dropped), an edge to node 7.
+        let (src, dst, attr) = edge_list_with_self_loops(3, &[1, 2, 0, 2, 0], &[0, 0, 1, 2, 7], &[0.2, 0.6, 0.4, 0.9, 1.0]);
+        assert_eq!(src, [0, 1, 2, 1, 2, 0]);
+        assert_eq!(dst, [0, 1, 2, 0, 0, 1]);
+        let expected = [0.4, 0.4, 0.0, 0.2, 0.6, 0.4];
+        assert!(attr.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-6), "{attr:?}");
+    }
+
+    #[test]
+    fn the_neighbour_table_pads_with_the_node_itself() {
+        let (nbr, eattr, mask, k) = neighbour_table_of_edges(3, &[1, 2, 0], &[0, 0, 1], &[0.2, 0.6, 0.4]);
+        assert_eq!(k, 3);
+        assert_eq!(nbr, [0, 1, 2, 1, 0, 1, 2, 2, 2]);
+        assert_eq!(mask, [1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 0.0, 0.0]);
+        assert!((eattr[0] - 0.4).abs() < 1e-6 && eattr[3] == 0.4 && eattr[6] == 0.0);
     }
 }

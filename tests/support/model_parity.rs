@@ -15,13 +15,20 @@ pub const FIXTURES: [(EnvKind, &str); 3] = [
 
 /// Checks both models of `env` against `fixture`; returns the number of outputs compared.
 pub fn check(env: EnvKind, fixture: &str) -> usize {
+    [ModelKind::Gnn, ModelKind::Local].into_iter().map(|kind| check_model(env, kind, embedded(env, kind).expect("the model is embedded"), fixture)).sum()
+}
+
+/// Checks the model `bytes` of `kind` (trained for `env`) against `fixture`; returns the number
+/// of outputs compared.
+pub fn check_model(env: EnvKind, kind: ModelKind, bytes: &[u8], fixture: &str) -> usize {
     let fixture: serde_json::Value = serde_json::from_str(fixture).unwrap();
     assert_eq!(fixture["model"], env.name());
     let graphs = fixture["graphs"].as_array().unwrap();
     assert!(graphs.len() >= 4);
     let mut compared = 0;
-    for (kind, key) in [(ModelKind::Gnn, "gnn_out"), (ModelKind::Local, "local_out")] {
-        let model = LearnedEstimator::from_bytes(kind, embedded(env, kind).expect("the model is embedded")).unwrap();
+    let key = if kind == ModelKind::Gnn { "gnn_out" } else { "local_out" };
+    {
+        let model = LearnedEstimator::from_bytes(kind, bytes).unwrap();
         for g in graphs {
             let x: Vec<[f32; 6]> = serde_json::from_value(g["x"].clone()).unwrap();
             let local_x: Vec<[f32; 7]> = serde_json::from_value(g["local_x"].clone()).unwrap();
