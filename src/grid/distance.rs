@@ -182,14 +182,36 @@ impl DistanceMapper {
                     }
                 }
                 let (x, y) = (cell % width, cell / width);
-                // Away from the border every neighbour exists: skip the bounds checks.
-                let interior = x > 0 && y > 0 && x + 1 < width && y + 1 < height;
-                for &(dx, dy, cost) in &MOVES {
-                    if !interior {
-                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                        if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
-                            continue;
+                if x > 0 && y > 0 && x + 1 < width && y + 1 < height {
+                    // Away from the border every neighbour exists. The same moves in the same
+                    // order as below (so the same queue and the same field), with each straight
+                    // neighbour's passability asked once and reused for the diagonals beside it.
+                    let straight = [cell + 1, cell - 1, cell + width, cell - width];
+                    let open = straight.map(|next| passable(next));
+                    let candidate = current + STRAIGHT;
+                    for (next, is_open) in straight.into_iter().zip(open) {
+                        if is_open && candidate < self.distance[next] && candidate <= limit {
+                            self.distance[next] = candidate;
+                            self.buckets[candidate as usize % BUCKETS].push(next as u32);
+                            queued += 1;
                         }
+                    }
+                    let candidate = current + DIAGONAL;
+                    // (1, 1), (-1, 1), (1, -1), (-1, -1) and the two straight cells each cuts past.
+                    let diagonal = [(cell + width + 1, 0, 2), (cell + width - 1, 1, 2), (cell - width + 1, 0, 3), (cell - width - 1, 1, 3)];
+                    for (next, a, b) in diagonal {
+                        if open[a] && open[b] && candidate < self.distance[next] && candidate <= limit && passable(next) {
+                            self.distance[next] = candidate;
+                            self.buckets[candidate as usize % BUCKETS].push(next as u32);
+                            queued += 1;
+                        }
+                    }
+                    continue;
+                }
+                for &(dx, dy, cost) in &MOVES {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    if nx < 0 || ny < 0 || nx as usize >= width || ny as usize >= height {
+                        continue;
                     }
                     let next = (cell as i64 + dy * width as i64 + dx) as usize;
                     if !passable(next) {
