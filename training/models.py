@@ -91,7 +91,7 @@ class ExportGatv2Edges(ExportGatv2):
         denominator = torch.zeros_like(top).scatter_add(0, dst, ex)
         alpha = ex / torch.index_select(denominator, 0, dst)
         weighted = alpha.unsqueeze(1) * xj
-        out = torch.zeros_like(xl).scatter_add(0, dst.unsqueeze(1).expand_as(weighted), weighted)
+        out = torch.zeros_like(xl).index_add(0, dst, weighted)
         return out + self.bias
 
 
