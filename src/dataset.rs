@@ -76,7 +76,7 @@ pub fn samples(env: &str, seed: u64, world: World, sample: f64, config: SimConfi
             let partial = &trial.partial().grid;
             let (subgoals, graph) = graph::observe(partial, trial.pose().position, goal, radius);
             if !subgoals.is_empty() {
-                let input = EstimatorInput { partial, robot: trial.pose(), goal, subgoals: &subgoals, resolution };
+                let input = EstimatorInput { partial, robot: trial.pose(), goal, subgoals: &subgoals, resolution, frontier: None };
                 let labels = oracle.labels(&input);
                 let weights = class_weights(&labels.iter().map(|l| l.ps).collect::<Vec<_>>());
                 let n = graph.nodes.len();

@@ -180,7 +180,10 @@ impl SubgoalEstimator for LearnedEstimator {
         let name = self.name();
         let mut clock = Stopwatch::start();
         self.times = StageTimes::default();
-        let graph = graph::build(input.partial, input.subgoals, input.goal);
+        let graph = match input.frontier {
+            Some(frontier) => graph::build_with_frontier(input.partial, input.subgoals, input.goal, frontier),
+            None => graph::build(input.partial, input.subgoals, input.goal),
+        };
         clock.lap_into(&mut self.times, Stage::Graph);
         let out = self.outputs(&graph).map_err(|e| EstimateError::Failed { estimator: name, message: e.to_string() })?;
         input

@@ -43,6 +43,9 @@ pub struct EstimatorInput<'a> {
     pub subgoals: &'a [Subgoal],
     /// Metres per cell.
     pub resolution: f32,
+    /// The frontier cells of `partial` (any order), when the caller keeps them; `None`: an
+    /// estimator that needs them scans the map.
+    pub frontier: Option<&'a [usize]>,
 }
 
 /// Why an estimate was unusable.
@@ -198,7 +201,7 @@ mod tests {
     #[test]
     fn random_estimates_are_fixed_per_subgoal_id() {
         let partial = Grid::new(1, 1, Cell::Unknown);
-        let input = |s: &'static [Subgoal]| EstimatorInput { partial: &partial, robot: Pose::at(Vec2::ZERO), goal: Vec2::ZERO, subgoals: s, resolution: 0.4 };
+        let input = |s: &'static [Subgoal]| EstimatorInput { partial: &partial, robot: Pose::at(Vec2::ZERO), goal: Vec2::ZERO, subgoals: s, resolution: 0.4, frontier: None };
         let a: &'static [Subgoal] = Box::leak(vec![subgoal(1), subgoal(2)].into_boxed_slice());
         let b: &'static [Subgoal] = Box::leak(vec![subgoal(2)].into_boxed_slice());
         let mut e = RandomEstimator { seed: 3, max_cost: 100.0 };

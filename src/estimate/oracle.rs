@@ -136,7 +136,7 @@ mod tests {
         let (left, right) = if subgoals[0].point.x < 10.0 { (0, 1) } else { (1, 0) };
         // A robot of radius 0.3 m (0.75 cells) fits through the 3-wide corridor anywhere.
         let mut oracle = OracleEstimator::new(&world, 0.3);
-        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4 };
+        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
         let labels = oracle.labels(&input);
         assert_eq!(labels[left].ps, 0.0);
         // From the left frontier (column 6) the farthest unknown cell is column 2: 4 cells.

@@ -159,8 +159,13 @@ pub fn class_one_hot(class: Option<SemanticClass>) -> [f32; 3] {
 
 /// Builds the graph of `partial` with its `subgoals` and the goal (module documentation).
 pub fn build(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2) -> Graph {
+    build_with_frontier(partial, subgoals, goal, &frontier_cells(partial))
+}
+
+/// [`build`] with the frontier cells of `partial` (any order) given, as LSP keeps them.
+pub fn build_with_frontier(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2, frontier: &[usize]) -> Graph {
     let (w, h) = (partial.width(), partial.height());
-    let skeleton = skeleton_of(partial, subgoals);
+    let skeleton = skeleton_of(partial, subgoals, frontier);
     let mut builder = Builder { partial, w, nodes: Vec::new(), edges: Vec::new() };
     builder.structural(&skeleton);
     builder.attach_subgoals(subgoals);
@@ -192,7 +197,7 @@ pub fn build(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2) -> Graph {
 }
 
 /// Steps 1–3's pixels: the thinned mask restricted to observed free space.
-fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal]) -> Vec<bool> {
+fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -> Vec<bool> {
     let (w, h) = (partial.width(), partial.height());
     let (mut x0, mut y0, mut x1, mut y1) = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
     for (i, c) in partial.cells().iter().enumerate() {
@@ -212,8 +217,10 @@ fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal]) -> Vec<bool> {
     let (x1, y1) = ((x1 + MARGIN).min(w as i64 - 1) as usize, (y1 + MARGIN).min(h as i64 - 1) as usize);
     let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
     let mut is_frontier = vec![false; w * h];
-    for c in frontier_cells(partial) {
-        is_frontier[c] = true;
+    for &c in frontier {
+        if c < is_frontier.len() {
+            is_frontier[c] = true;
+        }
     }
     for s in subgoals {
         if s.cell < is_frontier.len() {

@@ -150,7 +150,7 @@ impl Planner for LspPlanner {
             return Err(PlanError::NoPath { planner: self.name, x: p.x, y: p.y });
         }
         clock.lap_into(&mut self.times, Stage::Frontiers);
-        let input = EstimatorInput { partial, robot: observation.robot, goal: observation.goal, subgoals: &subgoals, resolution: observation.resolution };
+        let input = EstimatorInput { partial, robot: observation.robot, goal: observation.goal, subgoals: &subgoals, resolution: observation.resolution, frontier: Some(frontier) };
         let name = self.estimator.name();
         let properties = match self.estimator.estimate(&input).and_then(|e| validate(name, &subgoals, e)) {
             Ok(p) => {
