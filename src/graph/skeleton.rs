@@ -27,49 +27,43 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
         mask[y * width] = false;
         mask[y * width + width - 1] = false;
     }
-    // A pixel's test in a sub-iteration depends only on its 8-neighbourhood, so a pixel found
-    // not deletable in pass p stays so until a neighbour is removed: each pass keeps a list of
-    // the pixels to test, at first the boundary (a pixel with 8 foreground neighbours is never
-    // deletable), then the foreground neighbours of every removed pixel. Same result as testing
-    // every pixel each sub-iteration, in time proportional to the pixels removed.
+    // Only a foreground pixel with a background 8-neighbour can be deletable (the test needs at
+    // most 6 foreground neighbours), so the candidates are the boundary: at the start, then the
+    // foreground neighbours of every removed pixel. Same result as testing every pixel, in time
+    // proportional to the boundary rather than the area per iteration.
     let neighbours = |i: usize| [i - width - 1, i - width, i - width + 1, i - 1, i + 1, i + width - 1, i + width, i + width + 1];
-    let boundary: Vec<usize> = (0..mask.len()).filter(|&i| mask[i] && neighbours(i).iter().any(|&n| !mask[n])).collect();
-    let mut listed = [vec![false; mask.len()], vec![false; mask.len()]];
-    for &i in &boundary {
-        listed[0][i] = true;
-        listed[1][i] = true;
+    let mut listed = vec![false; mask.len()];
+    let mut candidates: Vec<usize> = (0..mask.len()).filter(|&i| mask[i] && neighbours(i).iter().any(|&n| !mask[n])).collect();
+    for &i in &candidates {
+        listed[i] = true;
     }
-    let mut to_test = [boundary.clone(), boundary];
     let mut remove = Vec::new();
-    let mut quiet_passes = 0;
-    let mut pass = 0;
-    // Stops after two sub-iterations in a row remove nothing (a full iteration without change).
-    while quiet_passes < 2 {
-        remove.clear();
-        for &i in &to_test[pass] {
-            listed[pass][i] = false;
-            if mask[i] && deletable(mask, width, i, pass) {
-                remove.push(i);
+    loop {
+        let mut changed = false;
+        for pass in 0..2 {
+            remove.clear();
+            for &i in &candidates {
+                if mask[i] && deletable(mask, width, i, pass) {
+                    remove.push(i);
+                }
             }
-        }
-        to_test[pass].clear();
-        for &i in &remove {
-            mask[i] = false;
-        }
-        for &i in &remove {
-            for n in neighbours(i) {
-                if mask[n] {
-                    for p in 0..2 {
-                        if !listed[p][n] {
-                            listed[p][n] = true;
-                            to_test[p].push(n);
-                        }
+            for &i in &remove {
+                mask[i] = false;
+            }
+            for &i in &remove {
+                for n in neighbours(i) {
+                    if mask[n] && !listed[n] {
+                        listed[n] = true;
+                        candidates.push(n);
                     }
                 }
             }
+            changed |= !remove.is_empty();
         }
-        quiet_passes = if remove.is_empty() { quiet_passes + 1 } else { 0 };
-        pass = 1 - pass;
+        if !changed {
+            return;
+        }
+        candidates.retain(|&i| mask[i]);
     }
 }
 
