@@ -27,13 +27,15 @@ pub enum ModelKind {
     Local,
 }
 
-/// How a GNN model takes the graph (module documentation).
+/// What a model takes (module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum GraphInput {
-    /// `x, src, dst, eattr`.
+enum ModelInputs {
+    /// A GNN over the edge list: `x, src, dst, eattr`.
     EdgeList,
-    /// `x, nbr, eattr, mask`.
+    /// A GNN over the padded neighbour table: `x, nbr, eattr, mask`.
     NeighbourTable,
+    /// LSP-Local: `x` only.
+    NodeFeatures,
 }
 
 const EDGE_LIST_INPUTS: [&str; 4] = ["x", "src", "dst", "eattr"];
@@ -42,7 +44,7 @@ const NEIGHBOUR_TABLE_INPUTS: [&str; 4] = ["x", "nbr", "eattr", "mask"];
 /// An estimator backed by an ONNX model.
 pub struct LearnedEstimator {
     kind: ModelKind,
-    graph_input: GraphInput,
+    inputs: ModelInputs,
     model: OnnxModel,
     times: StageTimes,
 }
@@ -52,20 +54,20 @@ impl LearnedEstimator {
     pub fn from_bytes(kind: ModelKind, bytes: &[u8]) -> Result<Self, ModelError> {
         let model = OnnxModel::from_bytes_cached(bytes)?;
         let names = model.input_names();
-        let graph_input = match kind {
-            ModelKind::Gnn if names == EDGE_LIST_INPUTS => Some(GraphInput::EdgeList),
-            ModelKind::Gnn if names == NEIGHBOUR_TABLE_INPUTS => Some(GraphInput::NeighbourTable),
-            ModelKind::Local if names == ["x"] => Some(GraphInput::EdgeList),
+        let inputs = match kind {
+            ModelKind::Gnn if names == EDGE_LIST_INPUTS => Some(ModelInputs::EdgeList),
+            ModelKind::Gnn if names == NEIGHBOUR_TABLE_INPUTS => Some(ModelInputs::NeighbourTable),
+            ModelKind::Local if names == ["x"] => Some(ModelInputs::NodeFeatures),
             _ => None,
         };
-        let Some(graph_input) = graph_input else {
+        let Some(inputs) = inputs else {
             let expected = match kind {
                 ModelKind::Gnn => format!("a GNN model needs [{}] or [{}]", EDGE_LIST_INPUTS.join(", "), NEIGHBOUR_TABLE_INPUTS.join(", ")),
                 ModelKind::Local => "a Local model needs [x]".to_string(),
             };
             return Err(ModelError::Interface(format!("inputs are [{}], {expected}", names.join(", "))));
         };
-        Ok(Self { kind, graph_input, model, times: StageTimes::default() })
+        Ok(Self { kind, inputs, model, times: StageTimes::default() })
     }
 
     /// Raw outputs `[N][3]` of the model on `graph`.
@@ -77,29 +79,24 @@ impl LearnedEstimator {
     /// Raw outputs `[N][3]` on graph tensors (node features, LSP-Local features, directed edges).
     pub fn outputs_of(&self, x: &[[f32; 6]], local_x: &[[f32; 7]], src: &[usize], dst: &[usize], attr: &[f32]) -> Result<Vec<[f32; 3]>, ModelError> {
         let n = x.len();
-        let inputs = match self.kind {
-            ModelKind::Gnn => {
-                let x = InputTensor::F32(FloatTensor { shape: vec![n, 6], values: x.iter().flatten().copied().collect() });
-                match self.graph_input {
-                    GraphInput::EdgeList => {
-                        let (src, dst, eattr) = edge_list_with_self_loops(n, src, dst, attr);
-                        let e = src.len();
-                        vec![x, InputTensor::I64(vec![e], src), InputTensor::I64(vec![e], dst), InputTensor::F32(FloatTensor { shape: vec![e], values: eattr })]
-                    }
-                    GraphInput::NeighbourTable => {
-                        let (nbr, eattr, mask, k) = neighbour_table_of_edges(n, src, dst, attr);
-                        vec![
-                            x,
-                            InputTensor::I64(vec![n, k], nbr),
-                            InputTensor::F32(FloatTensor { shape: vec![n, k], values: eattr }),
-                            InputTensor::F32(FloatTensor { shape: vec![n, k], values: mask }),
-                        ]
-                    }
-                }
+        let features = || InputTensor::F32(FloatTensor { shape: vec![n, 6], values: x.iter().flatten().copied().collect() });
+        let inputs = match self.inputs {
+            ModelInputs::EdgeList => {
+                let (src, dst, eattr) = edge_list_with_self_loops(n, src, dst, attr);
+                let e = src.len();
+                vec![features(), InputTensor::I64(vec![e], src), InputTensor::I64(vec![e], dst), InputTensor::F32(FloatTensor { shape: vec![e], values: eattr })]
             }
-            ModelKind::Local => {
-                let x: Vec<f32> = local_x.iter().flatten().copied().collect();
-                vec![InputTensor::F32(FloatTensor { shape: vec![n, 7], values: x })]
+            ModelInputs::NeighbourTable => {
+                let (nbr, eattr, mask, k) = neighbour_table_of_edges(n, src, dst, attr);
+                vec![
+                    features(),
+                    InputTensor::I64(vec![n, k], nbr),
+                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: eattr }),
+                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: mask }),
+                ]
+            }
+            ModelInputs::NodeFeatures => {
+                vec![InputTensor::F32(FloatTensor { shape: vec![n, 7], values: local_x.iter().flatten().copied().collect() })]
             }
         };
         let out = self.model.run_mixed(&inputs)?;
@@ -116,19 +113,18 @@ impl LearnedEstimator {
 /// edge features, 0 without any), then every other edge in order (self loops in the list are
 /// dropped, as are edges naming a node ≥ n).
 pub fn edge_list_with_self_loops(n: usize, src: &[usize], dst: &[usize], attr: &[f32]) -> (Vec<i64>, Vec<i64>, Vec<f32>) {
+    let edges: Vec<(usize, usize, f32)> =
+        src.iter().zip(dst).zip(attr).map(|((&j, &i), &f)| (j, i, f)).filter(|&(j, i, _)| i != j && i < n && j < n).collect();
     let (mut sum, mut count) = (vec![0f32; n], vec![0usize; n]);
-    let (mut s, mut d, mut a): (Vec<i64>, Vec<i64>, Vec<f32>) = ((0..n as i64).collect(), (0..n as i64).collect(), Vec::with_capacity(n + src.len()));
-    for ((&j, &i), &f) in src.iter().zip(dst).zip(attr) {
-        if i != j && i < n && j < n {
-            sum[i] += f;
-            count[i] += 1;
-            s.push(j as i64);
-            d.push(i as i64);
-        }
+    for &(_, i, f) in &edges {
+        sum[i] += f;
+        count[i] += 1;
     }
-    a.extend(sum.iter().zip(&count).map(|(&t, &c)| if c == 0 { 0.0 } else { t / c as f32 }));
-    a.extend(src.iter().zip(dst).zip(attr).filter(|((&j, &i), _)| i != j && i < n && j < n).map(|(_, &f)| f));
-    (s, d, a)
+    let loops = 0..n as i64;
+    let s = loops.clone().chain(edges.iter().map(|e| e.0 as i64)).collect();
+    let d = loops.chain(edges.iter().map(|e| e.1 as i64)).collect();
+    let means = sum.iter().zip(&count).map(|(&t, &c)| if c == 0 { 0.0 } else { t / c as f32 });
+    (s, d, means.chain(edges.iter().map(|e| e.2)).collect())
 }
 
 /// The padded incoming-neighbour table of `graph`: `(nbr, eattr, mask, K)`, row-major `[N][K]`.

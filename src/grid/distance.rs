@@ -187,7 +187,7 @@ impl DistanceMapper {
                     // order as below (so the same queue and the same field), with each straight
                     // neighbour's passability asked once and reused for the diagonals beside it.
                     let straight = [cell + 1, cell - 1, cell + width, cell - width];
-                    let open = straight.map(|next| passable(next));
+                    let open = straight.map(passable);
                     let candidate = current + STRAIGHT;
                     for (next, is_open) in straight.into_iter().zip(open) {
                         if is_open && candidate < self.distance[next] && candidate <= limit {
