@@ -4,6 +4,7 @@ python3 training/train.py --model gnn --train TRAIN.jsonl.gz --val VAL.jsonl.gz 
 """
 import argparse
 import json
+import os
 import time
 
 import torch
@@ -42,6 +43,11 @@ def evaluate(model, kind, loader):
     return total / n, (tp + tn) / max(1, p + q), 0.5 * (tp / max(1, p) + tn / max(1, q))
 
 
+def weights_path(onnx_path):
+    """models/x.onnx -> models/x.pt, the name make_fixture.py and export.py read."""
+    return (onnx_path[:-5] if onnx_path.endswith(".onnx") else onnx_path) + ".pt"
+
+
 def export(model, kind, example, path):
     model.eval()
     if kind == "gnn":
@@ -71,11 +77,15 @@ def main():
     p.add_argument("--width", type=int, default=8, help="hidden width of every layer (the paper: 8)")
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--checkpoints", help="directory to keep the weights of every validation point in "
+                   "(step-NNNNNN.pt), for select_by_cost.py")
     a = p.parse_args()
     torch.manual_seed(a.seed)
     if a.threads:
         torch.set_num_threads(a.threads)
     train, val = load(a.train), load(a.val)
+    if a.checkpoints:
+        os.makedirs(a.checkpoints, exist_ok=True)
     loader = DataLoader(train, batch_size=a.batch, shuffle=True)
     val_loader = DataLoader(val, batch_size=256)
     model = LspGnn(width=a.width) if a.model == "gnn" else LspLocal(width=a.width)
@@ -96,12 +106,14 @@ def main():
                 vl, va, vb = evaluate(model, a.model, val_loader)
                 log.append({"step": step, "train_loss": loss.item(), "val_loss": vl, "val_ps_accuracy": va, "val_ps_balanced_accuracy": vb})
                 print(json.dumps(log[-1]), flush=True)
+                if a.checkpoints:
+                    torch.save(model.state_dict(), os.path.join(a.checkpoints, f"step-{step:06d}.pt"))
                 if vl < best[0]:
                     best = (vl, step, {k: v.clone() for k, v in model.state_dict().items()})
             if step >= a.steps:
                 break
     model.load_state_dict(best[2])
-    torch.save(model.state_dict(), a.out + ".pt")
+    torch.save(model.state_dict(), weights_path(a.out))
     export(model, a.model, val[0], a.out)
     print(json.dumps({"trained_s": round(time.time() - start, 1), "train_graphs": len(train), "val_graphs": len(val),
                       "best_step": best[1], "best_val_loss": best[0], "out": a.out}))

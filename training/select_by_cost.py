@@ -1,0 +1,66 @@
+"""Chooses a training run's checkpoint by planning cost instead of validation loss: exports each
+checkpoint that `train.py --checkpoints DIR` kept, runs `lsp-gnn eval` with it on validation seeds
+(never the evaluation seeds or held-out floors), and writes the one with the lowest average cost.
+
+python3 training/select_by_cost.py --model gnn --checkpoints /tmp/ck-gnn --env university \
+    --seeds 20000..20100 --last 8 --out models/university-gnn.onnx
+"""
+import argparse
+import glob
+import json
+import os
+import shutil
+import subprocess
+
+import torch
+
+from export import example_graph
+from models import LspGnn, LspLocal, saved_width
+from train import export, weights_path
+
+
+def planning_cost(cli, kind, onnx, env, seeds, threads):
+    """Average cost (cells) of LSP with this model over the seeds; every trial must succeed."""
+    planner, flag = ("lsp-gnn", "--gnn-model") if kind == "gnn" else ("lsp-local", "--local-model")
+    out = subprocess.run([cli, "eval", "--env", env, "--planners", planner, flag, onnx, "--seeds", seeds,
+                          "--json", "--threads", str(threads)], check=True, capture_output=True, text=True)
+    result = json.loads(out.stdout)["planners"][planner]
+    if result["successes"] != result["trials"]:
+        raise SystemExit(f"{onnx}: {result['trials'] - result['successes']} trials failed: {result['failures']}")
+    return result["avg_cost_cells"], result["avg_cost_m"]
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--model", choices=["gnn", "local"], required=True)
+    p.add_argument("--checkpoints", required=True, help="the directory of train.py --checkpoints")
+    p.add_argument("--env", default="university")
+    p.add_argument("--seeds", required=True, help="validation seeds A..B of `lsp-gnn eval`")
+    p.add_argument("--last", type=int, default=0, help="only the last K checkpoints (0: all)")
+    p.add_argument("--cli", default="./target/release/lsp-gnn")
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--out", required=True, help="where the chosen model goes (ONNX; its weights beside it as .pt)")
+    a = p.parse_args()
+    weights = sorted(glob.glob(os.path.join(a.checkpoints, "step-*.pt")))
+    if not weights:
+        raise SystemExit(f"no step-*.pt in {a.checkpoints}")
+    weights = weights[-a.last:] if a.last else weights
+    results = []
+    for path in weights:
+        onnx = path[:-3] + ".onnx"
+        if not os.path.exists(onnx):
+            state = torch.load(path)
+            model = (LspGnn if a.model == "gnn" else LspLocal)(width=saved_width(state))
+            model.load_state_dict(state)
+            export(model, a.model, example_graph(), onnx)
+        cells, metres = planning_cost(a.cli, a.model, onnx, a.env, a.seeds, a.threads)
+        results.append({"checkpoint": path, "avg_cost_cells": cells, "avg_cost_m": metres})
+        print(json.dumps(results[-1]), flush=True)
+    best = min(results, key=lambda r: r["avg_cost_cells"])
+    shutil.copyfile(best["checkpoint"][:-3] + ".onnx", a.out)
+    shutil.copyfile(best["checkpoint"], weights_path(a.out))
+    print(json.dumps({"chosen": best, "env": a.env, "seeds": a.seeds, "out": a.out}))
+
+
+if __name__ == "__main__":
+    main()
