@@ -12,7 +12,10 @@
 
 use super::onnx::{FloatTensor, InputTensor, ModelError, OnnxModel};
 use super::{EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties};
+use crate::env::Cell;
 use crate::graph::{self, Graph, NodeKind};
+use crate::grid::Grid;
+use glam::Vec2;
 use crate::timing::{Stage, StageTimes, Stopwatch};
 
 /// Costs are predicted in units of this many cells.
@@ -47,6 +50,27 @@ pub struct LearnedEstimator {
     inputs: ModelInputs,
     model: OnnxModel,
     times: StageTimes,
+    last: Option<LastEstimate>,
+}
+
+/// The inputs and answer of the previous call: a robot moving through space it has already seen
+/// asks again about the same map and subgoals, and the answer is a function of those alone.
+#[derive(Debug)]
+struct LastEstimate {
+    partial: Grid<Cell>,
+    goal: Vec2,
+    /// What the graph reads of each subgoal: id, opening cell, point.
+    subgoals: Vec<(u32, usize, Vec2)>,
+    properties: Vec<SubgoalProperties>,
+}
+
+impl LastEstimate {
+    fn answers(&self, input: &EstimatorInput) -> bool {
+        self.goal == input.goal
+            && self.subgoals.len() == input.subgoals.len()
+            && self.subgoals.iter().zip(input.subgoals).all(|(&(id, cell, point), s)| id == s.id && cell == s.cell && point == s.point)
+            && self.partial == *input.partial
+    }
 }
 
 impl LearnedEstimator {
@@ -67,7 +91,7 @@ impl LearnedEstimator {
             };
             return Err(ModelError::Interface(format!("inputs are [{}], {expected}", names.join(", "))));
         };
-        Ok(Self { kind, inputs, model, times: StageTimes::default() })
+        Ok(Self { kind, inputs, model, times: StageTimes::default(), last: None })
     }
 
     /// Raw outputs `[N][3]` of the model on `graph`.
@@ -176,13 +200,18 @@ impl SubgoalEstimator for LearnedEstimator {
         let name = self.name();
         let mut clock = Stopwatch::start();
         self.times = StageTimes::default();
+        if let Some(last) = self.last.as_ref().filter(|last| last.answers(input)) {
+            let properties = last.properties.clone();
+            clock.lap_into(&mut self.times, Stage::Graph);
+            return Ok(properties);
+        }
         let graph = match input.frontier {
             Some(frontier) => graph::build_with_frontier(input.partial, input.subgoals, input.goal, frontier),
             None => graph::build(input.partial, input.subgoals, input.goal),
         };
         clock.lap_into(&mut self.times, Stage::Graph);
         let out = self.outputs(&graph).map_err(|e| EstimateError::Failed { estimator: name, message: e.to_string() })?;
-        input
+        let properties = input
             .subgoals
             .iter()
             .map(|s| {
@@ -194,7 +223,14 @@ impl SubgoalEstimator for LearnedEstimator {
                 let [logit, rs, re] = out[node];
                 Ok(SubgoalProperties { ps: 1.0 / (1.0 + (-logit).exp()), rs: (rs * COST_SCALE).max(0.0), re: (re * COST_SCALE).max(0.0) })
             })
-            .collect()
+            .collect::<Result<Vec<_>, _>>();
+        self.last = properties.as_ref().ok().map(|properties| LastEstimate {
+            partial: input.partial.clone(),
+            goal: input.goal,
+            subgoals: input.subgoals.iter().map(|s| (s.id, s.cell, s.point)).collect(),
+            properties: properties.clone(),
+        });
+        properties
     }
 }
 
@@ -219,5 +255,32 @@ mod tests {
         assert_eq!(nbr, [0, 1, 2, 1, 0, 1, 2, 2, 2]);
         assert_eq!(mask, [1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 0.0, 0.0]);
         assert!((eattr[0] - 0.4).abs() < 1e-6 && eattr[3] == 0.4 && eattr[6] == 0.0);
+    }
+
+    #[test]
+    fn a_repeated_question_gets_the_same_answer_and_a_changed_map_a_new_one() {
+        use crate::env::{map_json::char_cell, EnvKind, Pose};
+        let grid = |rows: &[&str]| {
+            let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+            Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
+        };
+        // The same corridor and frontiers; only the class of the right half differs.
+        let room = grid(&["?#############?", "?......rrrrrrr?", "?......rrrrrrr?", "?......rrrrrrr?", "?#############?"]);
+        let hall = grid(&["?#############?", "?.............?", "?.............?", "?.............?", "?#############?"]);
+        let (goal, robot) = (Vec2::new(14.5, 2.5), Pose::at(Vec2::new(3.5, 2.5)));
+        let (subgoals, _) = graph::observe(&room, robot.position, goal, 0.5);
+        assert_eq!(graph::observe(&hall, robot.position, goal, 0.5).0, subgoals);
+        let input = |partial| EstimatorInput { partial, robot, goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
+        let model = crate::estimate::models::embedded(EnvKind::University, ModelKind::Gnn).unwrap();
+        let fresh = |partial| LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap().estimate(&input(partial)).unwrap();
+        let (on_room, on_hall) = (fresh(&room), fresh(&hall));
+        assert_ne!(on_room, on_hall, "the maps must give different answers for this test to mean anything");
+        let mut estimator = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap();
+        assert_eq!(estimator.estimate(&input(&room)).unwrap(), on_room);
+        assert_eq!(estimator.estimate(&input(&room)).unwrap(), on_room);
+        assert_eq!(estimator.estimate(&input(&hall)).unwrap(), on_hall);
+        let moved = EstimatorInput { goal: Vec2::new(13.5, 1.5), ..input(&hall) };
+        let on_moved_goal = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap().estimate(&moved).unwrap();
+        assert_eq!(estimator.estimate(&moved).unwrap(), on_moved_goal);
     }
 }

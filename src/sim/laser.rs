@@ -29,11 +29,25 @@ pub fn scan(truth: &Grid<Cell>, origin: Vec2, range: f32, beams: u32, mut reveal
     if !(range.is_finite() && range > 0.0) {
         return;
     }
-    for beam in 0..beams {
-        let angle = beam as f32 * (2.0 * std::f32::consts::PI / beams as f32);
-        let direction = Vec2::new(libm::cosf(angle), libm::sinf(angle));
-        trace(truth, origin, direction, range, &mut reveal);
-    }
+    BEAM_DIRECTIONS.with_borrow_mut(|(count, directions)| {
+        if *count != beams || directions.len() != beams as usize {
+            *count = beams;
+            *directions = (0..beams).map(|beam| beam_direction(beam, beams)).collect();
+        }
+        for &direction in directions.iter() {
+            trace(truth, origin, direction, range, &mut reveal);
+        }
+    });
+}
+
+thread_local! {
+    /// The unit vectors of the last beam count asked for: every step scans with the same ones.
+    static BEAM_DIRECTIONS: std::cell::RefCell<(u32, Vec<Vec2>)> = const { std::cell::RefCell::new((0, Vec::new())) };
+}
+
+fn beam_direction(beam: u32, beams: u32) -> Vec2 {
+    let angle = beam as f32 * (2.0 * std::f32::consts::PI / beams as f32);
+    Vec2::new(libm::cosf(angle), libm::sinf(angle))
 }
 
 fn trace(truth: &Grid<Cell>, origin: Vec2, direction: Vec2, range: f32, reveal: &mut impl FnMut(usize)) {
