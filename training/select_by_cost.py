@@ -1,5 +1,5 @@
 """Chooses a training run's checkpoint by planning cost instead of validation loss: exports each
-checkpoint that `train.py --checkpoints DIR` kept, runs `lsp-gnn eval` with it on validation seeds
+checkpoint that `train.py --checkpoints DIR` kept (of one run or several), runs `lsp-gnn eval` with it on validation seeds
 (never the evaluation seeds or held-out floors), and writes the one with the lowest average cost.
 
 python3 training/select_by_cost.py --model gnn --checkpoints /tmp/ck-gnn --env university \
@@ -33,18 +33,21 @@ def planning_cost(cli, kind, onnx, env, seeds, threads):
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--model", choices=["gnn", "local"], required=True)
-    p.add_argument("--checkpoints", required=True, help="the directory of train.py --checkpoints")
+    p.add_argument("--checkpoints", required=True, nargs="+",
+                   help="directories of train.py --checkpoints (e.g. one per training seed)")
     p.add_argument("--env", default="university")
     p.add_argument("--seeds", required=True, help="validation seeds A..B of `lsp-gnn eval`")
-    p.add_argument("--last", type=int, default=0, help="only the last K checkpoints (0: all)")
+    p.add_argument("--last", type=int, default=0, help="only the last K checkpoints of each directory (0: all)")
     p.add_argument("--cli", default="./target/release/lsp-gnn")
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--out", required=True, help="where the chosen model goes (ONNX; its weights beside it as .pt)")
     a = p.parse_args()
-    weights = sorted(glob.glob(os.path.join(a.checkpoints, "step-*.pt")))
-    if not weights:
-        raise SystemExit(f"no step-*.pt in {a.checkpoints}")
-    weights = weights[-a.last:] if a.last else weights
+    weights = []
+    for directory in a.checkpoints:
+        found = sorted(glob.glob(os.path.join(directory, "step-*.pt")))
+        if not found:
+            raise SystemExit(f"no step-*.pt in {directory}")
+        weights += found[-a.last:] if a.last else found
     results = []
     for path in weights:
         onnx = path[:-3] + ".onnx"
