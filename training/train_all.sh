@@ -8,19 +8,36 @@ mkdir -p "$data"
 cargo build --release
 cli=./target/release/lsp-gnn
 
-# name  train seeds  val seeds    sample  gnn steps  batch  local steps  gnn width  local width
+# name  train seeds  val seeds    sample  gnn steps  batch  local steps  gnn width  local width  runs  choose by
+# "choose by": "loss" exports each run's checkpoint of lowest validation loss; a seed range A..B
+# keeps every checkpoint of `runs` training seeds and exports the one of lowest average planning
+# cost on those `lsp-gnn eval` seeds (the last 6 checkpoints of each run; select_by_cost.py).
 plan=(
-  "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8"
-  "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8"
-  "university    0..2000  20000..20080 0.2  12000 48 16000 32 32"
+  "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  1 loss"
+  "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  1 loss"
+  "university    0..2000  20000..20080 0.2  12000 48 16000 32 32 2 20000..20100"
 )
 for row in "${plan[@]}"; do
-  read -r env train val sample gnn_steps batch local_steps gnn_width local_width <<<"$row"
+  read -r env train val sample gnn_steps batch local_steps gnn_width local_width runs choose <<<"$row"
   $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
   $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
-  python3 training/train.py --model gnn --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
-    --steps "$gnn_steps" --batch "$batch" --width "$gnn_width" --out "models/$env-gnn.onnx" | tee "$data/$env-gnn.log"
-  python3 training/train.py --model local --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
-    --steps "$local_steps" --width "$local_width" --out "models/$env-local.onnx" | tee "$data/$env-local.log"
+  for model in gnn local; do
+    if [ "$model" = gnn ]; then args=(--steps "$gnn_steps" --batch "$batch" --width "$gnn_width"); \
+    else args=(--steps "$local_steps" --width "$local_width"); fi
+    if [ "$choose" = loss ]; then
+      python3 training/train.py --model $model --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
+        "${args[@]}" --out "models/$env-$model.onnx" | tee "$data/$env-$model.log"
+      continue
+    fi
+    dirs=()
+    for ((seed = 0; seed < runs; seed++)); do
+      dirs+=("$data/$env-$model-s$seed")
+      python3 training/train.py --model $model --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
+        "${args[@]}" --threads 1 --seed $seed --checkpoints "$data/$env-$model-s$seed" \
+        --out "$data/$env-$model-s$seed.onnx" | tee "$data/$env-$model-s$seed.log"
+    done
+    python3 training/select_by_cost.py --model $model --checkpoints "${dirs[@]}" --env "$env" --seeds "$choose" \
+      --last 6 --cli "$cli" --out "models/$env-$model.onnx" | tee "$data/$env-$model-choice.log"
+  done
   python3 training/make_fixture.py "$env" "$data/$env-val.jsonl.gz"
 done
