@@ -173,10 +173,13 @@ function scatter(points, baseline) {
   ctx.fillText(`0`, px(0), py(0) + 14);
   ctx.fillText(`${max.toFixed(0)}`, px(max) - 8, py(0) + 14);
   ctx.save(); ctx.translate(12, size / 2 - pad / 2); ctx.rotate(-Math.PI / 2); ctx.fillText('LSP-GNN cost (m)', 0, 0); ctx.restore();
+  // Costs are sums of f32 steps: two routes that differ only in float rounding (1e-6 cells on a
+  // 200-cell path) are a tie, not a win.
+  const compare = (x, y) => (Math.abs(x - y) <= 1e-6 * Math.max(x, y) ? 0 : Math.sign(y - x));
   let better = 0;
   for (const [x, y] of points) {
-    better += y < x - 1e-9 ? 1 : 0;
-    ctx.fillStyle = y < x - 1e-9 ? 'rgba(20, 120, 60, 0.8)' : y > x + 1e-9 ? 'rgba(200, 50, 50, 0.8)' : 'rgba(60, 60, 60, 0.8)';
+    better += compare(x, y) < 0 ? 1 : 0;
+    ctx.fillStyle = ['rgba(20, 120, 60, 0.8)', 'rgba(60, 60, 60, 0.8)', 'rgba(200, 50, 50, 0.8)'][compare(x, y) + 1];
     ctx.beginPath(); ctx.arc(px(x), py(y), 3.5, 0, 2 * Math.PI); ctx.fill();
   }
   const caption = document.createElement('figcaption');

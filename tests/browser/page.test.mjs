@@ -323,6 +323,9 @@ test('a batch of 5 trials runs in a worker: progress, table, scatter plots, CSV'
   const plots = page.locator('#batch-plots figure');
   assert.equal(await plots.count(), 3, 'LSP-GNN against Known, Optimistic and LSP-Local');
   for (let i = 0; i < 3; i++) assert.equal(await plots.nth(i).getAttribute('data-points'), '5');
+  // Known is optimal: on seed 10 LSP-GNN's route differs from it by float rounding only (1e-6
+  // cells), which must count as a tie, not a win.
+  assert.match(await plots.nth(0).locator('figcaption').textContent(), /^LSP-GNN vs Known.*: cheaper in 0 of 5 trials/);
   const plot = await canvasSummary(page, '#batch-plots canvas');
   assert.ok(plot.colours > 3, 'the plot is drawn');
   const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#batch-csv')]);
