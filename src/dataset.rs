@@ -58,8 +58,8 @@ pub fn driver(seed: u64) -> PlannerKind {
 
 /// Runs the data trial of `seed` on `world`, recording each step with probability `sample`
 /// (a seeded coin, so the same seed records the same steps). Steps with no subgoal, and steps
-/// where the goal is already observed (LSP then drives straight to it and asks no estimator),
-/// are skipped.
+/// where the robot reaches the goal through known space (LSP then drives straight to it and
+/// asks no estimator), are skipped; a goal observed but cut off from the robot is recorded.
 pub fn samples(env: &str, seed: u64, world: World, sample: f64, config: SimConfig) -> Result<Vec<Sample>, TrialError> {
     let planner = driver(seed);
     let mut oracle = OracleEstimator::new(&world, config.inflation_m);
@@ -71,12 +71,11 @@ pub fn samples(env: &str, seed: u64, world: World, sample: f64, config: SimConfi
     let mut out = Vec::new();
     let mut step = 0u32;
     while !trial.stats().done {
-        let goal_seen = trial.partial().grid.index_of_point(goal).is_some_and(|g| trial.partial().grid[g].is_known());
-        if coin.random_bool(sample.clamp(0.0, 1.0)) && !goal_seen {
+        if coin.random_bool(sample.clamp(0.0, 1.0)) {
             let partial = &trial.partial().grid;
             let (subgoals, graph) = graph::observe(partial, trial.pose().position, goal, radius);
-            if !subgoals.is_empty() {
-                let input = EstimatorInput { partial, robot: trial.pose(), goal, subgoals: &subgoals, resolution, frontier: None };
+            let input = EstimatorInput { partial, robot: trial.pose(), goal, subgoals: &subgoals, resolution, frontier: None };
+            if !subgoals.is_empty() && !oracle.goal_in_known_reach(&input) {
                 let labels = oracle.labels(&input);
                 let weights = class_weights(&labels.iter().map(|l| l.ps).collect::<Vec<_>>());
                 let n = graph.nodes.len();

@@ -1,12 +1,14 @@
 //! The oracle: subgoal properties read from the true map — the training labels of paper §IV-C,
 //! and an estimator with perfect predictions.
 //!
-//! For a subgoal, flood the true map from its frontier cells through cells the robot has *not*
-//! observed (inflated like the robot's planning map):
+//! For a subgoal, flood the true map (inflated like the robot's planning map) from its frontier
+//! cells through every free cell the robot cannot already reach through known space: unknown
+//! cells, and observed cells cut off from the robot (a room seen through a door before the door
+//! itself, the goal glimpsed along a thin line of sight):
 //! - `ps` = 1 if the goal is reached this way (a path that leaves known space at this frontier),
-//!   else 0;
+//!   else 0; 0 for every subgoal when the goal is reachable through known space;
 //! - `rs` = that path's length, cells (0 when `ps` = 0);
-//! - `re` = twice the distance to the farthest unknown cell reached: the round trip it takes to
+//! - `re` = twice the distance to the farthest cell reached: the round trip it takes to
 //!   learn that the region beyond is a dead end.
 //!
 //! Classification weights ([`class_weights`]): the subgoals of one step are weighted so that
@@ -25,6 +27,8 @@ pub struct OracleEstimator {
     inflation: Inflation,
     goal_cell: usize,
     mapper: DistanceMapper,
+    /// Per cell: the robot reaches it through known space (the last [`Self::labels`] call).
+    in_known_reach: Vec<bool>,
     invert: bool,
 }
 
@@ -36,6 +40,7 @@ impl OracleEstimator {
             inflation: world.inflation(inflation_m),
             goal_cell: world.grid.index_of_point(world.goal).unwrap_or(0),
             mapper: DistanceMapper::new(),
+            in_known_reach: Vec::new(),
             invert: false,
         }
     }
@@ -45,11 +50,20 @@ impl OracleEstimator {
         Self { invert: true, ..Self::new(world, inflation_m) }
     }
 
+    /// Whether the robot of `input` reaches the goal through known space (LSP then drives
+    /// straight to it and asks no estimator).
+    pub fn goal_in_known_reach(&mut self, input: &EstimatorInput) -> bool {
+        self.update_known_reach(input);
+        self.in_known_reach[self.goal_cell]
+    }
+
     /// The labels of every subgoal of `input` (see the module documentation).
     pub fn labels(&mut self, input: &EstimatorInput) -> Vec<SubgoalProperties> {
+        self.update_known_reach(input);
         let (w, h) = (self.truth.width(), self.truth.height());
-        let (truth, inflation, partial, goal) = (&self.truth, &self.inflation, input.partial, self.goal_cell);
-        let beyond = |i: usize| partial[i] == Cell::Unknown && truth[i].is_free() && (!inflation.is_blocked(i) || i == goal);
+        let (truth, inflation, goal, reach) = (&self.truth, &self.inflation, self.goal_cell, &self.in_known_reach);
+        let goal_in_reach = reach[goal];
+        let beyond = |i: usize| !reach[i] && truth[i].is_free() && (!inflation.is_blocked(i) || i == goal);
         input
             .subgoals
             .iter()
@@ -58,7 +72,7 @@ impl OracleEstimator {
                 let field = self.mapper.distance_field(w, h, beyond, &sources);
                 let farthest = field.iter().filter(|&&d| d != UNREACHABLE).max().copied().unwrap_or(0);
                 let to_goal = field[goal];
-                let reached = to_goal != UNREACHABLE && partial[goal] == Cell::Unknown;
+                let reached = to_goal != UNREACHABLE && !goal_in_reach;
                 SubgoalProperties {
                     ps: if reached { 1.0 } else { 0.0 },
                     rs: if reached { to_cells(to_goal) as f32 } else { 0.0 },
@@ -66,6 +80,17 @@ impl OracleEstimator {
                 }
             })
             .collect()
+    }
+
+    /// Floods the observed free cells the inflated robot can drive through from its cell.
+    fn update_known_reach(&mut self, input: &EstimatorInput) {
+        let (w, h) = (self.truth.width(), self.truth.height());
+        let (partial, inflation, goal) = (input.partial, &self.inflation, self.goal_cell);
+        let drivable = |i: usize| partial[i].is_free() && (!inflation.is_blocked(i) || i == goal);
+        let robot: Vec<usize> = partial.index_of_point(input.robot.position).into_iter().collect();
+        let field = self.mapper.distance_field(w, h, drivable, &robot);
+        self.in_known_reach.clear();
+        self.in_known_reach.extend(field.iter().map(|&d| d != UNREACHABLE));
     }
 }
 
@@ -146,5 +171,48 @@ mod tests {
         assert!((labels[right].rs - 5.0).abs() < 1e-4, "{:?}", labels[right]);
         let flipped = OracleEstimator::inverted(&world, 0.3).estimate(&input).unwrap();
         assert_eq!((flipped[left].ps, flipped[right].ps), (1.0, 0.0));
+    }
+
+    #[test]
+    fn a_goal_seen_beyond_unknown_cells_is_behind_the_frontier_that_leads_there() {
+        // The corridor of the test above; besides the middle (columns 7..=13) the robot has
+        // glimpsed columns 17..=20 around the goal (column 19), cut off by unknown columns 14..=16.
+        let rows = ["#######################", "##.....................", "##.....................", "##.....................", "#######################"];
+        let truth = grid(&rows);
+        let world = World { grid: truth.clone(), resolution: 0.4, start: Pose::at(Vec2::new(10.5, 2.5)), goal: Vec2::new(19.5, 2.5) };
+        let w = truth.width();
+        let reveal = |partial: &mut Grid<Cell>, columns: std::ops::RangeInclusive<usize>| {
+            for y in 0..5 {
+                for x in columns.clone() {
+                    partial[y * w + x] = truth[y * w + x];
+                }
+            }
+        };
+        let mut partial = Grid::new(w, truth.height(), Cell::Unknown);
+        reveal(&mut partial, 7..=13);
+        reveal(&mut partial, 17..=20);
+        let mut mapper = DistanceMapper::new();
+        let robot = partial.index(10, 2).unwrap();
+        let field = mapper.distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
+        assert_eq!(subgoals.len(), 2);
+        let (left, right) = if subgoals[0].point.x < 10.0 { (0, 1) } else { (1, 0) };
+        let mut oracle = OracleEstimator::new(&world, 0.3);
+        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
+        assert!(!oracle.goal_in_known_reach(&input));
+        let labels = oracle.labels(&input);
+        assert_eq!((labels[left].ps, labels[right].ps), (0.0, 1.0), "{labels:?}");
+        // Through the unknown gap and the glimpsed cells: column 14 to column 19, 5 cells.
+        assert!((labels[right].rs - 5.0).abs() < 1e-4, "{:?}", labels[right]);
+        // The farthest cell beyond the right frontier is the corridor's end, column 22: 8 cells.
+        assert!((labels[right].re - 16.0).abs() < 1e-4, "{:?}", labels[right]);
+
+        // Once the gap is seen, the goal is in known reach and no subgoal leads to it.
+        reveal(&mut partial, 14..=16);
+        let field = mapper.distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
+        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
+        assert!(oracle.goal_in_known_reach(&input));
+        assert!(oracle.labels(&input).iter().all(|l| l.ps == 0.0));
     }
 }
