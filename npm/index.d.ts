@@ -148,6 +148,8 @@ export interface TrialStats {
   /** Why the trial failed, when it did. */
   failure: string | null;
   shortestPathCells: number;
+  /** The travel budget, cells: budget_factor × the shortest path plus two tours of the floor; past it the trial fails. */
+  budgetCells: number;
   /** Steps whose predictions were unusable (NaN, a failed model) and explored without them. */
   estimateFailures: number;
   /** Why, for the latest such step. */

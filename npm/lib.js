@@ -243,7 +243,7 @@ export class Trial {
     while (!this.stats().done) yield this.step();
   }
 
-  /** `{ planner, steps, costCells, costM, done, success, failure, shortestPathCells, estimateFailures, estimateError }`. */
+  /** `{ planner, steps, costCells, costM, done, success, failure, shortestPathCells, budgetCells, estimateFailures, estimateError }`. */
   stats() { const s = this.#live(); return guard(() => s.stats()); }
   /** Grid columns. */
   get width() { return this.#live().width; }

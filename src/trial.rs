@@ -2,6 +2,8 @@
 //! plans on what it has seen, moves a fixed distance along the plan, and observes.
 
 use crate::env::{Cell, EnvKind, Pose, World, WorldError};
+use crate::graph::skeleton::thin;
+use crate::grid::distance::{DistanceMapper, UNREACHABLE};
 use crate::plan::{Models, Observation, Plan, PlanError, Planner, PlannerKind};
 use crate::sim::{PartialMap, SimConfig};
 use crate::timing::{Stage, StageTimes, Stopwatch};
@@ -52,10 +54,31 @@ pub struct TrialStats {
     pub failure: Option<String>,
     /// The known shortest path, cells (the budget is a multiple of it).
     pub shortest_path_cells: f64,
+    /// The travel budget, cells: [`SimConfig::budget_factor`] × the shortest path plus
+    /// [`BUDGET_TOURS`] depth-first tours of the floor ([`tour_cells`]).
+    pub budget_cells: f64,
     /// Plans whose predictions were unusable (and so explored without them).
     pub estimate_failures: u32,
     /// The latest reason a plan's predictions were unusable.
     pub estimate_error: Option<String>,
+}
+
+/// Floor tours in the travel budget, beyond [`SimConfig::budget_factor`] × the shortest path:
+/// with useless predictions LSP may have to see the whole floor before the goal, and on a large
+/// floor that is more than any fixed multiple of a short path.
+pub const BUDGET_TOURS: f64 = 2.0;
+
+/// A depth-first tour of the floor, cells: twice the length (cells) of the skeleton of the free
+/// space the inflated robot can reach from the goal. Driving it passes every corridor and room.
+pub fn tour_cells(world: &World, inflation_m: f32) -> f64 {
+    let (w, h) = (world.grid.width(), world.grid.height());
+    let inflation = world.inflation(inflation_m);
+    let Some(goal) = world.grid.index_of_point(world.goal) else { return 0.0 };
+    let mut mapper = DistanceMapper::new();
+    let field = mapper.distance_field(w, h, |i| !inflation.is_blocked(i) || i == goal, &[goal]);
+    let mut reachable: Vec<bool> = field.iter().map(|&d| d != UNREACHABLE).collect();
+    thin(&mut reachable, w, h);
+    2.0 * reachable.iter().filter(|&&r| r).count() as f64
 }
 
 /// A running trial.
@@ -70,6 +93,7 @@ pub struct Trial {
     steps: u32,
     status: TrialStatus,
     shortest_path_cells: f64,
+    tour_cells: f64,
     last_plan: Plan,
     stage_times: Option<StageTimes>,
     estimate_failures: u32,
@@ -99,6 +123,7 @@ impl Trial {
     pub fn with_planner(world: World, planner: Box<dyn Planner>, config: SimConfig) -> Result<Trial, TrialError> {
         config.validate().map_err(TrialError::Config)?;
         let shortest_path_cells = world.validate(config.inflation_m)?;
+        let tour_cells = tour_cells(&world, config.inflation_m);
         let mut partial = PartialMap::new(&world);
         partial.observe(&world, world.start.position, &config);
         Ok(Trial {
@@ -112,6 +137,7 @@ impl Trial {
             steps: 0,
             status: TrialStatus::Running,
             shortest_path_cells,
+            tour_cells,
             last_plan: Plan::default(),
             stage_times: None,
             estimate_failures: 0,
@@ -169,6 +195,7 @@ impl Trial {
                 _ => None,
             },
             shortest_path_cells: self.shortest_path_cells,
+            budget_cells: self.budget_cells(),
             estimate_failures: self.estimate_failures,
             estimate_error: self.estimate_error.clone(),
         }
@@ -179,7 +206,7 @@ impl Trial {
     }
 
     fn budget_cells(&self) -> f64 {
-        self.config.budget_factor * self.shortest_path_cells.max(1.0)
+        self.config.budget_factor * self.shortest_path_cells.max(1.0) + BUDGET_TOURS * self.tour_cells
     }
 
     /// Milliseconds per stage of the last step, if it planned (not before the first step, nor
@@ -242,11 +269,13 @@ impl Trial {
             self.status = TrialStatus::Failed(format!("step limit exceeded after {} steps", self.steps));
         } else if self.cost_cells > self.budget_cells() {
             self.status = TrialStatus::Failed(format!(
-                "travel budget exceeded: {:.1} cells travelled, budget {:.1} ({}× the shortest path {:.1})",
+                "travel budget exceeded: {:.1} cells travelled, budget {:.1} ({}× the shortest path {:.1} + {}× a tour of the floor, {:.1})",
                 self.cost_cells,
                 self.budget_cells(),
                 self.config.budget_factor,
-                self.shortest_path_cells
+                self.shortest_path_cells,
+                BUDGET_TOURS,
+                self.tour_cells
             ));
         }
         &self.status
@@ -303,3 +332,40 @@ impl Trial {
     }
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::map_json::char_cell;
+    use crate::grid::Grid;
+
+    fn world(rows: &[&str], start: Vec2, goal: Vec2) -> World {
+        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        let grid = Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap();
+        World { grid, resolution: 0.4, start: Pose::at(start), goal }
+    }
+
+    #[test]
+    fn the_tour_of_a_t_shaped_corridor_drives_each_branch_twice() {
+        // A 3-wide corridor of 20 cells (columns 1..=20) with a 3-wide branch of 8 cells up from
+        // its middle; the robot (radius 0.3 m = 0.75 cells) fits anywhere.
+        let mut rows = vec!["######################".to_string(); 13];
+        for row in rows.iter_mut().skip(1).take(8) {
+            row.replace_range(10..13, "...");
+        }
+        for row in rows.iter_mut().skip(9).take(3) {
+            row.replace_range(1..21, &".".repeat(20));
+        }
+        let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
+        let world = world(&rows, Vec2::new(1.5, 10.5), Vec2::new(20.5, 10.5));
+        let tour = tour_cells(&world, 0.3);
+        // The skeleton is the corridor's middle row and the branch's middle column, each a
+        // little shorter than the corridor (thinning eats an end cell or so).
+        let skeleton = tour / 2.0;
+        assert!((22.0..=28.0).contains(&skeleton), "skeleton of {skeleton} cells");
+
+        // The budget adds two such tours to 30× the shortest path.
+        let trial = Trial::new(world, PlannerKind::Optimistic, SimConfig { budget_factor: 30.0, inflation_m: 0.3, ..SimConfig::default() }).unwrap();
+        let stats = trial.stats();
+        assert!((stats.budget_cells - (30.0 * stats.shortest_path_cells + 2.0 * tour)).abs() < 1e-9, "{stats:?}");
+    }
+}

@@ -103,6 +103,7 @@ struct Stats {
     success: bool,
     failure: Option<String>,
     shortest_path_cells: f64,
+    budget_cells: f64,
     estimate_failures: u32,
     estimate_error: Option<String>,
 }
@@ -255,6 +256,7 @@ impl Session {
             success: s.success,
             failure: s.failure,
             shortest_path_cells: s.shortest_path_cells,
+            budget_cells: s.budget_cells,
             estimate_failures: s.estimate_failures,
             estimate_error: s.estimate_error,
         })

@@ -19,9 +19,9 @@ pub struct SimConfig {
     pub step_m: f32,
     /// Robot radius by which walls are inflated for planning, metres.
     pub inflation_m: f32,
-    /// A trial fails once it has travelled this many times the known shortest path. It catches
-    /// endless loops; it is no quality bar: LSP fed random predictions may tour most of a
-    /// building (up to 22× the shortest path on 300 Parallel Hallway seeds, tests/reliability.rs).
+    /// A trial fails once it has travelled this many times the known shortest path plus two
+    /// tours of the floor ([`crate::trial::tour_cells`]). It catches endless loops; it is no
+    /// quality bar: LSP fed random predictions may tour most of a building.
     pub budget_factor: f64,
 }
 

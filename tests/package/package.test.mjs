@@ -42,6 +42,7 @@ test('every environment and planner reaches the goal, no planner beating Known',
       const stats = trial.run();
       assert.equal(stats.success, true, `${env} ${planner}: ${stats.failure}`);
       assert.equal(stats.estimateFailures, 0, `${env} ${planner}: ${stats.estimateError}`);
+      assert.ok(stats.budgetCells > 30 * world.shortestPathCells, `${env} ${planner}: budget ${stats.budgetCells} ≤ 30 × ${world.shortestPathCells}`);
       const end = trial.trajectory().at(-1);
       assert.ok(Math.hypot(end.x - world.goal.x, end.y - world.goal.y) < 1e-3, `${env} ${planner} ends at the goal`);
       costs[planner] = stats.costCells;
