@@ -52,7 +52,7 @@ pub struct TrialStats {
     pub success: bool,
     /// Why the trial failed, if it did.
     pub failure: Option<String>,
-    /// The known shortest path, cells (the budget is a multiple of it).
+    /// The known shortest path, cells (the budget grows with it).
     pub shortest_path_cells: f64,
     /// The travel budget, cells: [`SimConfig::budget_factor`] × the shortest path plus
     /// [`BUDGET_TOURS`] depth-first tours of the floor ([`tour_cells`]).
