@@ -364,6 +364,35 @@ mod tests {
     }
 
     #[test]
+    fn a_reused_mapper_gives_what_a_fresh_one_gives() {
+        // One mapper through a mixed sequence of full, bounded and early-stopping searches on
+        // grids of one size and of changing sizes: what an earlier search left behind (its
+        // touched cells, its target flags) must never show in a later field.
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut reused = DistanceMapper::new();
+        let (mut w, mut h) = (20, 15);
+        for round in 0..300 {
+            if round % 40 == 39 {
+                (w, h) = (rng.random_range(1..40), rng.random_range(1..40));
+            }
+            let density = rng.random_range(0.0..0.6);
+            let walls: Vec<bool> = (0..w * h).map(|_| rng.random_bool(density)).collect();
+            let passable = |i: usize| !walls[i];
+            let sources: Vec<usize> = (0..rng.random_range(1..3)).map(|_| rng.random_range(0..w * h)).collect();
+            let targets: Vec<usize> = (0..rng.random_range(0..4)).map(|_| rng.random_range(0..w * h + 2)).collect();
+            let limit = rng.random_range(0..20 * STRAIGHT);
+            let mut fresh = DistanceMapper::new();
+            let (got, expected) = match round % 3 {
+                0 => (reused.distance_field(w, h, passable, &sources).to_vec(), fresh.distance_field(w, h, passable, &sources).to_vec()),
+                1 => (reused.distance_field_within(w, h, passable, &sources, limit).to_vec(), fresh.distance_field_within(w, h, passable, &sources, limit).to_vec()),
+                _ => (reused.distance_field_until(w, h, passable, &sources, &targets).to_vec(), fresh.distance_field_until(w, h, passable, &sources, &targets).to_vec()),
+            };
+            assert_eq!(got, expected, "round {round}, {w}×{h}");
+        }
+    }
+
+    #[test]
     fn early_exit_is_exact_on_targets_and_their_paths() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
