@@ -30,6 +30,17 @@ pub struct OracleEstimator {
     /// Per cell: the robot reaches it through known space (the last [`Self::labels`] call).
     in_known_reach: Vec<bool>,
     invert: bool,
+    last: Option<LastLabels>,
+}
+
+/// The question [`OracleEstimator::labels`] answered last, and its answer.
+struct LastLabels {
+    partial: Vec<Cell>,
+    /// Where the robot reached through known space: drivable and inside it, the robot would
+    /// reach the same cells again (the cells of one connected part of the same map).
+    reach: Vec<bool>,
+    subgoal_cells: Vec<Vec<usize>>,
+    labels: Vec<SubgoalProperties>,
 }
 
 impl OracleEstimator {
@@ -42,6 +53,7 @@ impl OracleEstimator {
             mapper: DistanceMapper::new(),
             in_known_reach: Vec::new(),
             invert: false,
+            last: None,
         }
     }
 
@@ -59,6 +71,26 @@ impl OracleEstimator {
 
     /// The labels of every subgoal of `input` (see the module documentation).
     pub fn labels(&mut self, input: &EstimatorInput) -> Vec<SubgoalProperties> {
+        // A robot driving through space it has seen asks the same question again: the same map,
+        // the same subgoals, itself in the same drivable part of the map.
+        let robot = input.partial.index_of_point(input.robot.position);
+        let drivable = robot.filter(|&r| input.partial[r].is_free() && (!self.inflation.is_blocked(r) || r == self.goal_cell));
+        if let (Some(last), Some(r)) = (&self.last, drivable) {
+            if last.reach[r] && last.partial == input.partial.cells() && last.subgoal_cells.iter().eq(input.subgoals.iter().map(|s| &s.cells)) {
+                return last.labels.clone();
+            }
+        }
+        let labels = self.fresh_labels(input);
+        self.last = drivable.map(|_| LastLabels {
+            partial: input.partial.cells().to_vec(),
+            reach: self.in_known_reach.clone(),
+            subgoal_cells: input.subgoals.iter().map(|s| s.cells.clone()).collect(),
+            labels: labels.clone(),
+        });
+        labels
+    }
+
+    fn fresh_labels(&mut self, input: &EstimatorInput) -> Vec<SubgoalProperties> {
         self.update_known_reach(input);
         let (w, h) = (self.truth.width(), self.truth.height());
         let (truth, inflation, goal, reach) = (&self.truth, &self.inflation, self.goal_cell, &self.in_known_reach);
@@ -214,5 +246,44 @@ mod tests {
         let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
         assert!(oracle.goal_in_known_reach(&input));
         assert!(oracle.labels(&input).iter().all(|l| l.ps == 0.0));
+    }
+
+    #[test]
+    fn a_repeated_question_gets_the_same_labels_and_a_changed_map_new_ones() {
+        // The corridor of the tests above, the robot seeing columns 7..=13.
+        let rows = ["#######################", "##.....................", "##.....................", "##.....................", "#######################"];
+        let truth = grid(&rows);
+        let world = World { grid: truth.clone(), resolution: 0.4, start: Pose::at(Vec2::new(10.5, 2.5)), goal: Vec2::new(19.5, 2.5) };
+        let w = truth.width();
+        let mut partial = Grid::new(w, truth.height(), Cell::Unknown);
+        for y in 0..5 {
+            for x in 7..=13 {
+                partial[y * w + x] = truth[y * w + x];
+            }
+        }
+        let mut mapper = DistanceMapper::new();
+        let robot = partial.index(10, 2).unwrap();
+        let field = mapper.distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
+        let mut oracle = OracleEstimator::new(&world, 0.3);
+        let ask = |oracle: &mut OracleEstimator, partial: &Grid<Cell>, at: Vec2| {
+            oracle.labels(&EstimatorInput { partial, robot: Pose::at(at), goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None })
+        };
+        let first = ask(&mut oracle, &partial, world.start.position);
+        assert!(first.iter().any(|l| l.ps == 1.0));
+        // The robot moved within what it has seen: the answer a fresh oracle gives.
+        let moved = Vec2::new(8.5, 1.5);
+        assert_eq!(ask(&mut oracle, &partial, moved), ask(&mut OracleEstimator::new(&world, 0.3), &partial, moved));
+        assert_eq!(ask(&mut oracle, &partial, moved), first);
+        // The same subgoals on a map where the goal is in known reach: every ps is 0 now.
+        let mut seen = partial.clone();
+        for y in 0..5 {
+            for x in 14..w {
+                seen[y * w + x] = truth[y * w + x];
+            }
+        }
+        let changed = ask(&mut oracle, &seen, moved);
+        assert!(changed.iter().all(|l| l.ps == 0.0), "{changed:?}");
+        assert_eq!(changed, ask(&mut OracleEstimator::new(&world, 0.3), &seen, moved));
     }
 }

@@ -26,6 +26,21 @@ pub const DEFAULT_MAX_SUBGOALS: usize = 8;
 /// `ps` given to subgoals when every estimate is 0, so the robot still explores the cheapest.
 const FLOOR_PS: f32 = 1e-3;
 
+/// Subgoal-to-subgoal distances of one known mask (by version) and one list of target cells.
+#[derive(Debug)]
+struct BetweenCache {
+    known_version: u64,
+    targets: Vec<usize>,
+    between: Vec<f64>,
+}
+
+impl BetweenCache {
+    /// The stored distances, if they were computed for `targets` on mask `known_version`.
+    fn lookup(&self, known_version: u64, targets: &[usize]) -> Option<&[f64]> {
+        (self.known_version == known_version && self.targets == targets).then_some(&self.between[..])
+    }
+}
+
 /// LSP over any estimator.
 pub struct LspPlanner {
     name: &'static str,
@@ -33,6 +48,10 @@ pub struct LspPlanner {
     tracker: SubgoalTracker,
     frontier: FrontierSet,
     known: Vec<bool>,
+    /// The known mask of the previous plan, and how many times the mask has changed.
+    previous_known: Vec<bool>,
+    known_version: u64,
+    between_cache: Option<BetweenCache>,
     target_mask: Vec<bool>,
     width: usize,
     height: usize,
@@ -61,6 +80,9 @@ impl LspPlanner {
             tracker: SubgoalTracker::new(),
             frontier: FrontierSet::new(),
             known: Vec::new(),
+            previous_known: Vec::new(),
+            known_version: 0,
+            between_cache: None,
             target_mask: Vec::new(),
             width,
             height,
@@ -124,6 +146,10 @@ impl Planner for LspPlanner {
         let blocked = self.inflation.blocked();
         self.known.clear();
         self.known.extend(partial.cells().iter().zip(blocked).map(|(c, &b)| c.is_free() && !b));
+        if self.known != self.previous_known {
+            self.known_version += 1;
+            self.previous_known.clone_from(&self.known);
+        }
         let known_mask = &self.known;
         let known = |i: usize| known_mask[i];
         let is_wall = |i: usize| partial[i] == Cell::Wall;
@@ -188,25 +214,36 @@ impl Planner for LspPlanner {
         let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
         // Subgoal-to-subgoal distances through known space. Distances are symmetric (moves and
         // their costs are), so the search from subgoal a only needs the subgoals after it, and
-        // stops once they are settled.
+        // stops once they are settled. They depend only on the known mask and the targets (the
+        // robot's cell too when it lies outside the mask), so a robot driving through space it
+        // has seen reuses the last ones.
         self.target_mask.clear();
         self.target_mask.extend(known_mask.iter());
         for &t in &targets {
             self.target_mask[t] = true;
         }
         // The robot's own cell links the subgoals even when fresh walls put it in an inflated zone.
+        let robot_in_mask = self.target_mask[robot];
         self.target_mask[robot] = true;
         let target_mask = &self.target_mask;
         let passable = |i: usize| target_mask[i];
-        let mut between = vec![0.0; n * n];
-        for a in 0..n.saturating_sub(1) {
-            let field = self.subgoal_mapper.distance_field_until(w, h, passable, &[targets[a]], &targets[a + 1..]);
-            for b in a + 1..n {
-                let d = if field[targets[b]] == UNREACHABLE { f64::INFINITY } else { to_cells(field[targets[b]]) };
-                between[a * n + b] = d;
-                between[b * n + a] = d;
+        let cached = self.between_cache.as_ref().filter(|_| robot_in_mask).and_then(|c| c.lookup(self.known_version, &targets));
+        let between = match cached {
+            Some(between) => between.to_vec(),
+            None => {
+                let mut between = vec![0.0; n * n];
+                for a in 0..n.saturating_sub(1) {
+                    let field = self.subgoal_mapper.distance_field_until(w, h, passable, &[targets[a]], &targets[a + 1..]);
+                    for b in a + 1..n {
+                        let d = if field[targets[b]] == UNREACHABLE { f64::INFINITY } else { to_cells(field[targets[b]]) };
+                        between[a * n + b] = d;
+                        between[b * n + a] = d;
+                    }
+                }
+                self.between_cache = robot_in_mask.then(|| BetweenCache { known_version: self.known_version, targets: targets.clone(), between: between.clone() });
+                between
             }
-        }
+        };
         let problem = OrderingProblem {
             robot_distance: chosen.iter().map(|&i| to_cells(subgoals[i].robot_distance)).collect(),
             between,
@@ -267,6 +304,15 @@ mod tests {
 
     fn props(ps: &[f32]) -> Vec<SubgoalProperties> {
         ps.iter().map(|&ps| SubgoalProperties { ps, rs: 1.0, re: 1.0 }).collect()
+    }
+
+    #[test]
+    fn stored_subgoal_distances_are_reused_only_for_the_same_mask_and_targets() {
+        let cache = BetweenCache { known_version: 3, targets: vec![10, 20], between: vec![0.0, 5.0, 5.0, 0.0] };
+        assert_eq!(cache.lookup(3, &[10, 20]), Some(&[0.0, 5.0, 5.0, 0.0][..]));
+        assert_eq!(cache.lookup(4, &[10, 20]), None, "the known mask changed");
+        assert_eq!(cache.lookup(3, &[20, 10]), None, "another order is another matrix");
+        assert_eq!(cache.lookup(3, &[10, 20, 30]), None);
     }
 
     #[test]
