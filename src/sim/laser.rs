@@ -94,12 +94,14 @@ fn trace(truth: &Grid<Cell>, origin: Vec2, direction: Vec2, range: f32, reveal: 
             y += step_y;
             t_max_x += t_delta_x;
             t_max_y += t_delta_y;
-        } else if t_max_x < t_max_y {
-            x += step_x;
-            t_max_x += t_delta_x;
         } else {
-            y += step_y;
-            t_max_y += t_delta_y;
+            // Which line comes first is close to a coin toss from cell to cell: selects instead
+            // of branches (adding 0.0 leaves a distance as it was, so the same cells either way).
+            let across_x = t_max_x < t_max_y;
+            x += if across_x { step_x } else { 0 };
+            y += if across_x { 0 } else { step_y };
+            t_max_x += if across_x { t_delta_x } else { 0.0 };
+            t_max_y += if across_x { 0.0 } else { t_delta_y };
         }
         if !inside(x, y) {
             return;
