@@ -126,6 +126,11 @@ impl DistanceMapper {
         &self.distance
     }
 
+    /// The field of the last search (empty before the first).
+    pub fn last_field(&self) -> &[u32] {
+        &self.distance
+    }
+
     fn run<F: Fn(usize) -> bool>(
         &mut self,
         width: usize,

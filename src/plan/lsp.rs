@@ -34,6 +34,26 @@ struct BetweenCache {
     between: Vec<f64>,
 }
 
+/// The field of the last drive towards a subgoal: from `target` on mask `known_version` with
+/// `targets` passable, searched until the robot's cell settled at `settled`.
+#[derive(Debug)]
+struct RouteField {
+    known_version: u64,
+    targets: Vec<usize>,
+    target: usize,
+    settled: u32,
+}
+
+impl RouteField {
+    /// Whether the last field serves a robot at a cell it gives `robot_distance`: the same
+    /// search, and the cell nearer the target than where that search stopped (a Dijkstra
+    /// stopped at distance `d` is exact on every cell it gives less than `d`, and so is the
+    /// descent from there; a robot that drove along the route always is).
+    fn serves(&self, known_version: u64, targets: &[usize], target: usize, robot_distance: u32) -> bool {
+        self.known_version == known_version && self.targets == targets && self.target == target && robot_distance < self.settled
+    }
+}
+
 impl BetweenCache {
     /// The stored distances, if they were computed for `targets` on mask `known_version`.
     fn lookup(&self, known_version: u64, targets: &[usize]) -> Option<&[f64]> {
@@ -62,6 +82,8 @@ pub struct LspPlanner {
     robot_mapper: DistanceMapper,
     subgoal_mapper: DistanceMapper,
     scratch: DistanceMapper,
+    route_mapper: DistanceMapper,
+    route_field: Option<RouteField>,
     view: Vec<SubgoalView>,
     previous_target: Option<u32>,
     switch_margin: f64,
@@ -93,6 +115,8 @@ impl LspPlanner {
             robot_mapper: DistanceMapper::new(),
             subgoal_mapper: DistanceMapper::new(),
             scratch: DistanceMapper::new(),
+            route_mapper: DistanceMapper::new(),
+            route_field: None,
             view: Vec::new(),
             previous_target: None,
             switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
@@ -277,7 +301,17 @@ impl Planner for LspPlanner {
         }
 
         clock.lap_into(&mut self.times, Stage::Ordering);
-        let field = self.subgoal_mapper.distance_field_until(w, h, passable, &[targets[order[0]]], &[robot]);
+        let target = targets[order[0]];
+        let reusable = self.route_field.as_ref().is_some_and(|r| {
+            let robot_distance = self.route_mapper.last_field().get(robot).copied().unwrap_or(UNREACHABLE);
+            robot_in_mask && r.serves(self.known_version, &targets, target, robot_distance)
+        });
+        if !reusable {
+            let field = self.route_mapper.distance_field_until(w, h, passable, &[target], &[robot]);
+            let settled = field.get(robot).copied().unwrap_or(UNREACHABLE);
+            self.route_field = robot_in_mask.then(|| RouteField { known_version: self.known_version, targets: targets.clone(), target, settled });
+        }
+        let field = self.route_mapper.last_field();
         route(field, w, h, passable, is_wall, robot, self.radius, &mut self.scratch)
             .map(|path| Plan { path })
             .ok_or(PlanError::NoPath { planner: self.name, x: p.x, y: p.y })
@@ -313,6 +347,17 @@ mod tests {
         assert_eq!(cache.lookup(4, &[10, 20]), None, "the known mask changed");
         assert_eq!(cache.lookup(3, &[20, 10]), None, "another order is another matrix");
         assert_eq!(cache.lookup(3, &[10, 20, 30]), None);
+    }
+
+    #[test]
+    fn a_route_field_serves_only_the_same_search_and_cells_it_settled() {
+        let last = RouteField { known_version: 2, targets: vec![10, 20], target: 20, settled: 700 };
+        assert!(last.serves(2, &[10, 20], 20, 630), "the robot drove towards the target");
+        assert!(!last.serves(2, &[10, 20], 20, 700), "at the stopping distance other cells may be unsettled");
+        assert!(!last.serves(2, &[10, 20], 20, UNREACHABLE));
+        assert!(!last.serves(3, &[10, 20], 20, 630), "the known mask changed");
+        assert!(!last.serves(2, &[10, 20], 10, 630), "another target");
+        assert!(!last.serves(2, &[10, 20, 30], 20, 630), "another passable set");
     }
 
     #[test]
