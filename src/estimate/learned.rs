@@ -14,6 +14,8 @@ use super::onnx::{FloatTensor, InputTensor, ModelError, OnnxModel};
 use super::{EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties};
 use crate::env::Cell;
 use crate::graph::{self, Graph, NodeKind};
+use crate::frontier::frontier_cells;
+use crate::grid::incremental::IncrementalField;
 use crate::grid::Grid;
 use glam::Vec2;
 use crate::timing::{Stage, StageTimes, Stopwatch};
@@ -51,6 +53,8 @@ pub struct LearnedEstimator {
     model: OnnxModel,
     times: StageTimes,
     last: Option<LastEstimate>,
+    /// The goal-distance field of the last graph, repaired as walls appear.
+    goal_field: IncrementalField,
 }
 
 /// The inputs and answer of the previous call: a robot moving through space it has already seen
@@ -91,7 +95,7 @@ impl LearnedEstimator {
             };
             return Err(ModelError::Interface(format!("inputs are [{}], {expected}", names.join(", "))));
         };
-        Ok(Self { kind, inputs, model, times: StageTimes::default(), last: None })
+        Ok(Self { kind, inputs, model, times: StageTimes::default(), last: None, goal_field: IncrementalField::new() })
     }
 
     /// Raw outputs `[N][3]` of the model on `graph`.
@@ -205,10 +209,15 @@ impl SubgoalEstimator for LearnedEstimator {
             clock.lap_into(&mut self.times, Stage::Graph);
             return Ok(properties);
         }
-        let graph = match input.frontier {
-            Some(frontier) => graph::build_with_frontier(input.partial, input.subgoals, input.goal, frontier),
-            None => graph::build(input.partial, input.subgoals, input.goal),
+        let computed_frontier;
+        let frontier = match input.frontier {
+            Some(frontier) => frontier,
+            None => {
+                computed_frontier = frontier_cells(input.partial);
+                &computed_frontier
+            }
         };
+        let graph = graph::build_reusing(input.partial, input.subgoals, input.goal, frontier, &mut self.goal_field);
         clock.lap_into(&mut self.times, Stage::Graph);
         let out = self.outputs(&graph).map_err(|e| EstimateError::Failed { estimator: name, message: e.to_string() })?;
         let properties = input

@@ -29,6 +29,7 @@ pub mod skeleton;
 use crate::env::{Cell, SemanticClass};
 use crate::frontier::{frontier_cells, Subgoal};
 use crate::grid::distance::{to_cells, DistanceMapper, MOVES, UNREACHABLE};
+use crate::grid::incremental::IncrementalField;
 use crate::grid::Grid;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
@@ -164,25 +165,45 @@ pub fn build(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2) -> Graph {
 
 /// [`build`] with the frontier cells of `partial` (any order) given, as LSP keeps them.
 pub fn build_with_frontier(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2, frontier: &[usize]) -> Graph {
-    let (w, h) = (partial.width(), partial.height());
+    // Goal distances searched only until every node is settled (exact there, as a full field).
+    build_from_parts(partial, subgoals, goal, frontier, |goal_cell, targets| {
+        let mut mapper = DistanceMapper::new();
+        let field = mapper.distance_field_until(partial.width(), partial.height(), |i| partial[i] != Cell::Wall, &[goal_cell], targets);
+        targets.iter().map(|&t| field[t]).collect()
+    })
+}
+
+/// [`build_with_frontier`] for a robot's successive maps: `goal_field` keeps the goal-distance
+/// field between calls and only repairs it where new walls cut paths. Same graph.
+pub fn build_reusing(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2, frontier: &[usize], goal_field: &mut IncrementalField) -> Graph {
+    build_from_parts(partial, subgoals, goal, frontier, |goal_cell, targets| {
+        let field = goal_field.field(partial.width(), partial.height(), |i| partial[i] != Cell::Wall, goal_cell);
+        targets.iter().map(|&t| field[t]).collect()
+    })
+}
+
+/// The graph, with `goal_distances(goal cell, node cells)` giving the exact distance from the
+/// goal to each node cell through everything not known to be a wall.
+fn build_from_parts(
+    partial: &Grid<Cell>,
+    subgoals: &[Subgoal],
+    goal: Vec2,
+    frontier: &[usize],
+    goal_distances: impl FnOnce(usize, &[usize]) -> Vec<u32>,
+) -> Graph {
+    let w = partial.width();
     let skeleton = skeleton_of(partial, subgoals, frontier);
     let mut builder = Builder { partial, w, nodes: Vec::new(), edges: Vec::new() };
     builder.structural(&skeleton);
     builder.attach_subgoals(subgoals);
     builder.prune();
     let mut graph = builder.finish();
-    // Goal distances through everything not known to be a wall, searched only until every node
-    // is settled (exact there, as a full field).
     let goal_cell = partial.index_of_point(goal);
     let node_cells: Vec<Option<usize>> = graph.nodes.iter().map(|n| partial.index_of_point(n.position)).collect();
     let targets: Vec<usize> = node_cells.iter().flatten().copied().collect();
-    let mut mapper = DistanceMapper::new();
-    let field = match goal_cell {
-        Some(g) => mapper.distance_field_until(w, h, |i| partial[i] != Cell::Wall, &[g], &targets),
-        None => &[][..],
-    };
+    let mut distances = goal_cell.map(|g| goal_distances(g, &targets)).unwrap_or_default().into_iter();
     for (node, cell) in graph.nodes.iter_mut().zip(node_cells) {
-        let d = cell.and_then(|c| field.get(c).copied()).unwrap_or(UNREACHABLE);
+        let d = cell.and_then(|_| distances.next()).unwrap_or(UNREACHABLE);
         node.goal_distance = if d == UNREACHABLE { node.position.distance(goal) } else { to_cells(d) as f32 };
     }
     let goal_index = graph.nodes.len();
@@ -642,5 +663,30 @@ mod tests {
         assert_eq!(subgoal_class(false), [0.0, 0.0, 1.0], "the hallway's frontier");
         assert_eq!(class_one_hot(Some(SemanticClass::Room)), class_one_hot(Some(SemanticClass::Red)));
         assert_ne!(class_one_hot(Some(SemanticClass::Room)), class_one_hot(Some(SemanticClass::Hallway)));
+    }
+
+    #[test]
+    fn a_kept_goal_field_gives_the_graphs_a_fresh_search_gives() {
+        // Along whole trials the map gains walls every few steps (and the goal cell may be
+        // revealed as free): the repaired goal field must give every graph a fresh one gives.
+        use crate::plan::PlannerKind;
+        use crate::sim::SimConfig;
+        use crate::trial::Trial;
+        for seed in [2, 5] {
+            let world = crate::env::jintersection::generate(seed);
+            let goal = world.goal;
+            let mut trial = Trial::new(world, PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            let mut kept = IncrementalField::new();
+            let mut steps = 0;
+            while !trial.stats().done {
+                let partial = &trial.partial().grid;
+                let (subgoals, fresh) = observe(partial, trial.pose().position, goal, 2.0);
+                let repaired = build_reusing(partial, &subgoals, goal, &frontier_cells(partial), &mut kept);
+                assert_eq!(repaired, fresh, "seed {seed}, step {steps}");
+                trial.step();
+                steps += 1;
+            }
+            assert!(steps > 20, "a real trial: {steps} steps");
+        }
     }
 }

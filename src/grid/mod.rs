@@ -5,6 +5,7 @@
 //! the square `[x, x+1) × [y, y+1)` in *cell units*; its centre is `(x + 0.5, y + 0.5)`.
 
 pub mod distance;
+pub mod incremental;
 pub mod inflate;
 
 use glam::Vec2;

@@ -1,0 +1,269 @@
+//! A distance field from one source kept exact while cells turn impassable: what the graph's
+//! goal distances need, since a robot's map only ever gains walls.
+//!
+//! When cells close, only the cells whose every shortest path ran through them change. They are
+//! found in order of their old distance (a cell is *affected* when none of its neighbours that
+//! still stands gave it its distance), then searched again from the unaffected cells around them
+//! (the repair of Ramalingam and Reps for edge deletions). The result equals a fresh
+//! [`DistanceMapper::distance_field`] bit for bit; when a cell opens, the grid size changes or
+//! the source moves, the field is computed afresh.
+
+use super::distance::{DistanceMapper, MOVES, UNREACHABLE};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// What the repair knows of a cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum Mark {
+    #[default]
+    Untouched,
+    /// Closed since the last field (and not the source).
+    Closed,
+    /// Queued for the support check.
+    Queued,
+    /// Checked: still has a shortest path through cells that stand.
+    Supported,
+    /// Checked: lost every shortest path; searched again.
+    Affected,
+}
+
+/// A distance field from one source (see the module documentation).
+#[derive(Clone, Debug, Default)]
+pub struct IncrementalField {
+    width: usize,
+    height: usize,
+    source: usize,
+    passable: Vec<bool>,
+    distance: Vec<u32>,
+    mapper: DistanceMapper,
+    mark: Vec<Mark>,
+    touched: Vec<usize>,
+    affected: Vec<usize>,
+    heap: BinaryHeap<Reverse<(u32, usize)>>,
+}
+
+/// The in-grid neighbours of `cell` as (neighbour, dx, dy, cost), in [`MOVES`] order.
+fn neighbours(width: usize, height: usize, cell: usize) -> impl Iterator<Item = (usize, i64, i64, u32)> {
+    let (x, y) = ((cell % width) as i64, (cell / width) as i64);
+    MOVES.iter().filter_map(move |&(dx, dy, cost)| {
+        let (nx, ny) = (x + dx, y + dy);
+        (nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height).then(|| (ny as usize * width + nx as usize, dx, dy, cost))
+    })
+}
+
+impl IncrementalField {
+    /// An empty field; the first call computes it in full.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The distances from `source` to every cell of a `width × height` grid passable where
+    /// `passable(index)` holds: exactly [`DistanceMapper::distance_field`] with `&[source]`.
+    /// Cheap when the only change since the last call is cells that became impassable.
+    ///
+    /// ```
+    /// use lsp_gnn::grid::incremental::IncrementalField;
+    /// use lsp_gnn::grid::distance::{STRAIGHT, UNREACHABLE};
+    /// let mut field = IncrementalField::new();
+    /// assert_eq!(field.field(5, 1, |_| true, 0)[4], 4 * STRAIGHT);
+    /// // A wall at 2 cuts the corridor: 3 and 4 are lost, 1 keeps its distance.
+    /// let after = field.field(5, 1, |i| i != 2, 0);
+    /// assert_eq!((after[1], after[3], after[4]), (STRAIGHT, UNREACHABLE, UNREACHABLE));
+    /// ```
+    pub fn field(&mut self, width: usize, height: usize, passable: impl Fn(usize) -> bool, source: usize) -> &[u32] {
+        let n = width * height;
+        let same_search = (width, height, source) == (self.width, self.height, self.source) && self.distance.len() == n;
+        let mut closed = Vec::new();
+        let mut opened = false;
+        if same_search {
+            for (i, was) in self.passable.iter_mut().enumerate() {
+                let now = passable(i);
+                if now != *was {
+                    if now {
+                        opened = true;
+                    } else {
+                        closed.push(i);
+                    }
+                    *was = now;
+                }
+            }
+        }
+        if !same_search || opened {
+            (self.width, self.height, self.source) = (width, height, source);
+            self.passable.clear();
+            self.passable.extend((0..n).map(&passable));
+            let fresh = self.mapper.distance_field(width, height, &passable, &[source]);
+            self.distance.clear();
+            self.distance.extend_from_slice(fresh);
+        } else {
+            // The source keeps distance 0 when it closes, and no shortest path runs past it.
+            closed.retain(|&c| c != source);
+            if !closed.is_empty() {
+                self.repair(&closed);
+            }
+        }
+        &self.distance
+    }
+
+    /// Whether the move from `from` by `(dx, dy)` to `to` exists now (the rule of
+    /// [`DistanceMapper`]: `to` passable, a diagonal only past two passable cells).
+    fn move_allowed(&self, from: usize, dx: i64, dy: i64, to: usize) -> bool {
+        self.passable[to]
+            && (dx == 0 || dy == 0 || (self.passable[(from as i64 + dx) as usize] && self.passable[(from as i64 + dy * self.width as i64) as usize]))
+    }
+
+    fn neighbours(&self, cell: usize) -> impl Iterator<Item = (usize, i64, i64, u32)> {
+        neighbours(self.width, self.height, cell)
+    }
+
+    fn touch(&mut self, cell: usize, mark: Mark) {
+        if self.mark[cell] == Mark::Untouched {
+            self.touched.push(cell);
+        }
+        self.mark[cell] = mark;
+    }
+
+    /// Queues the neighbours of `cell` farther than `above` that may have drawn on it.
+    fn queue_neighbours(&mut self, cell: usize, above: u32) {
+        for (next, ..) in neighbours(self.width, self.height, cell) {
+            let d = self.distance[next];
+            if self.mark[next] == Mark::Untouched && d != UNREACHABLE && d > above && next != self.source && self.passable[next] {
+                self.touch(next, Mark::Queued);
+                self.heap.push(Reverse((d, next)));
+            }
+        }
+    }
+
+    fn repair(&mut self, closed: &[usize]) {
+        let n = self.distance.len();
+        if self.mark.len() != n {
+            self.mark = vec![Mark::Untouched; n];
+        }
+        self.heap.clear();
+        self.affected.clear();
+        // 1. Affected cells, in order of old distance: a cell whose neighbours that stand with
+        // one move allowed no longer give it its distance lost every shortest path (all cells
+        // nearer than it are decided when it is popped).
+        for &c in closed {
+            self.touch(c, Mark::Closed);
+        }
+        for &c in closed {
+            self.queue_neighbours(c, 0);
+        }
+        while let Some(Reverse((d, cell))) = self.heap.pop() {
+            let supported = self.neighbours(cell).any(|(from, dx, dy, cost)| {
+                // The move from `from` to `cell` is the reverse of (dx, dy).
+                let df = self.distance[from];
+                df != UNREACHABLE
+                    && !matches!(self.mark[from], Mark::Closed | Mark::Affected)
+                    && df + cost == d
+                    && self.move_allowed(from, -dx, -dy, cell)
+            });
+            if supported {
+                self.mark[cell] = Mark::Supported;
+            } else {
+                self.mark[cell] = Mark::Affected;
+                self.affected.push(cell);
+                self.queue_neighbours(cell, d);
+            }
+        }
+        // 2. Closed cells are unreachable; affected ones are searched again (Dijkstra) from the
+        // cells around them, whose distances stand.
+        for &c in closed {
+            self.distance[c] = UNREACHABLE;
+        }
+        for i in 0..self.affected.len() {
+            self.distance[self.affected[i]] = UNREACHABLE;
+        }
+        for i in 0..self.affected.len() {
+            let cell = self.affected[i];
+            let best = self
+                .neighbours(cell)
+                .filter(|&(from, dx, dy, _)| self.distance[from] != UNREACHABLE && self.move_allowed(from, -dx, -dy, cell))
+                .map(|(from, _, _, cost)| self.distance[from] + cost)
+                .min();
+            if let Some(best) = best {
+                self.distance[cell] = best;
+                self.heap.push(Reverse((best, cell)));
+            }
+        }
+        while let Some(Reverse((d, cell))) = self.heap.pop() {
+            if d != self.distance[cell] {
+                continue;
+            }
+            for (next, dx, dy, cost) in neighbours(self.width, self.height, cell) {
+                let candidate = d + cost;
+                if candidate < self.distance[next] && self.move_allowed(cell, dx, dy, next) {
+                    self.distance[next] = candidate;
+                    self.heap.push(Reverse((candidate, next)));
+                }
+            }
+        }
+        for &c in &self.touched {
+            self.mark[c] = Mark::Untouched;
+        }
+        self.touched.clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::distance::{DIAGONAL, STRAIGHT};
+    use rand::{Rng, SeedableRng};
+
+    /// Walls are added a few at a time (sometimes on the source, sometimes a whole line that
+    /// splits the grid); after each batch the kept field must equal a fresh one.
+    #[test]
+    fn closing_cells_gives_the_field_a_fresh_search_gives() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut fresh = DistanceMapper::new();
+        for _ in 0..60 {
+            let (w, h) = (rng.random_range(1..16), rng.random_range(1..16));
+            let mut walls: Vec<bool> = (0..w * h).map(|_| rng.random_bool(0.15)).collect();
+            let source = rng.random_range(0..w * h);
+            let mut kept = IncrementalField::new();
+            for _ in 0..12 {
+                match rng.random_range(0..4) {
+                    0 => walls[source] = true,
+                    1 => {
+                        let x = rng.random_range(0..w);
+                        for y in 0..h {
+                            walls[y * w + x] = true;
+                        }
+                    }
+                    _ => {
+                        for _ in 0..rng.random_range(1..4) {
+                            walls[rng.random_range(0..w * h)] = true;
+                        }
+                    }
+                }
+                let expected = fresh.distance_field(w, h, |i| !walls[i], &[source]).to_vec();
+                assert_eq!(kept.field(w, h, |i| !walls[i], source), &expected[..]);
+            }
+        }
+    }
+
+    /// A diagonal move lost because a cell beside it closed (both ends still open) counts too.
+    #[test]
+    fn a_diagonal_cut_off_by_a_new_wall_is_repaired() {
+        // 2×2: source top-left; the bottom-right cell is reached diagonally, then only around.
+        let mut kept = IncrementalField::new();
+        assert_eq!(kept.field(2, 2, |_| true, 0)[3], DIAGONAL);
+        let after = kept.field(2, 2, |i| i != 1, 0).to_vec();
+        assert_eq!(after[3], 2 * STRAIGHT);
+        assert_eq!(after[1], UNREACHABLE);
+    }
+
+    /// Opening a cell, a new size or a new source is answered with a fresh field.
+    #[test]
+    fn opened_cells_a_new_size_or_source_start_afresh() {
+        let mut fresh = DistanceMapper::new();
+        let mut kept = IncrementalField::new();
+        let wall_at = |c: usize| move |i: usize| i != c;
+        kept.field(6, 4, wall_at(8), 0);
+        assert_eq!(kept.field(6, 4, wall_at(9), 0), fresh.distance_field(6, 4, wall_at(9), &[0]));
+        assert_eq!(kept.field(6, 4, wall_at(9), 23), fresh.distance_field(6, 4, wall_at(9), &[23]));
+        assert_eq!(kept.field(4, 6, wall_at(9), 23), fresh.distance_field(4, 6, wall_at(9), &[23]));
+    }
+}
