@@ -28,33 +28,43 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
         mask[y * width + width - 1] = false;
     }
     // Only a foreground pixel with a background 8-neighbour can be deletable (the test needs at
-    // most 6 foreground neighbours), so the candidates are the boundary: at the start, then the
-    // foreground neighbours of every removed pixel. Same result as testing every pixel, in time
-    // proportional to the boundary rather than the area per iteration.
+    // most 6 foreground neighbours), and a pixel's answer in a sub-iteration changes only when
+    // its neighbourhood does. So each sub-iteration keeps its own list of pixels to test: the
+    // boundary at the start, then the foreground neighbours of every pixel removed since the
+    // list was last tested. Same result as testing every pixel, in time proportional to the
+    // pixels removed rather than the area per iteration.
     let neighbours = |i: usize| [i - width - 1, i - width, i - width + 1, i - 1, i + 1, i + width - 1, i + width, i + width + 1];
-    let mut listed = vec![false; mask.len()];
-    let mut candidates: Vec<usize> = (0..mask.len()).filter(|&i| mask[i] && neighbours(i).iter().any(|&n| !mask[n])).collect();
-    for &i in &candidates {
-        listed[i] = true;
+    let boundary: Vec<usize> = (0..mask.len()).filter(|&i| mask[i] && neighbours(i).iter().any(|&n| !mask[n])).collect();
+    let mut listed = [vec![false; mask.len()], vec![false; mask.len()]];
+    for &i in &boundary {
+        listed[0][i] = true;
+        listed[1][i] = true;
     }
+    let mut to_test = [boundary.clone(), boundary];
     let mut remove = Vec::new();
     loop {
         let mut changed = false;
         for pass in 0..2 {
             remove.clear();
-            for &i in &candidates {
+            for &i in &to_test[pass] {
+                listed[pass][i] = false;
                 if mask[i] && deletable(mask, width, i, pass) {
                     remove.push(i);
                 }
             }
+            to_test[pass].clear();
             for &i in &remove {
                 mask[i] = false;
             }
             for &i in &remove {
                 for n in neighbours(i) {
-                    if mask[n] && !listed[n] {
-                        listed[n] = true;
-                        candidates.push(n);
+                    if mask[n] {
+                        for (list, flags) in to_test.iter_mut().zip(listed.iter_mut()) {
+                            if !flags[n] {
+                                flags[n] = true;
+                                list.push(n);
+                            }
+                        }
                     }
                 }
             }
@@ -63,7 +73,6 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
         if !changed {
             return;
         }
-        candidates.retain(|&i| mask[i]);
     }
 }
 
