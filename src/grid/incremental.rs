@@ -8,9 +8,7 @@
 //! [`DistanceMapper::distance_field`] bit for bit; when a cell opens, the grid size changes or
 //! the source moves, the field is computed afresh.
 
-use super::distance::{DistanceMapper, MOVES, UNREACHABLE};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use super::distance::{DistanceMapper, DIAGONAL, MOVES, UNREACHABLE};
 
 /// What the repair knows of a cell.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -39,7 +37,61 @@ pub struct IncrementalField {
     mark: Vec<Mark>,
     touched: Vec<usize>,
     affected: Vec<usize>,
-    heap: BinaryHeap<Reverse<(u32, usize)>>,
+    queue: SeededQueue,
+}
+
+const BUCKETS: usize = DIAGONAL as usize + 1;
+
+/// A monotone priority queue for searches that start from many cells at scattered keys and then
+/// only push keys at most [`DIAGONAL`] above the last one popped: the starts sorted, later
+/// pushes in circular buckets (Dial's algorithm).
+#[derive(Clone, Debug, Default)]
+struct SeededQueue {
+    seeds: Vec<(u32, usize)>,
+    next_seed: usize,
+    buckets: Vec<Vec<usize>>,
+    queued: usize,
+    current: u32,
+}
+
+impl SeededQueue {
+    /// Empties the queue and makes `seeds` (any order) its first entries.
+    fn start(&mut self) {
+        self.seeds.sort_unstable();
+        self.next_seed = 0;
+        self.buckets.resize(BUCKETS, Vec::new());
+        self.buckets.iter_mut().for_each(Vec::clear);
+        self.queued = 0;
+        self.current = self.seeds.first().map_or(0, |s| s.0);
+    }
+
+    /// Queues `cell` at `key`, which must lie within [`DIAGONAL`] above the last key popped.
+    fn push(&mut self, key: u32, cell: usize) {
+        debug_assert!(key >= self.current && key - self.current <= DIAGONAL);
+        self.buckets[key as usize % BUCKETS].push(cell);
+        self.queued += 1;
+    }
+
+    /// The entry with the smallest key (ties in no particular order).
+    fn pop(&mut self) -> Option<(u32, usize)> {
+        loop {
+            if self.queued == 0 {
+                let &(key, _) = self.seeds.get(self.next_seed)?;
+                self.current = self.current.max(key);
+            }
+            while let Some(&(key, cell)) = self.seeds.get(self.next_seed).filter(|s| s.0 == self.current) {
+                self.buckets[key as usize % BUCKETS].push(cell);
+                self.queued += 1;
+                self.next_seed += 1;
+            }
+            let slot = self.current as usize % BUCKETS;
+            if let Some(cell) = self.buckets[slot].pop() {
+                self.queued -= 1;
+                return Some((self.current, cell));
+            }
+            self.current += 1;
+        }
+    }
 }
 
 /// The in-grid neighbours of `cell` as (neighbour, dx, dy, cost), in [`MOVES`] order.
@@ -123,15 +175,10 @@ impl IncrementalField {
         self.mark[cell] = mark;
     }
 
-    /// Queues the neighbours of `cell` farther than `above` that may have drawn on it.
-    fn queue_neighbours(&mut self, cell: usize, above: u32) {
-        for (next, ..) in neighbours(self.width, self.height, cell) {
-            let d = self.distance[next];
-            if self.mark[next] == Mark::Untouched && d != UNREACHABLE && d > above && next != self.source && self.passable[next] {
-                self.touch(next, Mark::Queued);
-                self.heap.push(Reverse((d, next)));
-            }
-        }
+    /// Whether `next` is a cell whose distance may need checking: reachable, open, not the
+    /// source, not seen by the repair yet.
+    fn checkable(&self, next: usize) -> bool {
+        self.mark[next] == Mark::Untouched && self.distance[next] != UNREACHABLE && next != self.source && self.passable[next]
     }
 
     fn repair(&mut self, closed: &[usize]) {
@@ -139,7 +186,6 @@ impl IncrementalField {
         if self.mark.len() != n {
             self.mark = vec![Mark::Untouched; n];
         }
-        self.heap.clear();
         self.affected.clear();
         // 1. Affected cells, in order of old distance: a cell whose neighbours that stand with
         // one move allowed no longer give it its distance lost every shortest path (all cells
@@ -147,10 +193,18 @@ impl IncrementalField {
         for &c in closed {
             self.touch(c, Mark::Closed);
         }
+        // Every neighbour of a closed cell: it may have drawn on it, or on a diagonal past it.
+        self.queue.seeds.clear();
         for &c in closed {
-            self.queue_neighbours(c, 0);
+            for (next, ..) in neighbours(self.width, self.height, c) {
+                if self.checkable(next) {
+                    self.touch(next, Mark::Queued);
+                    self.queue.seeds.push((self.distance[next], next));
+                }
+            }
         }
-        while let Some(Reverse((d, cell))) = self.heap.pop() {
+        self.queue.start();
+        while let Some((d, cell)) = self.queue.pop() {
             let supported = self.neighbours(cell).any(|(from, dx, dy, cost)| {
                 // The move from `from` to `cell` is the reverse of (dx, dy).
                 let df = self.distance[from];
@@ -164,7 +218,13 @@ impl IncrementalField {
             } else {
                 self.mark[cell] = Mark::Affected;
                 self.affected.push(cell);
-                self.queue_neighbours(cell, d);
+                // The neighbours that may have drawn on it: exactly one move farther.
+                for (next, _, _, cost) in neighbours(self.width, self.height, cell) {
+                    if self.checkable(next) && self.distance[next] == d + cost {
+                        self.touch(next, Mark::Queued);
+                        self.queue.push(d + cost, next);
+                    }
+                }
             }
         }
         // 2. Closed cells are unreachable; affected ones are searched again (Dijkstra) from the
@@ -175,19 +235,22 @@ impl IncrementalField {
         for i in 0..self.affected.len() {
             self.distance[self.affected[i]] = UNREACHABLE;
         }
-        for i in 0..self.affected.len() {
-            let cell = self.affected[i];
+        self.queue.seeds.clear();
+        for &cell in &self.affected {
             let best = self
                 .neighbours(cell)
                 .filter(|&(from, dx, dy, _)| self.distance[from] != UNREACHABLE && self.move_allowed(from, -dx, -dy, cell))
                 .map(|(from, _, _, cost)| self.distance[from] + cost)
                 .min();
             if let Some(best) = best {
-                self.distance[cell] = best;
-                self.heap.push(Reverse((best, cell)));
+                self.queue.seeds.push((best, cell));
             }
         }
-        while let Some(Reverse((d, cell))) = self.heap.pop() {
+        for &(best, cell) in &self.queue.seeds {
+            self.distance[cell] = best;
+        }
+        self.queue.start();
+        while let Some((d, cell)) = self.queue.pop() {
             if d != self.distance[cell] {
                 continue;
             }
@@ -195,7 +258,7 @@ impl IncrementalField {
                 let candidate = d + cost;
                 if candidate < self.distance[next] && self.move_allowed(cell, dx, dy, next) {
                     self.distance[next] = candidate;
-                    self.heap.push(Reverse((candidate, next)));
+                    self.queue.push(candidate, next);
                 }
             }
         }
@@ -209,7 +272,7 @@ impl IncrementalField {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::distance::{DIAGONAL, STRAIGHT};
+    use crate::grid::distance::STRAIGHT;
     use rand::{Rng, SeedableRng};
 
     /// Walls are added a few at a time (sometimes on the source, sometimes a whole line that
