@@ -5,6 +5,7 @@ use super::route::route;
 use super::{Observation, Plan, PlanError, Planner};
 use crate::env::{Cell, World};
 use crate::grid::distance::DistanceMapper;
+use crate::grid::incremental::IncrementalField;
 use crate::grid::inflate::Inflation;
 use crate::sim::SimConfig;
 
@@ -15,7 +16,7 @@ pub struct OptimisticPlanner {
     radius: f32,
     inflation: Inflation,
     goal_cell: usize,
-    mapper: DistanceMapper,
+    goal_field: IncrementalField,
     scratch: DistanceMapper,
 }
 
@@ -30,7 +31,7 @@ impl OptimisticPlanner {
             radius,
             inflation: Inflation::new(width, height, radius),
             goal_cell: world.grid.index_of_point(world.goal).unwrap_or(0),
-            mapper: DistanceMapper::new(),
+            goal_field: IncrementalField::new(),
             scratch: DistanceMapper::new(),
         }
     }
@@ -51,8 +52,10 @@ impl Planner for OptimisticPlanner {
         }
         let (inflation, goal_cell) = (&self.inflation, self.goal_cell);
         let passable = |i: usize| !inflation.is_blocked(i) || i == goal_cell;
-        // Searched only until the robot's cell is settled: exact along every descent from it.
-        let field = self.mapper.distance_field_until(self.width, self.height, passable, &[goal_cell], &[robot]);
+        // The whole field, kept between steps and repaired where new walls cut paths (inflation
+        // only grows). The descent from the robot reads only cells nearer than it, so the path
+        // is the one a search stopped at the robot's cell gives.
+        let field = self.goal_field.field(self.width, self.height, passable, goal_cell);
         route(field, self.width, self.height, passable, |i| partial[i] == Cell::Wall, robot, self.radius, &mut self.scratch)
             .map(|path| Plan { path })
             .ok_or(PlanError::NoPath { planner: "optimistic", x: p.x, y: p.y })
