@@ -131,6 +131,11 @@ impl DistanceMapper {
         &self.distance
     }
 
+    /// The field of the last search, keeping no buffers.
+    pub fn into_field(self) -> Vec<u32> {
+        self.distance
+    }
+
     fn run<F: Fn(usize) -> bool>(
         &mut self,
         width: usize,

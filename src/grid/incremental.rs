@@ -33,7 +33,6 @@ pub struct IncrementalField {
     source: usize,
     passable: Vec<bool>,
     distance: Vec<u32>,
-    mapper: DistanceMapper,
     mark: Vec<Mark>,
     touched: Vec<usize>,
     affected: Vec<usize>,
@@ -144,9 +143,10 @@ impl IncrementalField {
             (self.width, self.height, self.source) = (width, height, source);
             self.passable.clear();
             self.passable.extend((0..n).map(&passable));
-            let fresh = self.mapper.distance_field(width, height, &passable, &[source]);
-            self.distance.clear();
-            self.distance.extend_from_slice(fresh);
+            // A mapper for this search alone: its buffers would double the memory kept.
+            let mut mapper = DistanceMapper::new();
+            mapper.distance_field(width, height, &passable, &[source]);
+            self.distance = mapper.into_field();
         } else {
             // The source keeps distance 0 when it closes, and no shortest path runs past it.
             closed.retain(|&c| c != source);
