@@ -1,14 +1,16 @@
-//! Hot kernels of a planning step: the laser, the distance fields, one whole LSP plan on the
+//! Hot kernels of a planning step: the laser, the distance fields (the goal field afresh and
+//! repaired), one whole LSP plan on the
 //! hallway map at a mid-trial state, the skeleton graph and the two networks' inference there,
 //! and the ordering search for N = 6, 8, 10, 12 subgoals.
 //! Run: `cargo bench --bench planning`.
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
 use lsp_gnn::env::EnvKind;
 use lsp_gnn::estimate::learned::{LearnedEstimator, ModelKind};
 use lsp_gnn::estimate::{models, ConstantEstimator, SubgoalProperties};
 use lsp_gnn::graph;
 use lsp_gnn::grid::distance::DistanceMapper;
+use lsp_gnn::grid::incremental::IncrementalField;
 use lsp_gnn::plan::lsp::LspPlanner;
 use lsp_gnn::plan::ordering::{best_ordering, OrderingProblem};
 use lsp_gnn::plan::{Observation, Planner, PlannerKind};
@@ -25,6 +27,11 @@ fn mid_trial() -> (lsp_gnn::env::World, PartialMap, lsp_gnn::env::Pose) {
         trial.step();
     }
     (world, trial.partial().clone(), trial.pose())
+}
+
+/// Passable for the graph's goal field: everything not known to be a wall.
+fn not_wall(p: &PartialMap) -> impl Fn(usize) -> bool + '_ {
+    move |i| p.grid[i] != lsp_gnn::env::Cell::Wall
 }
 
 fn kernels(c: &mut Criterion) {
@@ -45,6 +52,27 @@ fn kernels(c: &mut Criterion) {
     });
     c.bench_function("distance field, whole hallway map", |b| {
         b.iter(|| black_box(mapper.distance_field(w, h, |i| world.grid[i].is_free(), &[robot])[0]))
+    });
+    // The graph's goal field (everything not known to be a wall): afresh, and repaired after the
+    // next step that reveals walls.
+    let goal = world.grid.index_of_point(world.goal).unwrap();
+    c.bench_function("goal field afresh, hallway mid-trial", |b| {
+        b.iter(|| black_box(mapper.distance_field(w, h, not_wall(&partial), &[goal])[0]))
+    });
+    let mut trial = Trial::new(world.clone(), PlannerKind::Optimistic, config.clone()).unwrap();
+    for _ in 0..150 {
+        trial.step();
+    }
+    trial.step();
+    while trial.partial().revealed_walls().next().is_none() {
+        trial.step();
+    }
+    let after = trial.partial().clone();
+    let mut primed = IncrementalField::new();
+    primed.field(w, h, not_wall(&partial), goal);
+    println!("walls revealed by the next step: {}", after.revealed_walls().count());
+    c.bench_function("goal field repaired after the next step's walls, hallway mid-trial", |b| {
+        b.iter_batched(|| primed.clone(), |mut field| black_box(field.field(w, h, not_wall(&after), goal)[0]), BatchSize::LargeInput)
     });
     let mut planner = LspPlanner::new("lsp", &world, &config, Box::new(ConstantEstimator(SubgoalProperties { ps: 0.5, rs: 50.0, re: 50.0 })));
     let observation = Observation { partial: &partial, robot: pose, goal: world.goal, resolution: world.resolution };
