@@ -220,14 +220,14 @@ fn build_from_parts(
 /// Steps 1–3's pixels: the thinned mask restricted to observed free space.
 fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -> Vec<bool> {
     let (w, h) = (partial.width(), partial.height());
+    // The bounding box of known cells, row by row.
     let (mut x0, mut y0, mut x1, mut y1) = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
-    for (i, c) in partial.cells().iter().enumerate() {
-        if c.is_known() {
-            let (x, y) = ((i % w) as i64, (i / w) as i64);
-            x0 = x0.min(x);
-            y0 = y0.min(y);
-            x1 = x1.max(x);
-            y1 = y1.max(y);
+    for (y, row) in partial.cells().chunks_exact(w.max(1)).enumerate() {
+        if let (Some(first), Some(last)) = (row.iter().position(|c| c.is_known()), row.iter().rposition(|c| c.is_known())) {
+            x0 = x0.min(first as i64);
+            x1 = x1.max(last as i64);
+            y0 = y0.min(y as i64);
+            y1 = y1.max(y as i64);
         }
     }
     let mut skeleton = vec![false; w * h];

@@ -34,7 +34,14 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
     // list was last tested. Same result as testing every pixel, in time proportional to the
     // pixels removed rather than the area per iteration.
     let neighbours = |i: usize| [i - width - 1, i - width, i - width + 1, i - 1, i + 1, i + width - 1, i + width, i + width + 1];
-    let boundary: Vec<usize> = (0..mask.len()).filter(|&i| mask[i] && neighbours(i).iter().any(|&n| !mask[n])).collect();
+    let mut boundary = Vec::new();
+    for y in 1..height - 1 {
+        for i in y * width + 1..(y + 1) * width - 1 {
+            if mask[i] && neighbours(i).iter().any(|&n| !mask[n]) {
+                boundary.push(i);
+            }
+        }
+    }
     let mut listed = [vec![false; mask.len()], vec![false; mask.len()]];
     for &i in &boundary {
         listed[0][i] = true;
