@@ -22,7 +22,8 @@ use std::hint::black_box;
 /// A hallway trial driven by Optimistic for 150 steps: a partial map with many frontiers.
 fn mid_trial() -> (lsp_gnn::env::World, PartialMap, lsp_gnn::env::Pose) {
     let world = EnvKind::ParallelHallway.generate(1).unwrap();
-    let mut trial = Trial::new(world.clone(), PlannerKind::Optimistic, SimConfig::default()).unwrap();
+    let mut trial =
+        Trial::new(world.clone(), PlannerKind::Optimistic, SimConfig::default()).unwrap();
     for _ in 0..150 {
         trial.step();
     }
@@ -48,7 +49,9 @@ fn kernels(c: &mut Criterion) {
     let robot = world.grid.index_of_point(pose.position).unwrap();
     let mut mapper = DistanceMapper::new();
     c.bench_function("distance field, known space, hallway mid-trial", |b| {
-        b.iter(|| black_box(mapper.distance_field(w, h, |i| partial.grid[i].is_free(), &[robot])[0]))
+        b.iter(|| {
+            black_box(mapper.distance_field(w, h, |i| partial.grid[i].is_free(), &[robot])[0])
+        })
     });
     c.bench_function("distance field, whole hallway map", |b| {
         b.iter(|| black_box(mapper.distance_field(w, h, |i| world.grid[i].is_free(), &[robot])[0]))
@@ -70,17 +73,45 @@ fn kernels(c: &mut Criterion) {
     let after = trial.partial().clone();
     let mut primed = IncrementalField::new();
     primed.field(w, h, not_wall(&partial), goal);
-    println!("walls revealed by the next step: {}", after.revealed_walls().count());
-    c.bench_function("goal field repaired after the next step's walls, hallway mid-trial", |b| {
-        b.iter_batched(|| primed.clone(), |mut field| black_box(field.field(w, h, not_wall(&after), goal)[0]), BatchSize::LargeInput)
-    });
-    let mut planner = LspPlanner::new("lsp", &world, &config, Box::new(ConstantEstimator(SubgoalProperties { ps: 0.5, rs: 50.0, re: 50.0 })));
-    let observation = Observation { partial: &partial, robot: pose, goal: world.goal, resolution: world.resolution };
+    println!(
+        "walls revealed by the next step: {}",
+        after.revealed_walls().count()
+    );
+    c.bench_function(
+        "goal field repaired after the next step's walls, hallway mid-trial",
+        |b| {
+            b.iter_batched(
+                || primed.clone(),
+                |mut field| black_box(field.field(w, h, not_wall(&after), goal)[0]),
+                BatchSize::LargeInput,
+            )
+        },
+    );
+    let mut planner = LspPlanner::new(
+        "lsp",
+        &world,
+        &config,
+        Box::new(ConstantEstimator(SubgoalProperties {
+            ps: 0.5,
+            rs: 50.0,
+            re: 50.0,
+        })),
+    );
+    let observation = Observation {
+        partial: &partial,
+        robot: pose,
+        goal: world.goal,
+        resolution: world.resolution,
+    };
     planner.plan(&observation).unwrap();
-    println!("subgoals at the mid-trial state: {}", planner.subgoals().len());
-    c.bench_function("LSP plan step (all distance fields + search), hallway mid-trial", |b| {
-        b.iter(|| black_box(planner.plan(&observation).unwrap().path.len()))
-    });
+    println!(
+        "subgoals at the mid-trial state: {}",
+        planner.subgoals().len()
+    );
+    c.bench_function(
+        "LSP plan step (all distance fields + search), hallway mid-trial",
+        |b| b.iter(|| black_box(planner.plan(&observation).unwrap().path.len())),
+    );
 }
 
 /// The skeleton graph of the mid-trial state and the embedded hallway networks run on it.
@@ -89,25 +120,55 @@ fn graph_and_inference(c: &mut Criterion) {
     let (world, partial, pose) = mid_trial();
     let radius = config.inflation_m / world.resolution;
     let (subgoals, graph) = graph::observe(&partial.grid, pose.position, world.goal, radius);
-    println!("graph at the mid-trial state: {} nodes, {} subgoals", graph.nodes.len(), subgoals.len());
-    c.bench_function("skeleton graph (thinning, nodes, edges), hallway mid-trial", |b| {
-        b.iter(|| black_box(graph::build(&partial.grid, &subgoals, world.goal).nodes.len()))
-    });
-    for (kind, name) in [(ModelKind::Gnn, "GNN inference (tract), hallway mid-trial graph"), (ModelKind::Local, "Local inference (tract), same graph")] {
+    println!(
+        "graph at the mid-trial state: {} nodes, {} subgoals",
+        graph.nodes.len(),
+        subgoals.len()
+    );
+    c.bench_function(
+        "skeleton graph (thinning, nodes, edges), hallway mid-trial",
+        |b| {
+            b.iter(|| {
+                black_box(
+                    graph::build(&partial.grid, &subgoals, world.goal)
+                        .nodes
+                        .len(),
+                )
+            })
+        },
+    );
+    for (kind, name) in [
+        (
+            ModelKind::Gnn,
+            "GNN inference (tract), hallway mid-trial graph",
+        ),
+        (ModelKind::Local, "Local inference (tract), same graph"),
+    ] {
         let bytes = models::embedded(EnvKind::ParallelHallway, kind).unwrap();
         let model = LearnedEstimator::from_bytes(kind, bytes).unwrap();
-        c.bench_function(name, |b| b.iter(|| black_box(model.outputs(&graph).unwrap().len())));
+        c.bench_function(name, |b| {
+            b.iter(|| black_box(model.outputs(&graph).unwrap().len()))
+        });
     }
 }
 
 fn random_problem(rng: &mut impl Rng, n: usize) -> OrderingProblem {
-    let points: Vec<(f64, f64)> = (0..n).map(|_| (rng.random_range(0.0..200.0), rng.random_range(0.0..200.0))).collect();
+    let points: Vec<(f64, f64)> = (0..n)
+        .map(|_| (rng.random_range(0.0..200.0), rng.random_range(0.0..200.0)))
+        .collect();
     let d = |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
     OrderingProblem {
         robot_distance: points.iter().map(|&p| d((100.0, 100.0), p)).collect(),
-        between: points.iter().flat_map(|&a| points.iter().map(move |&b| d(a, b))).collect(),
+        between: points
+            .iter()
+            .flat_map(|&a| points.iter().map(move |&b| d(a, b)))
+            .collect(),
         properties: (0..n)
-            .map(|_| SubgoalProperties { ps: rng.random_range(0.05..0.95), rs: rng.random_range(20.0..300.0), re: rng.random_range(10.0..200.0) })
+            .map(|_| SubgoalProperties {
+                ps: rng.random_range(0.05..0.95),
+                rs: rng.random_range(20.0..300.0),
+                re: rng.random_range(10.0..200.0),
+            })
             .collect(),
     }
 }

@@ -53,14 +53,24 @@ pub struct Sample {
 
 /// The planner that drives the data trial of `seed`: Known for even seeds, Optimistic for odd.
 pub fn driver(seed: u64) -> PlannerKind {
-    if seed % 2 == 0 { PlannerKind::Known } else { PlannerKind::Optimistic }
+    if seed % 2 == 0 {
+        PlannerKind::Known
+    } else {
+        PlannerKind::Optimistic
+    }
 }
 
 /// Runs the data trial of `seed` on `world`, recording each step with probability `sample`
 /// (a seeded coin, so the same seed records the same steps). Steps with no subgoal, and steps
 /// where the robot reaches the goal through known space (LSP then drives straight to it and
 /// asks no estimator), are skipped; a goal observed but cut off from the robot is recorded.
-pub fn samples(env: &str, seed: u64, world: World, sample: f64, config: SimConfig) -> Result<Vec<Sample>, TrialError> {
+pub fn samples(
+    env: &str,
+    seed: u64,
+    world: World,
+    sample: f64,
+    config: SimConfig,
+) -> Result<Vec<Sample>, TrialError> {
     let planner = driver(seed);
     let mut oracle = OracleEstimator::new(&world, config.inflation_m);
     let radius = config.inflation_m / world.resolution;
@@ -74,12 +84,20 @@ pub fn samples(env: &str, seed: u64, world: World, sample: f64, config: SimConfi
         if coin.random_bool(sample.clamp(0.0, 1.0)) {
             let partial = &trial.partial().grid;
             let (subgoals, graph) = graph::observe(partial, trial.pose().position, goal, radius);
-            let input = EstimatorInput { partial, robot: trial.pose(), goal, subgoals: &subgoals, resolution, frontier: None };
+            let input = EstimatorInput {
+                partial,
+                robot: trial.pose(),
+                goal,
+                subgoals: &subgoals,
+                resolution,
+                frontier: None,
+            };
             if !subgoals.is_empty() && !oracle.goal_in_known_reach(&input) {
                 let labels = oracle.labels(&input);
                 let weights = class_weights(&labels.iter().map(|l| l.ps).collect::<Vec<_>>());
                 let n = graph.nodes.len();
-                let (mut ps, mut rs, mut re, mut weight) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                let (mut ps, mut rs, mut re, mut weight) =
+                    (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
                 let mut is_subgoal = vec![0u8; n];
                 for (i, node) in graph.nodes.iter().enumerate() {
                     if node.kind != NodeKind::Subgoal {
@@ -109,7 +127,11 @@ pub fn samples(env: &str, seed: u64, world: World, sample: f64, config: SimConfi
                     rs,
                     re,
                     weight,
-                    pos: graph.nodes.iter().map(|n| [n.position.x, n.position.y]).collect(),
+                    pos: graph
+                        .nodes
+                        .iter()
+                        .map(|n| [n.position.x, n.position.y])
+                        .collect(),
                 });
             }
         }
@@ -127,7 +149,16 @@ mod tests {
     #[test]
     fn samples_are_deterministic_consistent_and_labelled() {
         let config = SimConfig::default();
-        let run = || samples("jintersection", 3, EnvKind::JIntersection.generate(3).unwrap(), 0.3, config).unwrap();
+        let run = || {
+            samples(
+                "jintersection",
+                3,
+                EnvKind::JIntersection.generate(3).unwrap(),
+                0.3,
+                config,
+            )
+            .unwrap()
+        };
         let a = run();
         assert_eq!(a, run());
         assert!(!a.is_empty());
@@ -151,7 +182,11 @@ mod tests {
         // Odd seeds are driven by Optimistic.
         assert_eq!(a[0].planner, "optimistic");
         // While the goal is unseen some subgoal leads to it (it is reachable).
-        let bad: Vec<(u32, usize)> = a.iter().filter(|s| !s.ps.iter().any(|&p| p == 1.0)).map(|s| (s.step, s.x.len())).collect();
+        let bad: Vec<(u32, usize)> = a
+            .iter()
+            .filter(|s| !s.ps.iter().any(|&p| p == 1.0))
+            .map(|s| (s.step, s.x.len()))
+            .collect();
         assert!(bad.is_empty(), "{bad:?} of {}", a.len());
     }
 }

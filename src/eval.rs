@@ -67,19 +67,43 @@ pub struct TrialRecord {
 impl TrialRecord {
     /// The record of a finished trial of `seed` by `planner`.
     pub fn of(seed: u64, planner: String, stats: crate::trial::TrialStats) -> TrialRecord {
-        TrialRecord { seed, planner, success: stats.success, cost_cells: stats.cost_cells, cost_m: stats.cost_m, steps: stats.steps, failure: stats.failure, estimate_failures: stats.estimate_failures }
+        TrialRecord {
+            seed,
+            planner,
+            success: stats.success,
+            cost_cells: stats.cost_cells,
+            cost_m: stats.cost_m,
+            steps: stats.steps,
+            failure: stats.failure,
+            estimate_failures: stats.estimate_failures,
+        }
     }
 }
 
 /// Runs one trial to the end.
-pub fn run_trial(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig) -> Result<TrialRecord, TrialError> {
+pub fn run_trial(
+    source: &WorldSource,
+    seed: u64,
+    planner: PlannerKind,
+    config: SimConfig,
+) -> Result<TrialRecord, TrialError> {
     run_trial_with(source, seed, planner, config, &Models::default())
 }
 
 /// Like [`run_trial`], learned planners using `models` where given.
-pub fn run_trial_with(source: &WorldSource, seed: u64, planner: PlannerKind, config: SimConfig, models: &Models) -> Result<TrialRecord, TrialError> {
+pub fn run_trial_with(
+    source: &WorldSource,
+    seed: u64,
+    planner: PlannerKind,
+    config: SimConfig,
+    models: &Models,
+) -> Result<TrialRecord, TrialError> {
     let mut trial = Trial::with_models(source.world(seed)?, planner, config, source.env(), models)?;
-    Ok(TrialRecord::of(seed, planner.name().to_string(), trial.run()))
+    Ok(TrialRecord::of(
+        seed,
+        planner.name().to_string(),
+        trial.run(),
+    ))
 }
 
 /// One planner's results over the seeds.
@@ -131,13 +155,20 @@ pub fn summarise(env: &str, seeds: [u64; 2], records: &[TrialRecord]) -> EvalRep
                 avg_cost_cells: rs.iter().map(|r| r.cost_cells).sum::<f64>() / n,
                 avg_cost_m: rs.iter().map(|r| r.cost_m).sum::<f64>() / n,
                 costs_cells: rs.iter().map(|r| r.cost_cells).collect(),
-                failures: rs.iter().filter_map(|r| r.failure.clone().map(|f| (r.seed, f))).collect(),
+                failures: rs
+                    .iter()
+                    .filter_map(|r| r.failure.clone().map(|f| (r.seed, f)))
+                    .collect(),
                 estimate_failures: rs.iter().map(|r| u64::from(r.estimate_failures)).sum(),
             };
             (name, summary)
         })
         .collect();
-    EvalReport { env: env.to_string(), seeds, planners }
+    EvalReport {
+        env: env.to_string(),
+        seeds,
+        planners,
+    }
 }
 
 /// Runs the trials of `seeds` one after another on this thread, timing every step's stages:
@@ -154,23 +185,40 @@ pub fn bench(
     let trials = seeds.clone().count();
     let start = web_time::Instant::now();
     for seed in seeds {
-        let mut trial = Trial::with_models(source.world(seed)?, planner, config, source.env(), models)?;
+        let mut trial =
+            Trial::with_models(source.world(seed)?, planner, config, source.env(), models)?;
         while !trial.stats().done {
             trial.step();
             per_step.extend(trial.stage_times().copied());
         }
     }
-    Ok(BenchReport::new(env_name, planner.name(), &per_step, trials, start.elapsed().as_secs_f64()))
+    Ok(BenchReport::new(
+        env_name,
+        planner.name(),
+        &per_step,
+        trials,
+        start.elapsed().as_secs_f64(),
+    ))
 }
 
 /// Runs one trial of LSP with the stress estimator `estimator` (see
 /// [`crate::estimate::stress_estimator`]); the record's planner is `lsp:<estimator>`.
-pub fn run_stress_trial(source: &WorldSource, seed: u64, estimator: &str, config: SimConfig) -> Result<TrialRecord, String> {
+pub fn run_stress_trial(
+    source: &WorldSource,
+    seed: u64,
+    estimator: &str,
+    config: SimConfig,
+) -> Result<TrialRecord, String> {
     let world = source.world(seed).map_err(|e| e.to_string())?;
     let stress = crate::estimate::stress_estimator(estimator, &world, seed, config.inflation_m)?;
     let planner = crate::plan::lsp::LspPlanner::new("lsp", &world, &config, stress);
-    let mut trial = Trial::with_planner(world, Box::new(planner), config).map_err(|e| e.to_string())?;
-    Ok(TrialRecord::of(seed, format!("lsp:{estimator}"), trial.run()))
+    let mut trial =
+        Trial::with_planner(world, Box::new(planner), config).map_err(|e| e.to_string())?;
+    Ok(TrialRecord::of(
+        seed,
+        format!("lsp:{estimator}"),
+        trial.run(),
+    ))
 }
 
 /// One planner's (or stress estimator's) soak results.
@@ -187,16 +235,29 @@ pub struct SoakSummary {
 }
 
 /// Summarises soak `records` against Known's records of the same seeds.
-pub fn summarise_soak(records: &[TrialRecord], known: &[TrialRecord]) -> BTreeMap<String, SoakSummary> {
+pub fn summarise_soak(
+    records: &[TrialRecord],
+    known: &[TrialRecord],
+) -> BTreeMap<String, SoakSummary> {
     let known_cost: BTreeMap<u64, f64> = known.iter().map(|r| (r.seed, r.cost_cells)).collect();
     let mut out: BTreeMap<String, SoakSummary> = BTreeMap::new();
     for r in records {
-        let s = out.entry(r.planner.clone()).or_insert(SoakSummary { trials: 0, failures: Vec::new(), worst_ratio_to_known: (0.0, r.seed), longest_trial_steps: (0, r.seed) });
+        let s = out.entry(r.planner.clone()).or_insert(SoakSummary {
+            trials: 0,
+            failures: Vec::new(),
+            worst_ratio_to_known: (0.0, r.seed),
+            longest_trial_steps: (0, r.seed),
+        });
         s.trials += 1;
         if let Some(f) = &r.failure {
             s.failures.push((r.seed, f.clone()));
         }
-        let ratio = r.cost_cells / known_cost.get(&r.seed).copied().unwrap_or(f64::NAN).max(1e-9);
+        let ratio = r.cost_cells
+            / known_cost
+                .get(&r.seed)
+                .copied()
+                .unwrap_or(f64::NAN)
+                .max(1e-9);
         if ratio > s.worst_ratio_to_known.0 {
             s.worst_ratio_to_known = (ratio, r.seed);
         }

@@ -21,12 +21,20 @@ pub fn cell_colour(cell: Cell) -> [u8; 3] {
 pub fn render_grid(grid: &Grid<Cell>, scale: usize) -> Image {
     let scale = scale.clamp(1, 32);
     let (w, h) = (grid.width() * scale, grid.height() * scale);
-    let mut image = Image { width: w, height: h, rgba: vec![0; 4 * w * h] };
+    let mut image = Image {
+        width: w,
+        height: h,
+        rgba: vec![0; 4 * w * h],
+    };
     for (i, &cell) in grid.cells().iter().enumerate() {
         let (x, y) = grid.coords(i);
         for py in 0..scale {
             for px in 0..scale {
-                image.put((x * scale + px) as i64, (y * scale + py) as i64, cell_colour(cell));
+                image.put(
+                    (x * scale + px) as i64,
+                    (y * scale + py) as i64,
+                    cell_colour(cell),
+                );
             }
         }
     }
@@ -85,15 +93,28 @@ fn faint(rgb: [u8; 3]) -> [u8; 3] {
 
 /// Draws `world` at `scale` pixels per cell: observed cells (those known in `partial`) in full
 /// colour, the rest faint; then the `trajectory` (cell units), the start and the goal.
-pub fn render_trial(world: &World, partial: &Grid<Cell>, trajectory: &[Vec2], scale: usize) -> Image {
+pub fn render_trial(
+    world: &World,
+    partial: &Grid<Cell>,
+    trajectory: &[Vec2],
+    scale: usize,
+) -> Image {
     let scale = scale.clamp(1, 32);
     let (w, h) = (world.grid.width() * scale, world.grid.height() * scale);
-    let mut image = Image { width: w, height: h, rgba: vec![0; 4 * w * h] };
+    let mut image = Image {
+        width: w,
+        height: h,
+        rgba: vec![0; 4 * w * h],
+    };
     for y in 0..world.grid.height() {
         for x in 0..world.grid.width() {
             let i = y * world.grid.width() + x;
             let truth = cell_colour(world.grid[i]);
-            let rgb = if partial.cells().get(i).is_some_and(|c| c.is_known()) { truth } else { faint(truth) };
+            let rgb = if partial.cells().get(i).is_some_and(|c| c.is_known()) {
+                truth
+            } else {
+                faint(truth)
+            };
             for py in 0..scale {
                 for px in 0..scale {
                     image.put((x * scale + px) as i64, (y * scale + py) as i64, rgb);
@@ -128,7 +149,11 @@ pub fn draw_graph(image: &mut Image, graph: &crate::graph::Graph, scale: usize) 
         let (a, b) = (graph.nodes[e.a].position * s, graph.nodes[e.b].position * s);
         let n = (a.distance(b).ceil() as usize).max(1);
         for k in 0..=n {
-            image.disc(a + (b - a) * (k as f32 / n as f32), (s * 0.2).max(0.5), [90, 90, 100]);
+            image.disc(
+                a + (b - a) * (k as f32 / n as f32),
+                (s * 0.2).max(0.5),
+                [90, 90, 100],
+            );
         }
     }
     for node in &graph.nodes {
@@ -157,8 +182,14 @@ mod tests {
             let i = 4 * (py * image.width + px);
             [image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]]
         };
-        assert_eq!(pixel(2 * x, 2 * y), cell_colour(world.grid[y * world.grid.width() + x]));
-        assert_eq!(pixel(2 * (x + 1), 2 * y), faint(cell_colour(world.grid[y * world.grid.width() + x + 1])));
+        assert_eq!(
+            pixel(2 * x, 2 * y),
+            cell_colour(world.grid[y * world.grid.width() + x])
+        );
+        assert_eq!(
+            pixel(2 * (x + 1), 2 * y),
+            faint(cell_colour(world.grid[y * world.grid.width() + x + 1]))
+        );
         let png = image.to_png().unwrap();
         let decoder = png::Decoder::new(std::io::Cursor::new(png));
         let reader = decoder.read_info().unwrap();

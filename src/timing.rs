@@ -23,7 +23,14 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in the order of a step.
-    pub const ALL: [Stage; 6] = [Stage::Observe, Stage::Frontiers, Stage::Graph, Stage::Inference, Stage::Ordering, Stage::Motion];
+    pub const ALL: [Stage; 6] = [
+        Stage::Observe,
+        Stage::Frontiers,
+        Stage::Graph,
+        Stage::Inference,
+        Stage::Ordering,
+        Stage::Motion,
+    ];
 
     /// Name as reports spell it.
     pub fn name(self) -> &'static str {
@@ -106,13 +113,25 @@ impl Spread {
     /// The spread of `values` (zeros for none).
     pub fn of(values: &[f64]) -> Spread {
         if values.is_empty() {
-            return Spread { median_ms: 0.0, p90_ms: 0.0, max_ms: 0.0 };
+            return Spread {
+                median_ms: 0.0,
+                p90_ms: 0.0,
+                max_ms: 0.0,
+            };
         }
         let mut v = values.to_vec();
         v.sort_by(f64::total_cmp);
         let rank = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-        let median = if v.len() % 2 == 1 { v[v.len() / 2] } else { 0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2]) };
-        Spread { median_ms: median, p90_ms: rank(0.9), max_ms: v[v.len() - 1] }
+        let median = if v.len() % 2 == 1 {
+            v[v.len() / 2]
+        } else {
+            0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
+        };
+        Spread {
+            median_ms: median,
+            p90_ms: rank(0.9),
+            max_ms: v[v.len() - 1],
+        }
     }
 }
 
@@ -133,7 +152,13 @@ pub struct BenchReport {
 
 impl BenchReport {
     /// Summarises the per-step times of `trials` trials that took `seconds` in all.
-    pub fn new(env: &str, planner: &str, per_step: &[StageTimes], trials: usize, seconds: f64) -> BenchReport {
+    pub fn new(
+        env: &str,
+        planner: &str,
+        per_step: &[StageTimes],
+        trials: usize,
+        seconds: f64,
+    ) -> BenchReport {
         let mut stages = BTreeMap::new();
         for stage in Stage::ALL {
             let values: Vec<f64> = per_step.iter().map(|t| t.get(stage)).collect();
@@ -146,7 +171,11 @@ impl BenchReport {
             planner: planner.to_string(),
             steps: per_step.len(),
             stages,
-            trials_per_s: if seconds > 0.0 { trials as f64 / seconds } else { 0.0 },
+            trials_per_s: if seconds > 0.0 {
+                trials as f64 / seconds
+            } else {
+                0.0
+            },
         }
     }
 }
@@ -159,8 +188,22 @@ mod tests {
     fn spread_by_hand() {
         let s = Spread::of(&[5.0, 1.0, 4.0, 2.0, 3.0, 10.0, 6.0, 7.0, 8.0, 9.0]);
         // Sorted 1..=10: median (5 + 6) / 2, p90 = 9th value (nearest rank), max 10.
-        assert_eq!(s, Spread { median_ms: 5.5, p90_ms: 9.0, max_ms: 10.0 });
-        assert_eq!(Spread::of(&[3.0]), Spread { median_ms: 3.0, p90_ms: 3.0, max_ms: 3.0 });
+        assert_eq!(
+            s,
+            Spread {
+                median_ms: 5.5,
+                p90_ms: 9.0,
+                max_ms: 10.0
+            }
+        );
+        assert_eq!(
+            Spread::of(&[3.0]),
+            Spread {
+                median_ms: 3.0,
+                p90_ms: 3.0,
+                max_ms: 3.0
+            }
+        );
     }
 
     #[test]

@@ -73,7 +73,9 @@ pub const BUDGET_TOURS: f64 = 2.0;
 pub fn tour_cells(world: &World, inflation_m: f32) -> f64 {
     let (w, h) = (world.grid.width(), world.grid.height());
     let inflation = world.inflation(inflation_m);
-    let Some(goal) = world.grid.index_of_point(world.goal) else { return 0.0 };
+    let Some(goal) = world.grid.index_of_point(world.goal) else {
+        return 0.0;
+    };
     let mut mapper = DistanceMapper::new();
     let field = mapper.distance_field(w, h, |i| !inflation.is_blocked(i) || i == goal, &[goal]);
     let mut reachable: Vec<bool> = field.iter().map(|&d| d != UNREACHABLE).collect();
@@ -107,20 +109,37 @@ impl Trial {
     }
 
     /// Like [`Trial::new`] for a world of environment `env` (learned planners pick its model).
-    pub fn in_env(world: World, kind: PlannerKind, config: SimConfig, env: Option<EnvKind>) -> Result<Trial, TrialError> {
+    pub fn in_env(
+        world: World,
+        kind: PlannerKind,
+        config: SimConfig,
+        env: Option<EnvKind>,
+    ) -> Result<Trial, TrialError> {
         Self::with_models(world, kind, config, env, &Models::default())
     }
 
     /// Like [`Trial::in_env`], learned planners using `models` where given.
-    pub fn with_models(world: World, kind: PlannerKind, config: SimConfig, env: Option<EnvKind>, models: &Models) -> Result<Trial, TrialError> {
+    pub fn with_models(
+        world: World,
+        kind: PlannerKind,
+        config: SimConfig,
+        env: Option<EnvKind>,
+        models: &Models,
+    ) -> Result<Trial, TrialError> {
         config.validate().map_err(TrialError::Config)?;
         world.validate(config.inflation_m)?;
-        let planner = kind.build_with(&world, &config, env, models).map_err(TrialError::Planner)?;
+        let planner = kind
+            .build_with(&world, &config, env, models)
+            .map_err(TrialError::Planner)?;
         Self::with_planner(world, planner, config)
     }
 
     /// Like [`Trial::new`] with a planner built by the caller.
-    pub fn with_planner(world: World, planner: Box<dyn Planner>, config: SimConfig) -> Result<Trial, TrialError> {
+    pub fn with_planner(
+        world: World,
+        planner: Box<dyn Planner>,
+        config: SimConfig,
+    ) -> Result<Trial, TrialError> {
         config.validate().map_err(TrialError::Config)?;
         let shortest_path_cells = world.validate(config.inflation_m)?;
         let tour_cells = tour_cells(&world, config.inflation_m);
@@ -206,7 +225,8 @@ impl Trial {
     }
 
     fn budget_cells(&self) -> f64 {
-        self.config.budget_factor * self.shortest_path_cells.max(1.0) + BUDGET_TOURS * self.tour_cells
+        self.config.budget_factor * self.shortest_path_cells.max(1.0)
+            + BUDGET_TOURS * self.tour_cells
     }
 
     /// Milliseconds per stage of the last step, if it planned (not before the first step, nor
@@ -223,7 +243,9 @@ impl Trial {
         }
         let step = self.step_cells();
         let position = self.pose.position;
-        if position.distance(self.world.goal) <= step && self.segment_is_free(position, self.world.goal) {
+        if position.distance(self.world.goal) <= step
+            && self.segment_is_free(position, self.world.goal)
+        {
             self.move_to(self.world.goal);
             self.steps += 1;
             self.status = TrialStatus::Succeeded;
@@ -255,7 +277,8 @@ impl Trial {
         let moved = self.follow_plan(step);
         self.steps += 1;
         clock.lap_into(&mut times, Stage::Motion);
-        self.partial.observe(&self.world, self.pose.position, &self.config);
+        self.partial
+            .observe(&self.world, self.pose.position, &self.config);
         clock.lap_into(&mut times, Stage::Observe);
         self.stage_times = Some(times);
         if !moved {
@@ -266,7 +289,8 @@ impl Trial {
                 self.pose.position.y
             ));
         } else if self.steps as f64 > 2.0 * self.budget_cells() / step as f64 + 100.0 {
-            self.status = TrialStatus::Failed(format!("step limit exceeded after {} steps", self.steps));
+            self.status =
+                TrialStatus::Failed(format!("step limit exceeded after {} steps", self.steps));
         } else if self.cost_cells > self.budget_cells() {
             self.status = TrialStatus::Failed(format!(
                 "travel budget exceeded: {:.1} cells travelled, budget {:.1} ({}× the shortest path {:.1} + {}× a tour of the floor, {:.1})",
@@ -293,14 +317,24 @@ impl Trial {
     fn follow_plan(&mut self, distance: f32) -> bool {
         let mut remaining = distance;
         let mut moved = false;
-        let waypoints: Vec<Vec2> = self.last_plan.path.iter().skip(1).map(|&c| self.world.grid.center(c)).collect();
+        let waypoints: Vec<Vec2> = self
+            .last_plan
+            .path
+            .iter()
+            .skip(1)
+            .map(|&c| self.world.grid.center(c))
+            .collect();
         for target in waypoints {
             if remaining <= 1e-6 {
                 break;
             }
             let from = self.pose.position;
             let gap = from.distance(target);
-            let to = if gap <= remaining { target } else { from + (target - from) * (remaining / gap) };
+            let to = if gap <= remaining {
+                target
+            } else {
+                from + (target - from) * (remaining / gap)
+            };
             if !self.segment_is_free(from, to) {
                 break; // never drive through a true wall, whatever the planner believes
             }
@@ -327,7 +361,10 @@ impl Trial {
         let samples = ((from.distance(to) * 10.0).ceil() as usize).max(1);
         (0..=samples).all(|k| {
             let p = from + (to - from) * (k as f32 / samples as f32);
-            self.world.grid.index_of_point(p).is_some_and(|i| self.world.grid[i] != Cell::Wall)
+            self.world
+                .grid
+                .index_of_point(p)
+                .is_some_and(|i| self.world.grid[i] != Cell::Wall)
         })
     }
 }
@@ -339,9 +376,17 @@ mod tests {
     use crate::grid::Grid;
 
     fn world(rows: &[&str], start: Vec2, goal: Vec2) -> World {
-        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+            .collect();
         let grid = Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap();
-        World { grid, resolution: 0.4, start: Pose::at(start), goal }
+        World {
+            grid,
+            resolution: 0.4,
+            start: Pose::at(start),
+            goal,
+        }
     }
 
     #[test]
@@ -361,11 +406,26 @@ mod tests {
         // The skeleton is the corridor's middle row and the branch's middle column, each a
         // little shorter than the corridor (thinning eats an end cell or so).
         let skeleton = tour / 2.0;
-        assert!((22.0..=28.0).contains(&skeleton), "skeleton of {skeleton} cells");
+        assert!(
+            (22.0..=28.0).contains(&skeleton),
+            "skeleton of {skeleton} cells"
+        );
 
         // The budget adds two such tours to 30× the shortest path.
-        let trial = Trial::new(world, PlannerKind::Optimistic, SimConfig { budget_factor: 30.0, inflation_m: 0.3, ..SimConfig::default() }).unwrap();
+        let trial = Trial::new(
+            world,
+            PlannerKind::Optimistic,
+            SimConfig {
+                budget_factor: 30.0,
+                inflation_m: 0.3,
+                ..SimConfig::default()
+            },
+        )
+        .unwrap();
         let stats = trial.stats();
-        assert!((stats.budget_cells - (30.0 * stats.shortest_path_cells + 2.0 * tour)).abs() < 1e-9, "{stats:?}");
+        assert!(
+            (stats.budget_cells - (30.0 * stats.shortest_path_cells + 2.0 * tour)).abs() < 1e-9,
+            "{stats:?}"
+        );
     }
 }

@@ -5,22 +5,44 @@
 use std::process::Command;
 
 fn cli(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lsp-gnn")).args(args).output().expect("the CLI runs")
+    Command::new(env!("CARGO_BIN_EXE_lsp-gnn"))
+        .args(args)
+        .output()
+        .expect("the CLI runs")
 }
 
 #[test]
 fn eval_json_has_the_documented_shape() {
-    let out = cli(&["eval", "--env", "jintersection", "--planners", "known,optimistic", "--seeds", "2..5", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = cli(&[
+        "eval",
+        "--env",
+        "jintersection",
+        "--planners",
+        "known,optimistic",
+        "--seeds",
+        "2..5",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
-    let report: serde_json::Value = serde_json::from_str(text.trim()).expect("stdout is one JSON object");
+    let report: serde_json::Value =
+        serde_json::from_str(text.trim()).expect("stdout is one JSON object");
     assert_eq!(report["env"], "jintersection");
     assert_eq!(report["seeds"], serde_json::json!([2, 5]));
     for planner in ["known", "optimistic"] {
         let p = &report["planners"][planner];
         assert_eq!(p["trials"], 3);
         assert_eq!(p["successes"], 3);
-        let costs: Vec<f64> = p["costs_cells"].as_array().unwrap().iter().map(|c| c.as_f64().unwrap()).collect();
+        let costs: Vec<f64> = p["costs_cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_f64().unwrap())
+            .collect();
         assert_eq!(costs.len(), 3);
         let avg = costs.iter().sum::<f64>() / 3.0;
         assert!((p["avg_cost_cells"].as_f64().unwrap() - avg).abs() < 1e-9);
@@ -31,12 +53,28 @@ fn eval_json_has_the_documented_shape() {
 #[test]
 fn eval_shards_partition_the_seeds() {
     let costs = |extra: &[&str]| -> Vec<f64> {
-        let mut args = vec!["eval", "--planners", "optimistic", "--seeds", "0..5", "--json"];
+        let mut args = vec![
+            "eval",
+            "--planners",
+            "optimistic",
+            "--seeds",
+            "0..5",
+            "--json",
+        ];
         args.extend_from_slice(extra);
         let out = cli(&args);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        report["planners"]["optimistic"]["costs_cells"].as_array().unwrap().iter().map(|c| c.as_f64().unwrap()).collect()
+        report["planners"]["optimistic"]["costs_cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_f64().unwrap())
+            .collect()
     };
     let all = costs(&[]);
     let (even, odd) = (costs(&["--shard", "0/2"]), costs(&["--shard", "1/2"]));
@@ -46,19 +84,64 @@ fn eval_shards_partition_the_seeds() {
 
 #[test]
 fn bench_json_times_every_planning_step() {
-    let out = cli(&["bench", "--env", "jintersection", "--planner", "lsp-oracle", "--seeds", "3..5", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
-    assert_eq!((report["env"].as_str(), report["planner"].as_str()), (Some("jintersection"), Some("lsp-oracle")));
+    let out = cli(&[
+        "bench",
+        "--env",
+        "jintersection",
+        "--planner",
+        "lsp-oracle",
+        "--seeds",
+        "3..5",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    assert_eq!(
+        (report["env"].as_str(), report["planner"].as_str()),
+        (Some("jintersection"), Some("lsp-oracle"))
+    );
     // Every step but the last (the move straight onto the goal) plans, and is timed.
-    use lsp_gnn::{env::EnvKind, eval::{run_trial, WorldSource}, plan::PlannerKind};
-    let steps = |seed| run_trial(&WorldSource::Generated(EnvKind::JIntersection), seed, PlannerKind::LspOracle, Default::default()).unwrap().steps as u64;
+    use lsp_gnn::{
+        env::EnvKind,
+        eval::{run_trial, WorldSource},
+        plan::PlannerKind,
+    };
+    let steps = |seed| {
+        run_trial(
+            &WorldSource::Generated(EnvKind::JIntersection),
+            seed,
+            PlannerKind::LspOracle,
+            Default::default(),
+        )
+        .unwrap()
+        .steps as u64
+    };
     assert_eq!(report["steps"].as_u64(), Some(steps(3) - 1 + steps(4) - 1));
     let stages = report["stages"].as_object().unwrap();
     let names: Vec<&str> = stages.keys().map(String::as_str).collect();
-    assert_eq!(names, ["frontiers", "graph", "inference", "motion", "observe", "ordering", "total"]);
+    assert_eq!(
+        names,
+        [
+            "frontiers",
+            "graph",
+            "inference",
+            "motion",
+            "observe",
+            "ordering",
+            "total"
+        ]
+    );
     for (name, s) in stages {
-        let (median, p90, max) = (s["median_ms"].as_f64().unwrap(), s["p90_ms"].as_f64().unwrap(), s["max_ms"].as_f64().unwrap());
+        let (median, p90, max) = (
+            s["median_ms"].as_f64().unwrap(),
+            s["p90_ms"].as_f64().unwrap(),
+            s["max_ms"].as_f64().unwrap(),
+        );
         assert!(0.0 <= median && median <= p90 && p90 <= max, "{name}: {s}");
     }
     assert!(stages["total"]["max_ms"].as_f64().unwrap() > 0.0);
@@ -70,12 +153,40 @@ fn map_and_render_write_files() {
     let dir = std::env::temp_dir().join(format!("lsp-gnn-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let map = dir.join("map.json");
-    assert!(cli(&["map", "--env", "hallway", "--seed", "7", "--out", map.to_str().unwrap()]).status.success());
-    let world = lsp_gnn::env::map_json::from_json(&std::fs::read_to_string(&map).unwrap(), 0.75).unwrap();
-    assert_eq!(world, lsp_gnn::env::EnvKind::ParallelHallway.generate(7).unwrap());
+    assert!(cli(&[
+        "map",
+        "--env",
+        "hallway",
+        "--seed",
+        "7",
+        "--out",
+        map.to_str().unwrap()
+    ])
+    .status
+    .success());
+    let world =
+        lsp_gnn::env::map_json::from_json(&std::fs::read_to_string(&map).unwrap(), 0.75).unwrap();
+    assert_eq!(
+        world,
+        lsp_gnn::env::EnvKind::ParallelHallway.generate(7).unwrap()
+    );
     let png = dir.join("trial.png");
-    let out = cli(&["render", "--map", map.to_str().unwrap(), "--planner", "known", "--scale", "2", "--out", png.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = cli(&[
+        "render",
+        "--map",
+        map.to_str().unwrap(),
+        "--planner",
+        "known",
+        "--scale",
+        "2",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -83,14 +194,35 @@ fn map_and_render_write_files() {
 #[test]
 fn bad_arguments_fail_with_a_message() {
     for (args, expected) in [
-        (vec!["eval", "--env", "maze"], "unknown environment \"maze\""),
-        (vec!["eval", "--planners", "known,teleport"], "unknown planner \"teleport\""),
+        (
+            vec!["eval", "--env", "maze"],
+            "unknown environment \"maze\"",
+        ),
+        (
+            vec!["eval", "--planners", "known,teleport"],
+            "unknown planner \"teleport\"",
+        ),
         (vec!["eval", "--seeds", "5..5"], "the range is empty"),
         (vec!["eval", "--seeds", "x..5"], "is not a seed"),
-        (vec!["eval", "--map", "/nonexistent/map.json"], "reading /nonexistent/map.json"),
-        (vec!["eval", "--shard", "3/2"], "expected i/n with 0 <= i < n"),
+        (
+            vec!["eval", "--map", "/nonexistent/map.json"],
+            "reading /nonexistent/map.json",
+        ),
+        (
+            vec!["eval", "--shard", "3/2"],
+            "expected i/n with 0 <= i < n",
+        ),
         (vec!["eval", "--floor", "XYZ"], "no such floor"),
-        (vec!["eval", "--planners", "lsp-gnn", "--gnn-model", "/nonexistent/model.onnx"], "/nonexistent/model.onnx"),
+        (
+            vec![
+                "eval",
+                "--planners",
+                "lsp-gnn",
+                "--gnn-model",
+                "/nonexistent/model.onnx",
+            ],
+            "/nonexistent/model.onnx",
+        ),
         (vec!["soak", "--estimators", "ps=7"], "ps=7"),
     ] {
         let out = cli(&args);
@@ -103,7 +235,9 @@ fn bad_arguments_fail_with_a_message() {
 fn gunzip_lines(path: &std::path::Path) -> Vec<String> {
     use std::io::Read;
     let mut text = String::new();
-    flate2::read::MultiGzDecoder::new(std::fs::File::open(path).unwrap()).read_to_string(&mut text).unwrap();
+    flate2::read::MultiGzDecoder::new(std::fs::File::open(path).unwrap())
+        .read_to_string(&mut text)
+        .unwrap();
     text.lines().map(str::to_string).collect()
 }
 
@@ -113,23 +247,57 @@ fn gen_data_is_deterministic_and_shards_partition_the_seeds() {
     std::fs::create_dir_all(&dir).unwrap();
     let run = |name: &str, extra: &[&str]| {
         let out = dir.join(name);
-        let mut args = vec!["gen-data", "--env", "jintersection", "--seeds", "0..4", "--sample", "0.1", "--out", out.to_str().unwrap()];
+        let mut args = vec![
+            "gen-data",
+            "--env",
+            "jintersection",
+            "--seeds",
+            "0..4",
+            "--sample",
+            "0.1",
+            "--out",
+            out.to_str().unwrap(),
+        ];
         args.extend_from_slice(extra);
         let result = cli(&args);
-        assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+        assert!(
+            result.status.success(),
+            "{}",
+            String::from_utf8_lossy(&result.stderr)
+        );
         gunzip_lines(&out)
     };
     let all = run("all.jsonl.gz", &[]);
-    assert_eq!(all, run("again.jsonl.gz", &["--threads", "1"]), "same seeds, same file");
+    assert_eq!(
+        all,
+        run("again.jsonl.gz", &["--threads", "1"]),
+        "same seeds, same file"
+    );
     let mut shards = run("s0.jsonl.gz", &["--shard", "0/2"]);
     shards.extend(run("s1.jsonl.gz", &["--shard", "1/2"]));
     let (mut a, mut b) = (all.clone(), shards);
     a.sort();
     b.sort();
-    assert_eq!(a, b, "the two shards hold exactly the samples of the whole range");
-    let seeds: std::collections::BTreeSet<u64> = all.iter().map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["seed"].as_u64().unwrap()).collect();
+    assert_eq!(
+        a, b,
+        "the two shards hold exactly the samples of the whole range"
+    );
+    let seeds: std::collections::BTreeSet<u64> = all
+        .iter()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["seed"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
     assert_eq!(seeds.into_iter().collect::<Vec<_>>(), vec![0, 1, 2, 3]);
-    let bad = cli(&["gen-data", "--shard", "2/2", "--out", dir.join("x").to_str().unwrap()]);
+    let bad = cli(&[
+        "gen-data",
+        "--shard",
+        "2/2",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
     assert!(String::from_utf8_lossy(&bad.stderr).contains("expected i/n with 0 <= i < n"));
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -138,55 +306,146 @@ fn gen_data_is_deterministic_and_shards_partition_the_seeds() {
 fn university_floors_from_the_embedded_set_and_from_files() {
     let eval = |args: &[&str]| {
         let out = cli(args);
-        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         report
     };
-    let r = eval(&["eval", "--floor", "GDC1", "--planners", "known", "--seeds", "0..2", "--json"]);
+    let r = eval(&[
+        "eval",
+        "--floor",
+        "GDC1",
+        "--planners",
+        "known",
+        "--seeds",
+        "0..2",
+        "--json",
+    ]);
     assert_eq!(r["planners"]["known"]["successes"], 2);
     // Start and goal at least 40 m apart along the known shortest path.
-    assert!(r["planners"]["known"]["costs_cells"].as_array().unwrap().iter().all(|c| c.as_f64().unwrap() * 0.15 >= 39.8));
+    assert!(r["planners"]["known"]["costs_cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c.as_f64().unwrap() * 0.15 >= 39.8));
     // A ROS map_server floor (the real GDC 2nd floor, with furniture from lidar).
-    let yaml = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/maps/ros-gdc2/2.yaml");
-    let r = eval(&["eval", "--env", "university", "--map", yaml, "--planners", "known", "--seeds", "0..1", "--json"]);
+    let yaml = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/maps/ros-gdc2/2.yaml"
+    );
+    let r = eval(&[
+        "eval",
+        "--env",
+        "university",
+        "--map",
+        yaml,
+        "--planners",
+        "known",
+        "--seeds",
+        "0..1",
+        "--json",
+    ]);
     assert_eq!(r["planners"]["known"]["successes"], 1);
     // A PNG floor plan: a 50 m × 3 m corridor drawn at 0.05 m per pixel.
     let (w, h) = (1000u32, 60u32);
-    let grey: Vec<u8> = (0..w * h).map(|i| if i % w < 4 || i % w >= w - 4 || i / w < 4 || i / w >= h - 4 { 0 } else { 255 }).collect();
+    let grey: Vec<u8> = (0..w * h)
+        .map(|i| {
+            if i % w < 4 || i % w >= w - 4 || i / w < 4 || i / w >= h - 4 {
+                0
+            } else {
+                255
+            }
+        })
+        .collect();
     let mut png = Vec::new();
     let mut encoder = png::Encoder::new(&mut png, w, h);
     encoder.set_color(png::ColorType::Grayscale);
-    encoder.write_header().unwrap().write_image_data(&grey).unwrap();
+    encoder
+        .write_header()
+        .unwrap()
+        .write_image_data(&grey)
+        .unwrap();
     let path = std::env::temp_dir().join(format!("lsp-gnn-corridor-{}.png", std::process::id()));
     std::fs::write(&path, &png).unwrap();
-    let r = eval(&["eval", "--map", path.to_str().unwrap(), "--pixel-m", "0.05", "--planners", "known,optimistic", "--seeds", "0..1", "--json"]);
+    let r = eval(&[
+        "eval",
+        "--map",
+        path.to_str().unwrap(),
+        "--pixel-m",
+        "0.05",
+        "--planners",
+        "known,optimistic",
+        "--seeds",
+        "0..1",
+        "--json",
+    ]);
     assert_eq!(r["planners"]["optimistic"]["successes"], 1);
     std::fs::remove_file(&path).ok();
     for (args, expected) in [
         (vec!["eval", "--floor", "XYZ"], "no such floor"),
-        (vec!["eval", "--env", "university", "--map", "/nonexistent/floor.yaml"], "reading /nonexistent/floor.yaml"),
+        (
+            vec![
+                "eval",
+                "--env",
+                "university",
+                "--map",
+                "/nonexistent/floor.yaml",
+            ],
+            "reading /nonexistent/floor.yaml",
+        ),
     ] {
         let out = cli(&args);
         assert!(!out.status.success());
-        assert!(String::from_utf8_lossy(&out.stderr).contains(expected), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(expected),
+            "{args:?}"
+        );
     }
 }
 
 #[test]
 fn soak_reports_every_item_against_known() {
-    let out = cli(&["soak", "--env", "jintersection", "--planners", "optimistic", "--estimators", "ps=1,nan", "--seeds", "0..4", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = cli(&[
+        "soak",
+        "--env",
+        "jintersection",
+        "--planners",
+        "optimistic",
+        "--estimators",
+        "ps=1,nan",
+        "--seeds",
+        "0..4",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let items = report["items"].as_object().unwrap();
-    assert_eq!(items.keys().map(String::as_str).collect::<Vec<_>>(), ["known", "lsp:nan", "lsp:ps=1", "optimistic"]);
+    assert_eq!(
+        items.keys().map(String::as_str).collect::<Vec<_>>(),
+        ["known", "lsp:nan", "lsp:ps=1", "optimistic"]
+    );
     for (name, s) in items {
         assert_eq!(s["trials"], 4, "{name}");
         assert_eq!(s["failures"].as_array().unwrap().len(), 0, "{name}");
         let ratio = s["worst_ratio_to_known"][0].as_f64().unwrap();
         // Known against itself is exactly 1; nothing beats the planner that sees the whole map.
-        if name == "known" { assert_eq!(ratio, 1.0) } else { assert!(ratio >= 1.0, "{name}: {ratio}") }
+        if name == "known" {
+            assert_eq!(ratio, 1.0)
+        } else {
+            assert!(ratio >= 1.0, "{name}: {ratio}")
+        }
         assert!(s["longest_trial_steps"][0].as_u64().unwrap() > 50);
     }
     let bad = cli(&["soak", "--estimators", "psychic", "--seeds", "0..1"]);
-    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("unknown \"psychic\""));
+    assert!(
+        !bad.status.success()
+            && String::from_utf8_lossy(&bad.stderr).contains("unknown \"psychic\"")
+    );
 }

@@ -29,10 +29,24 @@ fn a_neighbour_table_model_still_matches_pytorch() {
 #[test]
 fn a_mismatched_model_is_a_clear_error() {
     let gnn = embedded(EnvKind::JIntersection, ModelKind::Gnn).unwrap();
-    let err = LearnedEstimator::from_bytes(ModelKind::Local, gnn).err().unwrap().to_string();
-    assert!(err.contains("inputs are [x, src, dst, eattr], a Local model needs [x]"), "{err}");
+    let err = LearnedEstimator::from_bytes(ModelKind::Local, gnn)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("inputs are [x, src, dst, eattr], a Local model needs [x]"),
+        "{err}"
+    );
     let local = embedded(EnvKind::JIntersection, ModelKind::Local).unwrap();
-    let err = LearnedEstimator::from_bytes(ModelKind::Gnn, local).err().unwrap().to_string();
-    assert!(err.contains("inputs are [x], a GNN model needs [x, src, dst, eattr] or [x, nbr, eattr, mask]"), "{err}");
+    let err = LearnedEstimator::from_bytes(ModelKind::Gnn, local)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains(
+            "inputs are [x], a GNN model needs [x, src, dst, eattr] or [x, nbr, eattr, mask]"
+        ),
+        "{err}"
+    );
     assert!(LearnedEstimator::from_bytes(ModelKind::Gnn, &gnn[..gnn.len() / 3]).is_err());
 }

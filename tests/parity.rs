@@ -17,7 +17,11 @@ const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/parit
 /// Seeds per environment: two of each generated environment, one university floor (its trials
 /// are the longest).
 fn seeds(kind: EnvKind) -> &'static [u64] {
-    if kind == EnvKind::University { &[3] } else { &[3, 8] }
+    if kind == EnvKind::University {
+        &[3]
+    } else {
+        &[3, 8]
+    }
 }
 
 fn native_results() -> Value {
@@ -26,7 +30,8 @@ fn native_results() -> Value {
         for &seed in seeds(kind) {
             for planner in PlannerKind::ALL {
                 let world = kind.generate(seed).unwrap();
-                let mut trial = Trial::in_env(world, planner, kind.sim_config(), Some(kind)).unwrap();
+                let mut trial =
+                    Trial::in_env(world, planner, kind.sim_config(), Some(kind)).unwrap();
                 let r = trial.run();
                 let flat: Vec<f32> = trial.trajectory().iter().flat_map(|p| [p.x, p.y]).collect();
                 trials.push(json!({"env": kind.name(), "seed": seed, "planner": planner.name(),
@@ -42,8 +47,15 @@ fn native_results() -> Value {
 fn fixture_matches_native_results() {
     let results = native_results();
     if std::env::var("LSP_GNN_BLESS").is_ok() {
-        std::fs::write(FIXTURE, serde_json::to_string_pretty(&results).unwrap() + "\n").unwrap();
+        std::fs::write(
+            FIXTURE,
+            serde_json::to_string_pretty(&results).unwrap() + "\n",
+        )
+        .unwrap();
     }
     let fixture: Value = serde_json::from_str(&std::fs::read_to_string(FIXTURE).unwrap()).unwrap();
-    assert_eq!(results, fixture, "native results changed: bless the fixture if intended");
+    assert_eq!(
+        results, fixture,
+        "native results changed: bless the fixture if intended"
+    );
 }

@@ -45,8 +45,16 @@ fn known_cost_equals_the_shortest_path_within_a_step() {
             let step = (config.step_m / world.resolution) as f64;
             // The robot follows the grid path but may shortcut the last partial step straight
             // to the goal: never longer than the path, never shorter by more than a step.
-            assert!(stats.cost_cells <= shortest + 1e-3, "{kind:?} seed {seed}: {} > {shortest}", stats.cost_cells);
-            assert!(stats.cost_cells >= shortest - step, "{kind:?} seed {seed}: {} < {shortest} - {step}", stats.cost_cells);
+            assert!(
+                stats.cost_cells <= shortest + 1e-3,
+                "{kind:?} seed {seed}: {} > {shortest}",
+                stats.cost_cells
+            );
+            assert!(
+                stats.cost_cells >= shortest - step,
+                "{kind:?} seed {seed}: {} < {shortest} - {step}",
+                stats.cost_cells
+            );
         }
     }
 }
@@ -60,23 +68,41 @@ fn every_planner_always_succeeds_and_costs_rank_as_expected() {
             for (seed, _, success, failure) in &results {
                 assert!(success, "{kind:?} {planner:?} seed {seed}: {failure:?}");
             }
-            averages.insert((kind, planner), results.iter().map(|r| r.1).sum::<f64>() / results.len() as f64);
+            averages.insert(
+                (kind, planner),
+                results.iter().map(|r| r.1).sum::<f64>() / results.len() as f64,
+            );
         }
     }
     // Paper Table I (J-Intersection): Known 204.85, non-learned 303.03 (ratio 1.48).
     let known = averages[&(EnvKind::JIntersection, PlannerKind::Known)];
     let optimistic = averages[&(EnvKind::JIntersection, PlannerKind::Optimistic)];
-    assert!((195.0..215.0).contains(&known), "J-Intersection Known average {known}");
-    assert!(optimistic > 1.3 * known, "J-Intersection Optimistic {optimistic} vs Known {known}");
+    assert!(
+        (195.0..215.0).contains(&known),
+        "J-Intersection Known average {known}"
+    );
+    assert!(
+        optimistic > 1.3 * known,
+        "J-Intersection Optimistic {optimistic} vs Known {known}"
+    );
     let known = averages[&(EnvKind::ParallelHallway, PlannerKind::Known)];
     let optimistic = averages[&(EnvKind::ParallelHallway, PlannerKind::Optimistic)];
-    assert!(optimistic > 1.4 * known, "Parallel Hallway Optimistic {optimistic} vs Known {known}");
+    assert!(
+        optimistic > 1.4 * known,
+        "Parallel Hallway Optimistic {optimistic} vs Known {known}"
+    );
     // LSP with perfect predictions nearly matches the fully-known planner.
     for kind in EnvKind::SYNTHETIC {
         let known = averages[&(kind, PlannerKind::Known)];
         let lsp = averages[&(kind, PlannerKind::LspOracle)];
-        assert!(lsp <= 1.05 * known, "{kind:?}: lsp-oracle {lsp} vs Known {known}");
-        assert!(lsp >= known - 1e-3, "{kind:?}: lsp-oracle {lsp} cannot beat Known {known}");
+        assert!(
+            lsp <= 1.05 * known,
+            "{kind:?}: lsp-oracle {lsp} vs Known {known}"
+        );
+        assert!(
+            lsp >= known - 1e-3,
+            "{kind:?}: lsp-oracle {lsp} cannot beat Known {known}"
+        );
     }
 }
 
@@ -90,8 +116,13 @@ fn an_unreachable_goal_is_an_error_at_the_start() {
     world.fill_rect(gx - 3, gy - 3, gx - 2, gy + 4, lsp_gnn::env::Cell::Wall);
     world.fill_rect(gx + 3, gy - 3, gx + 4, gy + 4, lsp_gnn::env::Cell::Wall);
     for planner in PlannerKind::MODEL_FREE {
-        let err = Trial::new(world.clone(), planner, SimConfig::default()).err().expect("must not start");
-        assert!(err.to_string().contains("start and goal are not connected"), "{err}");
+        let err = Trial::new(world.clone(), planner, SimConfig::default())
+            .err()
+            .expect("must not start");
+        assert!(
+            err.to_string().contains("start and goal are not connected"),
+            "{err}"
+        );
     }
 }
 
@@ -99,7 +130,12 @@ fn an_unreachable_goal_is_an_error_at_the_start() {
 fn same_seed_same_trajectory() {
     for kind in EnvKind::SYNTHETIC {
         let run = || {
-            let mut t = Trial::new(kind.generate(42).unwrap(), PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            let mut t = Trial::new(
+                kind.generate(42).unwrap(),
+                PlannerKind::Optimistic,
+                SimConfig::default(),
+            )
+            .unwrap();
             t.run();
             (t.trajectory().to_vec(), t.stats())
         };
@@ -122,9 +158,16 @@ fn learned_planners_on_unseen_jintersection_seeds() {
             .collect();
         costs.iter().sum::<f64>() / costs.len() as f64
     };
-    let (known, gnn, local) = (avg(PlannerKind::Known), avg(PlannerKind::LspGnn), avg(PlannerKind::LspLocal));
+    let (known, gnn, local) = (
+        avg(PlannerKind::Known),
+        avg(PlannerKind::LspGnn),
+        avg(PlannerKind::LspLocal),
+    );
     assert!(gnn <= 1.03 * known, "LSP-GNN {gnn} vs Known {known}");
-    assert!(local >= 1.2 * known, "LSP-Local {local} should be far above Known {known}");
+    assert!(
+        local >= 1.2 * known,
+        "LSP-Local {local} should be far above Known {known}"
+    );
 }
 
 #[test]
@@ -141,7 +184,8 @@ fn learned_planners_on_unseen_hallway_seeds() {
                     scope.spawn(move || {
                         seeds
                             .map(|seed| {
-                                let r = run_trial(source, seed, planner, SimConfig::default()).unwrap();
+                                let r =
+                                    run_trial(source, seed, planner, SimConfig::default()).unwrap();
                                 assert!(r.success, "{planner:?} seed {seed}: {:?}", r.failure);
                                 r.cost_cells
                             })
@@ -159,9 +203,16 @@ fn learned_planners_on_unseen_hallway_seeds() {
         v.sort_by(f64::total_cmp);
         0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
     };
-    let (optimistic, gnn, local) = (costs(PlannerKind::Optimistic), costs(PlannerKind::LspGnn), costs(PlannerKind::LspLocal));
+    let (optimistic, gnn, local) = (
+        costs(PlannerKind::Optimistic),
+        costs(PlannerKind::LspGnn),
+        costs(PlannerKind::LspLocal),
+    );
     let (o, g, l) = (median(&optimistic), median(&gnn), median(&local));
-    assert!(g <= 0.8 * o, "LSP-GNN median {g} should be well below Optimistic's {o}");
+    assert!(
+        g <= 0.8 * o,
+        "LSP-GNN median {g} should be well below Optimistic's {o}"
+    );
     assert!(g < l, "LSP-GNN median {g} should be below LSP-Local's {l}");
 }
 

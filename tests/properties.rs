@@ -13,15 +13,36 @@ use proptest::prelude::*;
 
 fn any_world() -> impl Strategy<Value = World> {
     (1usize..40, 1usize..30)
-        .prop_flat_map(|(w, h)| (Just(w), Just(h), proptest::collection::vec(0u8..6, w * h), 0usize..w * h, 0usize..w * h, 0.05f32..2.0, -3.2f32..3.2))
+        .prop_flat_map(|(w, h)| {
+            (
+                Just(w),
+                Just(h),
+                proptest::collection::vec(0u8..6, w * h),
+                0usize..w * h,
+                0usize..w * h,
+                0.05f32..2.0,
+                -3.2f32..3.2,
+            )
+        })
         .prop_map(|(w, h, codes, start, goal, resolution, heading)| {
-            let mut cells: Vec<Cell> = codes.into_iter().map(|c| Cell::from_code(c).unwrap()).collect();
+            let mut cells: Vec<Cell> = codes
+                .into_iter()
+                .map(|c| Cell::from_code(c).unwrap())
+                .collect();
             // Start and goal on free cells (the format requires it).
             cells[start] = Cell::HALLWAY;
             cells[goal] = Cell::HALLWAY;
             let grid = Grid::from_cells(w, h, cells).unwrap();
             let (start, goal) = (grid.center(start), grid.center(goal));
-            World { grid, resolution, start: Pose { position: start, heading }, goal: Vec2::new(goal.x, goal.y) }
+            World {
+                grid,
+                resolution,
+                start: Pose {
+                    position: start,
+                    heading,
+                },
+                goal: Vec2::new(goal.x, goal.y),
+            }
         })
 }
 

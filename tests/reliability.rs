@@ -14,8 +14,15 @@ use lsp_gnn::trial::Trial;
 /// command must stay short); `LSP_GNN_RELIABILITY_SEEDS` sets all (the 300-seed hallway run is in
 /// the README).
 fn seeds(kind: EnvKind) -> u64 {
-    let default = if kind == EnvKind::ParallelHallway { 40 } else { 300 };
-    std::env::var("LSP_GNN_RELIABILITY_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+    let default = if kind == EnvKind::ParallelHallway {
+        40
+    } else {
+        300
+    };
+    std::env::var("LSP_GNN_RELIABILITY_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
 }
 
 fn check(kind: EnvKind, name: &'static str) {
@@ -26,21 +33,38 @@ fn check(kind: EnvKind, name: &'static str) {
         let workers: Vec<_> = (0..2u64)
             .map(|k| {
                 scope.spawn(move || {
-                    let (mut failures, mut worst, mut reported) = (Vec::new(), (0.0f64, 0u64), 0usize);
+                    let (mut failures, mut worst, mut reported) =
+                        (Vec::new(), (0.0f64, 0u64), 0usize);
                     for seed in (k..n).step_by(2) {
                         let world = kind.generate(seed).unwrap();
-                        let planner = LspPlanner::new("lsp", &world, &config, stress_estimator(name, &world, seed, config.inflation_m).unwrap());
-                        let mut trial = Trial::with_planner(world, Box::new(planner), config).unwrap();
+                        let planner = LspPlanner::new(
+                            "lsp",
+                            &world,
+                            &config,
+                            stress_estimator(name, &world, seed, config.inflation_m).unwrap(),
+                        );
+                        let mut trial =
+                            Trial::with_planner(world, Box::new(planner), config).unwrap();
                         let stats = trial.run();
                         if !stats.success {
                             failures.push(format!("seed {seed}: {:?}", stats.failure));
                         }
                         // NaN predictions are never planned with, and never silently dropped
                         // (a trial whose goal is in sight from the start never asks for any).
-                        let nan_reported = stats.estimate_error.as_deref().is_some_and(|e| e.contains("non-finite"));
-                        let wrong = if name == "nan" { stats.estimate_failures > 0 && !nan_reported } else { stats.estimate_failures > 0 };
+                        let nan_reported = stats
+                            .estimate_error
+                            .as_deref()
+                            .is_some_and(|e| e.contains("non-finite"));
+                        let wrong = if name == "nan" {
+                            stats.estimate_failures > 0 && !nan_reported
+                        } else {
+                            stats.estimate_failures > 0
+                        };
                         if wrong {
-                            failures.push(format!("seed {seed}: {} unusable estimates, last {:?}", stats.estimate_failures, stats.estimate_error));
+                            failures.push(format!(
+                                "seed {seed}: {} unusable estimates, last {:?}",
+                                stats.estimate_failures, stats.estimate_error
+                            ));
                         }
                         reported += usize::from(nan_reported);
                         let ratio = stats.cost_cells / stats.shortest_path_cells;
@@ -54,13 +78,30 @@ fn check(kind: EnvKind, name: &'static str) {
             .collect();
         workers.into_iter().map(|w| w.join().unwrap()).collect()
     });
-    let worst = results.iter().map(|r| r.1).max_by(|a, b| a.0.total_cmp(&b.0)).unwrap();
+    let worst = results
+        .iter()
+        .map(|r| r.1)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
     let failures: Vec<&String> = results.iter().flat_map(|r| &r.0).collect();
-    eprintln!("{kind:?} {name}: {n} seeds, {} failures, worst cost {:.2}× the shortest path (seed {})", failures.len(), worst.0, worst.1);
-    assert!(failures.is_empty(), "{kind:?} with {name}: {} failures, e.g. {:?}", failures.len(), &failures[..failures.len().min(3)]);
+    eprintln!(
+        "{kind:?} {name}: {n} seeds, {} failures, worst cost {:.2}× the shortest path (seed {})",
+        failures.len(),
+        worst.0,
+        worst.1
+    );
+    assert!(
+        failures.is_empty(),
+        "{kind:?} with {name}: {} failures, e.g. {:?}",
+        failures.len(),
+        &failures[..failures.len().min(3)]
+    );
     if name == "nan" {
         let reported: usize = results.iter().map(|r| r.2).sum();
-        assert!(reported as u64 >= n * 9 / 10, "{kind:?}: only {reported} of {n} NaN trials reported their unusable estimates");
+        assert!(
+            reported as u64 >= n * 9 / 10,
+            "{kind:?}: only {reported} of {n} NaN trials reported their unusable estimates"
+        );
     }
 }
 
@@ -97,14 +138,30 @@ fn every_planner_reaches_the_goal_on_random_maps() {
     for seed in 0..n {
         let world = EnvKind::Random.generate(seed).unwrap();
         for planner in PlannerKind::ALL {
-            let mut trial = Trial::in_env(world.clone(), planner, EnvKind::Random.sim_config(), Some(EnvKind::Random)).unwrap();
+            let mut trial = Trial::in_env(
+                world.clone(),
+                planner,
+                EnvKind::Random.sim_config(),
+                Some(EnvKind::Random),
+            )
+            .unwrap();
             let stats = trial.run();
             if !stats.success || stats.estimate_failures > 0 {
-                failures.push(format!("seed {seed} {}: {:?} {:?}", planner.name(), stats.failure, stats.estimate_error));
+                failures.push(format!(
+                    "seed {seed} {}: {:?} {:?}",
+                    planner.name(),
+                    stats.failure,
+                    stats.estimate_error
+                ));
             }
         }
     }
-    assert!(failures.is_empty(), "{} failures on {n} random maps, e.g. {:?}", failures.len(), &failures[..failures.len().min(3)]);
+    assert!(
+        failures.is_empty(),
+        "{} failures on {n} random maps, e.g. {:?}",
+        failures.len(),
+        &failures[..failures.len().min(3)]
+    );
 }
 
 /// Regression (random seeds 445 and 516): on steps that drove straight to a goal in sight, LSP
@@ -122,11 +179,22 @@ fn subgoals_are_frontiers_of_the_map_each_plan_saw() {
         let planners: Vec<(String, Trial)> = ["dead-ends", "random"]
             .iter()
             .map(|&name| {
-                let planner = LspPlanner::new("lsp", &world, &config, stress_estimator(name, &world, seed, config.inflation_m).unwrap());
-                (format!("lsp:{name}"), Trial::with_planner(world.clone(), Box::new(planner), config).unwrap())
+                let planner = LspPlanner::new(
+                    "lsp",
+                    &world,
+                    &config,
+                    stress_estimator(name, &world, seed, config.inflation_m).unwrap(),
+                );
+                (
+                    format!("lsp:{name}"),
+                    Trial::with_planner(world.clone(), Box::new(planner), config).unwrap(),
+                )
             })
             .chain([PlannerKind::LspGnn, PlannerKind::LspLocal].map(|kind| {
-                (kind.name().to_string(), Trial::in_env(world.clone(), kind, config, Some(EnvKind::Random)).unwrap())
+                (
+                    kind.name().to_string(),
+                    Trial::in_env(world.clone(), kind, config, Some(EnvKind::Random)).unwrap(),
+                )
             }))
             .collect();
         for (name, mut trial) in planners {
@@ -134,8 +202,19 @@ fn subgoals_are_frontiers_of_the_map_each_plan_saw() {
                 let seen = trial.partial().grid.clone();
                 trial.step();
                 for view in trial.subgoals() {
-                    let stale = view.subgoal.cells.iter().filter(|&&c| seen[c] != Cell::Unknown).count();
-                    assert_eq!(stale, 0, "seed {seed} {name}, step {}: subgoal {} has {stale} known cells", trial.stats().steps, view.subgoal.id);
+                    let stale = view
+                        .subgoal
+                        .cells
+                        .iter()
+                        .filter(|&&c| seen[c] != Cell::Unknown)
+                        .count();
+                    assert_eq!(
+                        stale,
+                        0,
+                        "seed {seed} {name}, step {}: subgoal {} has {stale} known cells",
+                        trial.stats().steps,
+                        view.subgoal.id
+                    );
                     checked += 1;
                 }
             }

@@ -6,6 +6,9 @@ use lsp_gnn::estimate::onnx::{FloatTensor, OnnxModel};
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(model) = OnnxModel::from_bytes(data) {
-        let _ = model.run(&[FloatTensor { shape: vec![2, 3], values: vec![0.5; 6] }]);
+        let _ = model.run(&[FloatTensor {
+            shape: vec![2, 3],
+            values: vec![0.5; 6],
+        }]);
     }
 });

@@ -7,7 +7,10 @@ const YAML: &str = "image: map.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nn
 
 fuzz_target!(|data: &[u8]| {
     let (yaml, pgm) = match data.iter().position(|&b| b == 0) {
-        Some(i) => (String::from_utf8_lossy(&data[..i]).into_owned(), &data[i + 1..]),
+        Some(i) => (
+            String::from_utf8_lossy(&data[..i]).into_owned(),
+            &data[i + 1..],
+        ),
         None => (YAML.to_string(), data),
     };
     let _ = lsp_gnn::env::floor::from_ros(pgm, &yaml, 0.15);

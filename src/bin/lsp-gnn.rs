@@ -14,7 +14,11 @@ use rayon::prelude::*;
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "lsp-gnn", version, about = "Navigation under uncertainty with Learning over Subgoals (LSP-GNN)")]
+#[command(
+    name = "lsp-gnn",
+    version,
+    about = "Navigation under uncertainty with Learning over Subgoals (LSP-GNN)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -182,7 +186,11 @@ impl WorldArgs {
         let kind = EnvKind::parse(&self.env)?;
         let floor_source = |mut plan: floor::FloorPlan, name: String| {
             semantics::label(&mut plan.grid, plan.resolution);
-            (name, WorldSource::Floor(std::sync::Arc::new(plan)), EnvKind::University.sim_config())
+            (
+                name,
+                WorldSource::Floor(std::sync::Arc::new(plan)),
+                EnvKind::University.sim_config(),
+            )
         };
         if let Some(list) = &self.floor {
             let all = university::floor_names();
@@ -199,35 +207,59 @@ impl WorldArgs {
             if names.is_empty() {
                 bail!("--floor is empty: name floors, held-out or training");
             }
-            return Ok((format!("university floors {}", names.join(",")), WorldSource::Floors(names), EnvKind::University.sim_config()));
+            return Ok((
+                format!("university floors {}", names.join(",")),
+                WorldSource::Floors(names),
+                EnvKind::University.sim_config(),
+            ));
         }
         let Some(path) = &self.map else {
-            return Ok((kind.name().to_string(), WorldSource::Generated(kind), kind.sim_config()));
+            return Ok((
+                kind.name().to_string(),
+                WorldSource::Generated(kind),
+                kind.sim_config(),
+            ));
         };
         let name = path.display().to_string();
-        let read = |p: &std::path::Path| std::fs::read(p).with_context(|| format!("reading {}", p.display()));
-        let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let read = |p: &std::path::Path| {
+            std::fs::read(p).with_context(|| format!("reading {}", p.display()))
+        };
+        let extension = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
         let res = university::RESOLUTION_M;
         match extension.as_str() {
             "yaml" | "yml" => {
-                let yaml = String::from_utf8(read(path)?).with_context(|| format!("{name} is not text"))?;
-                let info = floor::parse_ros_yaml(&yaml).with_context(|| format!("loading {name}"))?;
-                let image = path.parent().unwrap_or(std::path::Path::new(".")).join(&info.image);
-                let plan = floor::from_ros(&read(&image)?, &yaml, res).with_context(|| format!("loading {name}"))?;
+                let yaml = String::from_utf8(read(path)?)
+                    .with_context(|| format!("{name} is not text"))?;
+                let info =
+                    floor::parse_ros_yaml(&yaml).with_context(|| format!("loading {name}"))?;
+                let image = path
+                    .parent()
+                    .unwrap_or(std::path::Path::new("."))
+                    .join(&info.image);
+                let plan = floor::from_ros(&read(&image)?, &yaml, res)
+                    .with_context(|| format!("loading {name}"))?;
                 Ok(floor_source(plan, name))
             }
             "png" => {
-                let plan = floor::from_png(&read(path)?, self.pixel_m, res).with_context(|| format!("loading {name}"))?;
+                let plan = floor::from_png(&read(path)?, self.pixel_m, res)
+                    .with_context(|| format!("loading {name}"))?;
                 Ok(floor_source(plan, name))
             }
             _ => {
-                let text = String::from_utf8(read(path)?).with_context(|| format!("{name} is not text"))?;
+                let text = String::from_utf8(read(path)?)
+                    .with_context(|| format!("{name} is not text"))?;
                 if text.trim_start().starts_with('[') {
-                    let plan = floor::from_vector_map(&text, res, university::WALL_THICKNESS_M).with_context(|| format!("loading {name}"))?;
+                    let plan = floor::from_vector_map(&text, res, university::WALL_THICKNESS_M)
+                        .with_context(|| format!("loading {name}"))?;
                     return Ok(floor_source(plan, name));
                 }
                 let config = kind.sim_config();
-                let world = map_json::from_json(&text, config.inflation_m).with_context(|| format!("loading {name}"))?;
+                let world = map_json::from_json(&text, config.inflation_m)
+                    .with_context(|| format!("loading {name}"))?;
                 Ok((name, WorldSource::Fixed(world), config))
             }
         }
@@ -248,16 +280,27 @@ struct ModelArgs {
 impl ModelArgs {
     fn load(&self) -> Result<Models> {
         let read = |path: &Option<PathBuf>| -> Result<Option<std::sync::Arc<[u8]>>> {
-            path.as_ref().map(|p| std::fs::read(p).map(Into::into).with_context(|| format!("reading model {}", p.display()))).transpose()
+            path.as_ref()
+                .map(|p| {
+                    std::fs::read(p)
+                        .map(Into::into)
+                        .with_context(|| format!("reading model {}", p.display()))
+                })
+                .transpose()
         };
-        Ok(Models { gnn: read(&self.gnn_model)?, local: read(&self.local_model)? })
+        Ok(Models {
+            gnn: read(&self.gnn_model)?,
+            local: read(&self.local_model)?,
+        })
     }
 }
 
 /// `i/n` → (i, n), or (0, 1) for no shard.
 fn parse_shard(shard: Option<&str>) -> Result<(u64, u64)> {
     let Some(text) = shard else { return Ok((0, 1)) };
-    let parsed = text.split_once('/').and_then(|(i, n)| Some((i.trim().parse::<u64>().ok()?, n.trim().parse::<u64>().ok()?)));
+    let parsed = text
+        .split_once('/')
+        .and_then(|(i, n)| Some((i.trim().parse::<u64>().ok()?, n.trim().parse::<u64>().ok()?)));
     match parsed {
         Some((i, n)) if n > 0 && i < n => Ok((i, n)),
         _ => bail!("--shard {text:?}: expected i/n with 0 <= i < n, e.g. 0/4"),
@@ -265,9 +308,17 @@ fn parse_shard(shard: Option<&str>) -> Result<(u64, u64)> {
 }
 
 fn parse_seeds(text: &str) -> Result<[u64; 2]> {
-    let (a, b) = text.split_once("..").with_context(|| format!("--seeds {text:?}: expected A..B, e.g. 0..40"))?;
-    let a: u64 = a.trim().parse().with_context(|| format!("--seeds {text:?}: {a:?} is not a seed"))?;
-    let b: u64 = b.trim().parse().with_context(|| format!("--seeds {text:?}: {b:?} is not a seed"))?;
+    let (a, b) = text
+        .split_once("..")
+        .with_context(|| format!("--seeds {text:?}: expected A..B, e.g. 0..40"))?;
+    let a: u64 = a
+        .trim()
+        .parse()
+        .with_context(|| format!("--seeds {text:?}: {a:?} is not a seed"))?;
+    let b: u64 = b
+        .trim()
+        .parse()
+        .with_context(|| format!("--seeds {text:?}: {b:?} is not a seed"))?;
     if b <= a {
         bail!("--seeds {text:?}: the range is empty (the end is exclusive)");
     }
@@ -297,23 +348,40 @@ struct EvalArgs<'a> {
 }
 
 fn eval(args: EvalArgs) -> Result<()> {
-    let EvalArgs { world, planners, seeds, shard, json, threads, models } = args;
+    let EvalArgs {
+        world,
+        planners,
+        seeds,
+        shard,
+        json,
+        threads,
+        models,
+    } = args;
     let (env_name, source, config) = world.source()?;
     let planners = parse_planners(planners)?;
     let [a, b] = parse_seeds(seeds)?;
     let (index, count) = parse_shard(shard)?;
     let models = models.load()?;
     if let Some(n) = threads {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .ok();
     }
-    let jobs: Vec<(u64, PlannerKind)> =
-        (a..b).filter(|s| (s - a) % count == index).flat_map(|s| planners.iter().map(move |&p| (s, p))).collect();
+    let jobs: Vec<(u64, PlannerKind)> = (a..b)
+        .filter(|s| (s - a) % count == index)
+        .flat_map(|s| planners.iter().map(move |&p| (s, p)))
+        .collect();
     let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}")
+            .expect("valid template"),
+    );
     let records: Vec<TrialRecord> = jobs
         .par_iter()
         .map(|&(seed, planner)| {
-            let r = run_trial_with(&source, seed, planner, config, &models).with_context(|| format!("seed {seed}, planner {}", planner.name()));
+            let r = run_trial_with(&source, seed, planner, config, &models)
+                .with_context(|| format!("seed {seed}, planner {}", planner.name()));
             bar.inc(1);
             r
         })
@@ -325,10 +393,20 @@ fn eval(args: EvalArgs) -> Result<()> {
         return Ok(());
     }
     println!("{env_name}, seeds {a}..{b}");
-    println!("{:<12} {:>7} {:>10} {:>16} {:>14}", "planner", "trials", "successes", "avg cost (cells)", "avg cost (m)");
+    println!(
+        "{:<12} {:>7} {:>10} {:>16} {:>14}",
+        "planner", "trials", "successes", "avg cost (cells)", "avg cost (m)"
+    );
     for p in &planners {
         let s = &report.planners[p.name()];
-        println!("{:<12} {:>7} {:>10} {:>16.2} {:>14.2}", p.name(), s.trials, s.successes, s.avg_cost_cells, s.avg_cost_m);
+        println!(
+            "{:<12} {:>7} {:>10} {:>16.2} {:>14.2}",
+            p.name(),
+            s.trials,
+            s.successes,
+            s.avg_cost_cells,
+            s.avg_cost_m
+        );
         for (seed, reason) in &s.failures {
             println!("  seed {seed} failed: {reason}");
         }
@@ -336,61 +414,113 @@ fn eval(args: EvalArgs) -> Result<()> {
     Ok(())
 }
 
-fn soak(world: &WorldArgs, planners: &str, estimators: &str, seeds: &str, json: bool, threads: Option<usize>, models: &ModelArgs) -> Result<()> {
+fn soak(
+    world: &WorldArgs,
+    planners: &str,
+    estimators: &str,
+    seeds: &str,
+    json: bool,
+    threads: Option<usize>,
+    models: &ModelArgs,
+) -> Result<()> {
     let (env_name, source, config) = world.source()?;
     let mut planners = parse_planners(planners)?;
     planners.retain(|&p| p != PlannerKind::Known);
-    let estimators: Vec<&str> = estimators.split(',').map(str::trim).filter(|s| !s.is_empty() && *s != "none").collect();
+    let estimators: Vec<&str> = estimators
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty() && *s != "none")
+        .collect();
     for e in &estimators {
         if !lsp_gnn::estimate::STRESS_ESTIMATORS.contains(e) {
-            bail!("--estimators: unknown {e:?} (expected: {})", lsp_gnn::estimate::STRESS_ESTIMATORS.join(", "));
+            bail!(
+                "--estimators: unknown {e:?} (expected: {})",
+                lsp_gnn::estimate::STRESS_ESTIMATORS.join(", ")
+            );
         }
     }
     let [a, b] = parse_seeds(seeds)?;
     let models = models.load()?;
     if let Some(n) = threads {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .ok();
     }
     // Jobs: Known, each planner and each stress estimator, for every seed.
-    let items: Vec<Result<PlannerKind, &str>> =
-        std::iter::once(Ok(PlannerKind::Known)).chain(planners.iter().map(|&p| Ok(p))).chain(estimators.iter().map(|&e| Err(e))).collect();
-    let jobs: Vec<(u64, &Result<PlannerKind, &str>)> = (a..b).flat_map(|s| items.iter().map(move |i| (s, i))).collect();
+    let items: Vec<Result<PlannerKind, &str>> = std::iter::once(Ok(PlannerKind::Known))
+        .chain(planners.iter().map(|&p| Ok(p)))
+        .chain(estimators.iter().map(|&e| Err(e)))
+        .collect();
+    let jobs: Vec<(u64, &Result<PlannerKind, &str>)> = (a..b)
+        .flat_map(|s| items.iter().map(move |i| (s, i)))
+        .collect();
     let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}")
+            .expect("valid template"),
+    );
     let start = std::time::Instant::now();
     // A panic anywhere is caught and counted: the soak reports it instead of dying.
-    let records: Vec<TrialRecord> = jobs
-        .par_iter()
-        .map(|&(seed, item)| {
-            let name = match item {
-                Ok(p) => p.name().to_string(),
-                Err(e) => format!("lsp:{e}"),
-            };
-            let run = std::panic::catch_unwind(|| match item {
-                Ok(p) => run_trial_with(&source, seed, *p, config, &models).map_err(|e| e.to_string()),
-                Err(e) => lsp_gnn::eval::run_stress_trial(&source, seed, e, config),
-            });
-            bar.inc(1);
-            match run {
-                Ok(Ok(r)) => Ok(r),
-                Ok(Err(e)) => Err(anyhow::anyhow!("seed {seed}, {name}: {e}")),
-                Err(_) => Ok(TrialRecord { seed, planner: name, success: false, cost_cells: 0.0, cost_m: 0.0, steps: 0, failure: Some("panicked".into()), estimate_failures: 0 }),
-            }
-        })
-        .collect::<Result<_>>()?;
+    let records: Vec<TrialRecord> =
+        jobs.par_iter()
+            .map(|&(seed, item)| {
+                let name = match item {
+                    Ok(p) => p.name().to_string(),
+                    Err(e) => format!("lsp:{e}"),
+                };
+                let run = std::panic::catch_unwind(|| match item {
+                    Ok(p) => run_trial_with(&source, seed, *p, config, &models)
+                        .map_err(|e| e.to_string()),
+                    Err(e) => lsp_gnn::eval::run_stress_trial(&source, seed, e, config),
+                });
+                bar.inc(1);
+                match run {
+                    Ok(Ok(r)) => Ok(r),
+                    Ok(Err(e)) => Err(anyhow::anyhow!("seed {seed}, {name}: {e}")),
+                    Err(_) => Ok(TrialRecord {
+                        seed,
+                        planner: name,
+                        success: false,
+                        cost_cells: 0.0,
+                        cost_m: 0.0,
+                        steps: 0,
+                        failure: Some("panicked".into()),
+                        estimate_failures: 0,
+                    }),
+                }
+            })
+            .collect::<Result<_>>()?;
     bar.finish_and_clear();
-    let known: Vec<TrialRecord> = records.iter().filter(|r| r.planner == "known").cloned().collect();
+    let known: Vec<TrialRecord> = records
+        .iter()
+        .filter(|r| r.planner == "known")
+        .cloned()
+        .collect();
     let summary = lsp_gnn::eval::summarise_soak(&records, &known);
     let seconds = start.elapsed().as_secs_f64();
     if json {
-        println!("{}", serde_json::json!({"env": env_name, "seeds": [a, b], "seconds": seconds, "items": summary}));
+        println!(
+            "{}",
+            serde_json::json!({"env": env_name, "seeds": [a, b], "seconds": seconds, "items": summary})
+        );
     } else {
-        println!("{env_name}, seeds {a}..{b}: {} trials in {seconds:.1} s", records.len());
-        println!("{:<16} {:>7} {:>9} {:>22} {:>20}", "planner", "trials", "failures", "worst cost / Known", "longest trial");
+        println!(
+            "{env_name}, seeds {a}..{b}: {} trials in {seconds:.1} s",
+            records.len()
+        );
+        println!(
+            "{:<16} {:>7} {:>9} {:>22} {:>20}",
+            "planner", "trials", "failures", "worst cost / Known", "longest trial"
+        );
         for (name, s) in &summary {
             let (ratio, rs) = s.worst_ratio_to_known;
             let (steps, ls) = s.longest_trial_steps;
-            println!("{name:<16} {:>7} {:>9} {ratio:>13.2}× (seed {rs:>4}) {steps:>7} steps (seed {ls})", s.trials, s.failures.len());
+            println!(
+                "{name:<16} {:>7} {:>9} {ratio:>13.2}× (seed {rs:>4}) {steps:>7} steps (seed {ls})",
+                s.trials,
+                s.failures.len()
+            );
             for (seed, reason) in s.failures.iter().take(5) {
                 println!("  seed {seed} failed: {reason}");
             }
@@ -402,7 +532,14 @@ fn soak(world: &WorldArgs, planners: &str, estimators: &str, seeds: &str, json: 
     Ok(())
 }
 
-fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &PathBuf, threads: Option<usize>) -> Result<()> {
+fn gen_data(
+    env: &str,
+    seeds: &str,
+    sample: f64,
+    shard: Option<&str>,
+    out: &PathBuf,
+    threads: Option<usize>,
+) -> Result<()> {
     use std::io::Write;
     let kind = EnvKind::parse(env)?;
     let [a, b] = parse_seeds(seeds)?;
@@ -411,37 +548,62 @@ fn gen_data(env: &str, seeds: &str, sample: f64, shard: Option<&str>, out: &Path
     }
     let (index, count) = parse_shard(shard)?;
     if let Some(n) = threads {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().ok();
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .ok();
     }
     let config = kind.sim_config();
     let chosen: Vec<u64> = (a..b).filter(|s| (s - a) % count == index).collect();
     let bar = ProgressBar::new(chosen.len() as u64);
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}").expect("valid template"));
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}")
+            .expect("valid template"),
+    );
     let per_seed: Vec<Vec<String>> = chosen
         .par_iter()
         .map(|&seed| {
-            let samples = lsp_gnn::dataset::samples(kind.name(), seed, kind.generate(seed)?, sample, config)
-                .with_context(|| format!("seed {seed}"))?;
+            let samples =
+                lsp_gnn::dataset::samples(kind.name(), seed, kind.generate(seed)?, sample, config)
+                    .with_context(|| format!("seed {seed}"))?;
             bar.inc(1);
-            samples.iter().map(|s| serde_json::to_string(s).map_err(anyhow::Error::from)).collect::<Result<Vec<_>>>()
+            samples
+                .iter()
+                .map(|s| serde_json::to_string(s).map_err(anyhow::Error::from))
+                .collect::<Result<Vec<_>>>()
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
     let file = std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
-    let mut writer = flate2::write::GzEncoder::new(std::io::BufWriter::new(file), flate2::Compression::default());
+    let mut writer = flate2::write::GzEncoder::new(
+        std::io::BufWriter::new(file),
+        flate2::Compression::default(),
+    );
     let mut lines = 0usize;
     for line in per_seed.iter().flatten() {
         writeln!(writer, "{line}")?;
         lines += 1;
     }
     writer.finish()?.flush()?;
-    eprintln!("{lines} samples from {} trials -> {}", chosen.len(), out.display());
+    eprintln!(
+        "{lines} samples from {} trials -> {}",
+        chosen.len(),
+        out.display()
+    );
     Ok(())
 }
 
 fn main() -> Result<()> {
     match Cli::parse().command {
-        Command::Eval { world, planners, seeds, shard, json, threads, models } => eval(EvalArgs {
+        Command::Eval {
+            world,
+            planners,
+            seeds,
+            shard,
+            json,
+            threads,
+            models,
+        } => eval(EvalArgs {
             world: &world,
             planners: &planners,
             seeds: &seeds,
@@ -450,26 +612,56 @@ fn main() -> Result<()> {
             threads,
             models: &models,
         }),
-        Command::Render { world, seed, planner, scale, graph, step, out, models } => {
+        Command::Render {
+            world,
+            seed,
+            planner,
+            scale,
+            graph,
+            step,
+            out,
+            models,
+        } => {
             let (_, source, config) = world.source()?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
-            let mut trial = Trial::with_models(source.world(seed)?, planner, config, source.env(), &models.load()?)?;
+            let mut trial = Trial::with_models(
+                source.world(seed)?,
+                planner,
+                config,
+                source.env(),
+                &models.load()?,
+            )?;
             while !trial.stats().done && step.is_none_or(|s| trial.stats().steps < s) {
                 trial.step();
             }
             let stats = trial.stats();
-            let mut image = render_trial(trial.world(), &trial.partial().grid, trial.trajectory(), scale);
+            let mut image = render_trial(
+                trial.world(),
+                &trial.partial().grid,
+                trial.trajectory(),
+                scale,
+            );
             if graph {
                 let radius = config.inflation_m / trial.world().resolution;
-                let (_, g) = lsp_gnn::graph::observe(&trial.partial().grid, trial.pose().position, trial.world().goal, radius);
+                let (_, g) = lsp_gnn::graph::observe(
+                    &trial.partial().grid,
+                    trial.pose().position,
+                    trial.world().goal,
+                    radius,
+                );
                 lsp_gnn::render::draw_graph(&mut image, &g, scale);
                 eprintln!("graph: {} nodes, {} edges", g.nodes.len(), g.edges.len());
             }
-            std::fs::write(&out, image.to_png()?).with_context(|| format!("writing {}", out.display()))?;
+            std::fs::write(&out, image.to_png()?)
+                .with_context(|| format!("writing {}", out.display()))?;
             eprintln!(
                 "{}: {} after {} steps, cost {:.2} cells ({:.2} m) -> {}",
                 planner.name(),
-                if stats.success { "reached the goal" } else { "failed" },
+                if stats.success {
+                    "reached the goal"
+                } else {
+                    "failed"
+                },
                 stats.steps,
                 stats.cost_cells,
                 stats.cost_m,
@@ -477,39 +669,89 @@ fn main() -> Result<()> {
             );
             Ok(())
         }
-        Command::GenData { env, seeds, sample, shard, out, threads } => gen_data(&env, &seeds, sample, shard.as_deref(), &out, threads),
-        Command::Bench { world, planner, seeds, json, models } => {
+        Command::GenData {
+            env,
+            seeds,
+            sample,
+            shard,
+            out,
+            threads,
+        } => gen_data(&env, &seeds, sample, shard.as_deref(), &out, threads),
+        Command::Bench {
+            world,
+            planner,
+            seeds,
+            json,
+            models,
+        } => {
             let (env_name, source, config) = world.source()?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
             let [a, b] = parse_seeds(&seeds)?;
-            let report = lsp_gnn::eval::bench(&source, &env_name, planner, a..b, config, &models.load()?)?;
+            let report =
+                lsp_gnn::eval::bench(&source, &env_name, planner, a..b, config, &models.load()?)?;
             if json {
                 println!("{}", serde_json::to_string(&report)?);
                 return Ok(());
             }
-            println!("{env_name}, {}, seeds {a}..{b}: {} steps, {:.2} trials/s (one thread)", report.planner, report.steps, report.trials_per_s);
-            println!("{:<10} {:>10} {:>10} {:>10}", "stage", "median ms", "p90 ms", "max ms");
+            println!(
+                "{env_name}, {}, seeds {a}..{b}: {} steps, {:.2} trials/s (one thread)",
+                report.planner, report.steps, report.trials_per_s
+            );
+            println!(
+                "{:<10} {:>10} {:>10} {:>10}",
+                "stage", "median ms", "p90 ms", "max ms"
+            );
             let names = lsp_gnn::timing::Stage::ALL.map(|s| s.name());
             for name in names.iter().chain(&["total"]) {
                 let s = &report.stages[*name];
-                println!("{name:<10} {:>10.3} {:>10.3} {:>10.3}", s.median_ms, s.p90_ms, s.max_ms);
+                println!(
+                    "{name:<10} {:>10.3} {:>10.3} {:>10.3}",
+                    s.median_ms, s.p90_ms, s.max_ms
+                );
             }
             Ok(())
         }
-        Command::Soak { world, planners, estimators, seeds, json, threads, models } => {
-            soak(&world, &planners, &estimators, &seeds, json, threads, &models)
-        }
+        Command::Soak {
+            world,
+            planners,
+            estimators,
+            seeds,
+            json,
+            threads,
+            models,
+        } => soak(
+            &world,
+            &planners,
+            &estimators,
+            &seeds,
+            json,
+            threads,
+            &models,
+        ),
         Command::PackFloors { dir, out } => {
-            let floors = lsp_gnn::env::university::read_vector_maps(&dir).map_err(anyhow::Error::msg)?;
+            let floors =
+                lsp_gnn::env::university::read_vector_maps(&dir).map_err(anyhow::Error::msg)?;
             let bytes = lsp_gnn::env::university::pack(&floors);
             std::fs::write(&out, &bytes).with_context(|| format!("writing {}", out.display()))?;
-            eprintln!("{} floors, {} segments -> {} ({} bytes)", floors.len(), floors.iter().map(|f| f.segments.len()).sum::<usize>(), out.display(), bytes.len());
+            eprintln!(
+                "{} floors, {} segments -> {} ({} bytes)",
+                floors.len(),
+                floors.iter().map(|f| f.segments.len()).sum::<usize>(),
+                out.display(),
+                bytes.len()
+            );
             Ok(())
         }
-        Command::Map { env, seed, rle, out } => {
+        Command::Map {
+            env,
+            seed,
+            rle,
+            out,
+        } => {
             let world = EnvKind::parse(&env)?.generate(seed)?;
             let encoding = if rle { Encoding::Rle } else { Encoding::Rows };
-            std::fs::write(&out, map_json::to_json(&world, encoding)).with_context(|| format!("writing {}", out.display()))?;
+            std::fs::write(&out, map_json::to_json(&world, encoding))
+                .with_context(|| format!("writing {}", out.display()))?;
             Ok(())
         }
     }

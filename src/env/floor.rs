@@ -41,14 +41,20 @@ fn check_resolution(resolution: f32) -> Result<(), WorldError> {
 
 fn check_size(width: usize, height: usize) -> Result<(), WorldError> {
     if width == 0 || height == 0 || width.saturating_mul(height) > MAX_CELLS {
-        return Err(WorldError::BadSize { width, height, max: MAX_CELLS });
+        return Err(WorldError::BadSize {
+            width,
+            height,
+            max: MAX_CELLS,
+        });
     }
     Ok(())
 }
 
 fn check_bytes(what: &str, len: usize) -> Result<(), WorldError> {
     if len > MAX_FILE_BYTES {
-        return Err(format_error(format!("{what} is {len} bytes, more than the {MAX_FILE_BYTES}-byte limit")));
+        return Err(format_error(format!(
+            "{what} is {len} bytes, more than the {MAX_FILE_BYTES}-byte limit"
+        )));
     }
     Ok(())
 }
@@ -69,24 +75,42 @@ struct Segment {
 /// `{"p0": {"x", "y"}, "p1": {"x", "y"}}`.
 pub fn segments_of(json: &str) -> Result<Vec<[f32; 4]>, WorldError> {
     check_bytes("the vector map", json.len())?;
-    let segments: Vec<Segment> = serde_json::from_str(json).map_err(|e| format_error(format!("vector map: {e}")))?;
-    let finite = |p: &Point| p.x.is_finite() && p.y.is_finite() && p.x.abs() < 1e6 && p.y.abs() < 1e6;
-    if let Some(k) = segments.iter().position(|s| !finite(&s.p0) || !finite(&s.p1)) {
-        return Err(format_error(format!("vector map: segment {k} has a coordinate that is not a finite number below 1e6 m")));
+    let segments: Vec<Segment> =
+        serde_json::from_str(json).map_err(|e| format_error(format!("vector map: {e}")))?;
+    let finite =
+        |p: &Point| p.x.is_finite() && p.y.is_finite() && p.x.abs() < 1e6 && p.y.abs() < 1e6;
+    if let Some(k) = segments
+        .iter()
+        .position(|s| !finite(&s.p0) || !finite(&s.p1))
+    {
+        return Err(format_error(format!(
+            "vector map: segment {k} has a coordinate that is not a finite number below 1e6 m"
+        )));
     }
-    Ok(segments.iter().map(|s| [s.p0.x as f32, s.p0.y as f32, s.p1.x as f32, s.p1.y as f32]).collect())
+    Ok(segments
+        .iter()
+        .map(|s| [s.p0.x as f32, s.p0.y as f32, s.p1.x as f32, s.p1.y as f32])
+        .collect())
 }
 
 /// Rasterises an amrl vector map (see [`segments_of`]; y up) at `resolution` m per cell. Walls
 /// are `wall_thickness_m` thick (at least 1.5 cells, so a wall never has a diagonal gap); the
 /// outside is flooded from the border.
-pub fn from_vector_map(json: &str, resolution: f32, wall_thickness_m: f32) -> Result<FloorPlan, WorldError> {
+pub fn from_vector_map(
+    json: &str,
+    resolution: f32,
+    wall_thickness_m: f32,
+) -> Result<FloorPlan, WorldError> {
     check_resolution(resolution)?;
     from_segments(&segments_of(json)?, resolution, wall_thickness_m)
 }
 
 /// Rasterises wall segments `[x0, y0, x1, y1]` (metres, y up); see [`from_vector_map`].
-pub fn from_segments(segments: &[[f32; 4]], resolution: f32, wall_thickness_m: f32) -> Result<FloorPlan, WorldError> {
+pub fn from_segments(
+    segments: &[[f32; 4]],
+    resolution: f32,
+    wall_thickness_m: f32,
+) -> Result<FloorPlan, WorldError> {
     check_resolution(resolution)?;
     if segments.is_empty() {
         return Err(format_error("vector map: no wall segments"));
@@ -94,12 +118,25 @@ pub fn from_segments(segments: &[[f32; 4]], resolution: f32, wall_thickness_m: f
     let xs = || segments.iter().flat_map(|s| [s[0] as f64, s[2] as f64]);
     let ys = || segments.iter().flat_map(|s| [s[1] as f64, s[3] as f64]);
     let margin = MARGIN_M as f64;
-    let (min_x, max_x) = (xs().fold(f64::INFINITY, f64::min) - margin, xs().fold(f64::NEG_INFINITY, f64::max) + margin);
-    let (min_y, max_y) = (ys().fold(f64::INFINITY, f64::min) - margin, ys().fold(f64::NEG_INFINITY, f64::max) + margin);
+    let (min_x, max_x) = (
+        xs().fold(f64::INFINITY, f64::min) - margin,
+        xs().fold(f64::NEG_INFINITY, f64::max) + margin,
+    );
+    let (min_y, max_y) = (
+        ys().fold(f64::INFINITY, f64::min) - margin,
+        ys().fold(f64::NEG_INFINITY, f64::max) + margin,
+    );
     let res = resolution as f64;
-    let (width, height) = (((max_x - min_x) / res).ceil(), ((max_y - min_y) / res).ceil());
+    let (width, height) = (
+        ((max_x - min_x) / res).ceil(),
+        ((max_y - min_y) / res).ceil(),
+    );
     if !(width.is_finite() && height.is_finite()) || width * height > MAX_CELLS as f64 {
-        return Err(WorldError::BadSize { width: width.min(1e12) as usize, height: height.min(1e12) as usize, max: MAX_CELLS });
+        return Err(WorldError::BadSize {
+            width: width.min(1e12) as usize,
+            height: height.min(1e12) as usize,
+            max: MAX_CELLS,
+        });
     }
     let (width, height) = (width as usize, height as usize);
     check_size(width, height)?;
@@ -109,8 +146,14 @@ pub fn from_segments(segments: &[[f32; 4]], resolution: f32, wall_thickness_m: f
     let half = (0.5 * wall_thickness_m as f64 / res).max(0.75);
     for s in segments {
         let (a, b) = (to_cell(s[0], s[1]), to_cell(s[2], s[3]));
-        let (x0, x1) = ((a.0.min(b.0) - half).floor().max(0.0) as usize, ((a.0.max(b.0) + half).ceil() as usize).min(width - 1));
-        let (y0, y1) = ((a.1.min(b.1) - half).floor().max(0.0) as usize, ((a.1.max(b.1) + half).ceil() as usize).min(height - 1));
+        let (x0, x1) = (
+            (a.0.min(b.0) - half).floor().max(0.0) as usize,
+            ((a.0.max(b.0) + half).ceil() as usize).min(width - 1),
+        );
+        let (y0, y1) = (
+            (a.1.min(b.1) - half).floor().max(0.0) as usize,
+            ((a.1.max(b.1) + half).ceil() as usize).min(height - 1),
+        );
         for y in y0..=y1 {
             for x in x0..=x1 {
                 if distance_to_segment((x as f64 + 0.5, y as f64 + 0.5), a, b) <= half {
@@ -126,7 +169,11 @@ pub fn from_segments(segments: &[[f32; 4]], resolution: f32, wall_thickness_m: f
 fn distance_to_segment(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 { (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let (cx, cy) = (a.0 + t * dx - p.0, a.1 + t * dy - p.1);
     (cx * cx + cy * cy).sqrt()
 }
@@ -143,7 +190,9 @@ pub fn mark_outside(grid: &mut Grid<Cell>, door_cells: f32) {
     let mut stack: Vec<usize> = (0..w * h)
         .filter(|&i| {
             let (x, y) = (i % w, i / w);
-            (x == 0 || y == 0 || x == w - 1 || y == h - 1) && !near_wall.is_blocked(i) && grid[i] != Cell::Wall
+            (x == 0 || y == 0 || x == w - 1 || y == h - 1)
+                && !near_wall.is_blocked(i)
+                && grid[i] != Cell::Wall
         })
         .collect();
     for &i in &stack {
@@ -151,7 +200,12 @@ pub fn mark_outside(grid: &mut Grid<Cell>, door_cells: f32) {
     }
     while let Some(i) = stack.pop() {
         let (x, y) = (i % w, i / w);
-        let neighbours = [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)];
+        let neighbours = [
+            (x > 0).then(|| i - 1),
+            (x + 1 < w).then(|| i + 1),
+            (y > 0).then(|| i - w),
+            (y + 1 < h).then(|| i + w),
+        ];
         for j in neighbours.into_iter().flatten() {
             if !core[j] && !near_wall.is_blocked(j) && grid[j] != Cell::Wall {
                 core[j] = true;
@@ -221,17 +275,32 @@ enum Pixel {
 /// Resamples a `width × height` image of `pixel_m`-metre pixels (row 0 at the top) to cells of
 /// `resolution` m: a cell is wall if any of its pixels is, else free if at least half its pixels
 /// are free, else unknown. The outside is then flooded from the border.
-fn resample(pixels: &[Pixel], width: usize, height: usize, pixel_m: f32, resolution: f32) -> Result<FloorPlan, WorldError> {
+fn resample(
+    pixels: &[Pixel],
+    width: usize,
+    height: usize,
+    pixel_m: f32,
+    resolution: f32,
+) -> Result<FloorPlan, WorldError> {
     check_resolution(pixel_m)?;
     check_resolution(resolution)?;
     let scale = resolution as f64 / pixel_m as f64;
-    let (cw, ch) = (((width as f64) / scale).ceil() as usize, ((height as f64) / scale).ceil() as usize);
+    let (cw, ch) = (
+        ((width as f64) / scale).ceil() as usize,
+        ((height as f64) / scale).ceil() as usize,
+    );
     check_size(cw, ch)?;
     let mut grid = Grid::new(cw, ch, Cell::Unknown);
     for cy in 0..ch {
-        let (py0, py1) = (((cy as f64 * scale) as usize).min(height - 1), (((cy + 1) as f64 * scale).ceil() as usize).clamp(1, height));
+        let (py0, py1) = (
+            ((cy as f64 * scale) as usize).min(height - 1),
+            (((cy + 1) as f64 * scale).ceil() as usize).clamp(1, height),
+        );
         for cx in 0..cw {
-            let (px0, px1) = (((cx as f64 * scale) as usize).min(width - 1), (((cx + 1) as f64 * scale).ceil() as usize).clamp(1, width));
+            let (px0, px1) = (
+                ((cx as f64 * scale) as usize).min(width - 1),
+                (((cx + 1) as f64 * scale).ceil() as usize).clamp(1, width),
+            );
             let (mut free, mut total, mut wall) = (0usize, 0usize, false);
             for py in py0..py1.max(py0 + 1) {
                 for px in px0..px1.max(px0 + 1) {
@@ -280,22 +349,44 @@ pub fn parse_ros_yaml(text: &str) -> Result<RosMapInfo, WorldError> {
         if line.is_empty() {
             continue;
         }
-        let (key, value) = line.split_once(':').ok_or_else(|| format_error(format!("YAML line {}: expected `key: value`, got {line:?}", n + 1)))?;
-        get.insert(key.trim().to_string(), value.trim().trim_matches(|c| c == '"' || c == '\'').to_string());
+        let (key, value) = line.split_once(':').ok_or_else(|| {
+            format_error(format!(
+                "YAML line {}: expected `key: value`, got {line:?}",
+                n + 1
+            ))
+        })?;
+        get.insert(
+            key.trim().to_string(),
+            value
+                .trim()
+                .trim_matches(|c| c == '"' || c == '\'')
+                .to_string(),
+        );
     }
     let number = |key: &str| -> Result<f32, WorldError> {
-        let text = get.get(key).ok_or_else(|| format_error(format!("YAML: `{key}` is missing")))?;
-        text.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| format_error(format!("YAML: `{key}: {text}` is not a number")))
+        let text = get
+            .get(key)
+            .ok_or_else(|| format_error(format!("YAML: `{key}` is missing")))?;
+        text.parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format_error(format!("YAML: `{key}: {text}` is not a number")))
     };
     let info = RosMapInfo {
-        image: get.get("image").cloned().ok_or_else(|| format_error("YAML: `image` is missing"))?,
+        image: get
+            .get("image")
+            .cloned()
+            .ok_or_else(|| format_error("YAML: `image` is missing"))?,
         resolution: number("resolution")?,
         negate: get.get("negate").is_some_and(|v| v == "1" || v == "true"),
         occupied_thresh: number("occupied_thresh")?,
         free_thresh: number("free_thresh")?,
     };
     check_resolution(info.resolution)?;
-    if !(0.0..=1.0).contains(&info.free_thresh) || !(0.0..=1.0).contains(&info.occupied_thresh) || info.free_thresh > info.occupied_thresh {
+    if !(0.0..=1.0).contains(&info.free_thresh)
+        || !(0.0..=1.0).contains(&info.occupied_thresh)
+        || info.free_thresh > info.occupied_thresh
+    {
         return Err(format_error(format!(
             "YAML: thresholds free {} and occupied {} must satisfy 0 <= free <= occupied <= 1",
             info.free_thresh, info.occupied_thresh
@@ -308,11 +399,18 @@ pub fn parse_ros_yaml(text: &str) -> Result<RosMapInfo, WorldError> {
 /// [0, 1] (0 black).
 pub fn parse_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), WorldError> {
     check_bytes("the PGM file", bytes.len())?;
-    let magic = bytes.get(..2).ok_or_else(|| format_error("PGM: the file is empty"))?;
+    let magic = bytes
+        .get(..2)
+        .ok_or_else(|| format_error("PGM: the file is empty"))?;
     let binary = match magic {
         b"P5" => true,
         b"P2" => false,
-        _ => return Err(format_error(format!("PGM: magic {:?} is not P2 or P5", String::from_utf8_lossy(magic)))),
+        _ => {
+            return Err(format_error(format!(
+                "PGM: magic {:?} is not P2 or P5",
+                String::from_utf8_lossy(magic)
+            )))
+        }
     };
     // Header: three numbers after the magic, with comments; one whitespace byte before P5 data.
     let mut pos = 2;
@@ -337,34 +435,54 @@ pub fn parse_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), WorldError> {
         *value = std::str::from_utf8(&bytes[start..pos])
             .ok()
             .and_then(|s| s.parse().ok())
-            .ok_or_else(|| format_error(format!("PGM: the header's {name} is missing or not a number")))?;
+            .ok_or_else(|| {
+                format_error(format!(
+                    "PGM: the header's {name} is missing or not a number"
+                ))
+            })?;
     }
     let [width, height, max] = header;
     if max == 0 || max > 65535 {
-        return Err(format_error(format!("PGM: max value {max} is not between 1 and 65535")));
+        return Err(format_error(format!(
+            "PGM: max value {max} is not between 1 and 65535"
+        )));
     }
     if width == 0 || height == 0 || width.saturating_mul(height) > 64 * MAX_CELLS {
-        return Err(format_error(format!("PGM: {width}×{height} pixels is not a usable size")));
+        return Err(format_error(format!(
+            "PGM: {width}×{height} pixels is not a usable size"
+        )));
     }
     let n = width * height;
     let levels: Vec<f32> = if binary {
         let data = &bytes[(pos + 1).min(bytes.len())..];
         let size = if max < 256 { 1 } else { 2 };
         if data.len() < n * size {
-            return Err(format_error(format!("PGM: truncated, {} bytes of pixel data for {width}×{height} pixels (needs {})", data.len(), n * size)));
+            return Err(format_error(format!(
+                "PGM: truncated, {} bytes of pixel data for {width}×{height} pixels (needs {})",
+                data.len(),
+                n * size
+            )));
         }
         (0..n)
             .map(|i| if size == 1 { data[i] as f32 } else { u16::from_be_bytes([data[2 * i], data[2 * i + 1]]) as f32 } / max as f32)
             .collect()
     } else {
-        let text = std::str::from_utf8(&bytes[pos..]).map_err(|_| format_error("PGM: P2 pixel data is not text"))?;
+        let text = std::str::from_utf8(&bytes[pos..])
+            .map_err(|_| format_error("PGM: P2 pixel data is not text"))?;
         let values: Vec<f32> = text
             .split_ascii_whitespace()
             .take(n)
-            .map(|t| t.parse::<f32>().map(|v| v / max as f32).map_err(|_| format_error(format!("PGM: pixel value {t:?} is not a number"))))
+            .map(|t| {
+                t.parse::<f32>()
+                    .map(|v| v / max as f32)
+                    .map_err(|_| format_error(format!("PGM: pixel value {t:?} is not a number")))
+            })
             .collect::<Result<_, _>>()?;
         if values.len() < n {
-            return Err(format_error(format!("PGM: truncated, {} pixel values for {width}×{height} pixels", values.len())));
+            return Err(format_error(format!(
+                "PGM: truncated, {} pixel values for {width}×{height} pixels",
+                values.len()
+            )));
         }
         values
     };
@@ -399,14 +517,23 @@ pub fn from_png(bytes: &[u8], pixel_m: f32, resolution: f32) -> Result<FloorPlan
     check_bytes("the PNG file", bytes.len())?;
     let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::normalize_to_color8());
-    let mut reader = decoder.read_info().map_err(|e| format_error(format!("PNG: {e}")))?;
+    let mut reader = decoder
+        .read_info()
+        .map_err(|e| format_error(format!("PNG: {e}")))?;
     let (width, height) = (reader.info().width as usize, reader.info().height as usize);
     if width.saturating_mul(height) > 64 * MAX_CELLS {
-        return Err(format_error(format!("PNG: {width}×{height} pixels is more than the limit of {} pixels", 64 * MAX_CELLS)));
+        return Err(format_error(format!(
+            "PNG: {width}×{height} pixels is more than the limit of {} pixels",
+            64 * MAX_CELLS
+        )));
     }
-    let size = reader.output_buffer_size().ok_or_else(|| format_error("PNG: the image is too large"))?;
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| format_error("PNG: the image is too large"))?;
     let mut buffer = vec![0u8; size];
-    let frame = reader.next_frame(&mut buffer).map_err(|e| format_error(format!("PNG: {e}")))?;
+    let frame = reader
+        .next_frame(&mut buffer)
+        .map_err(|e| format_error(format!("PNG: {e}")))?;
     let channels = frame.color_type.samples();
     let data = &buffer[..frame.buffer_size()];
     let pixels: Vec<Pixel> = data
@@ -416,8 +543,14 @@ pub fn from_png(bytes: &[u8], pixel_m: f32, resolution: f32) -> Result<FloorPlan
             let (luma, alpha) = match channels {
                 1 => (p[0] as f32, 255),
                 2 => (p[0] as f32, p[1]),
-                3 => (0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32, 255),
-                _ => (0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32, p[3]),
+                3 => (
+                    0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32,
+                    255,
+                ),
+                _ => (
+                    0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32,
+                    p[3],
+                ),
             };
             if alpha < 128 {
                 Pixel::Unknown
@@ -469,7 +602,10 @@ mod tests {
     #[test]
     fn a_gap_wider_than_a_door_lets_the_outside_in() {
         let plan = from_vector_map(&box_with_door(3.0), 0.1, 0.1).unwrap();
-        assert!(count(&plan, Cell::HALLWAY) < 500, "the flood should have entered the 3 m gap");
+        assert!(
+            count(&plan, Cell::HALLWAY) < 500,
+            "the flood should have entered the 3 m gap"
+        );
     }
 
     #[test]
@@ -479,7 +615,10 @@ mod tests {
         assert!(err("[]").contains("no wall segments"));
         assert!(err(r#"[{"p0":{"x":0,"y":0}}]"#).contains("p1"));
         assert!(err(r#"[{"p0":{"x":0,"y":0},"p1":{"x":1e9,"y":0}}]"#).contains("finite number"));
-        assert!(from_vector_map(&box_with_door(1.0), 0.0, 0.1).unwrap_err().to_string().contains("resolution"));
+        assert!(from_vector_map(&box_with_door(1.0), 0.0, 0.1)
+            .unwrap_err()
+            .to_string()
+            .contains("resolution"));
         // 10 km of wall at 1 mm cells is far too many cells.
         assert!(err(r#"[{"p0":{"x":0,"y":0},"p1":{"x":10000,"y":10000}}]"#).contains("not allowed"));
     }
@@ -525,12 +664,23 @@ mod tests {
         assert!(err(b"P5\n4\n").contains("height"));
         assert!(err(b"P5\n4 4\n0\n").contains("max value"));
         assert!(err(b"P2\n2 1\n255\n0 x").contains("\"x\""));
-        assert_eq!(parse_pgm(b"P2\n2 1\n10\n0 10").unwrap(), (2, 1, vec![0.0, 1.0]));
+        assert_eq!(
+            parse_pgm(b"P2\n2 1\n10\n0 10").unwrap(),
+            (2, 1, vec![0.0, 1.0])
+        );
         let yaml_err = |text: &str| parse_ros_yaml(text).unwrap_err().to_string();
         assert!(yaml_err("image map.pgm").contains("expected `key: value`"));
-        assert!(yaml_err(&YAML.replace("resolution: 0.05", "resolution: fast")).contains("`resolution: fast` is not a number"));
-        assert!(yaml_err(&YAML.replace("resolution: 0.05", "resolution: -1")).contains("resolution"));
-        assert!(yaml_err(&YAML.replace("free_thresh: 0.196", "free_thresh: 0.9")).contains("thresholds"));
+        assert!(
+            yaml_err(&YAML.replace("resolution: 0.05", "resolution: fast"))
+                .contains("`resolution: fast` is not a number")
+        );
+        assert!(
+            yaml_err(&YAML.replace("resolution: 0.05", "resolution: -1")).contains("resolution")
+        );
+        assert!(
+            yaml_err(&YAML.replace("free_thresh: 0.196", "free_thresh: 0.9"))
+                .contains("thresholds")
+        );
         assert!(yaml_err(&YAML.replace("image: map.pgm\n", "")).contains("`image` is missing"));
     }
 
@@ -538,7 +688,11 @@ mod tests {
         let mut out = Vec::new();
         let mut encoder = png::Encoder::new(&mut out, width, height);
         encoder.set_color(png::ColorType::Grayscale);
-        encoder.write_header().unwrap().write_image_data(grey).unwrap();
+        encoder
+            .write_header()
+            .unwrap()
+            .write_image_data(grey)
+            .unwrap();
         out
     }
 
@@ -556,14 +710,21 @@ mod tests {
         let plan = from_png(&encode_png(8, 8, &grey), 0.1, 0.2).unwrap();
         assert_eq!(count(&plan, Cell::Wall), 12);
         assert_eq!(count(&plan, Cell::HALLWAY), 4);
-        assert!(from_png(b"\x89PNG\r\n\x1a\nnot really", 0.1, 0.2).unwrap_err().to_string().contains("PNG:"));
-        assert!(from_png(&encode_png(8, 8, &grey)[..40], 0.1, 0.2).unwrap_err().to_string().contains("PNG:"));
+        assert!(from_png(b"\x89PNG\r\n\x1a\nnot really", 0.1, 0.2)
+            .unwrap_err()
+            .to_string()
+            .contains("PNG:"));
+        assert!(from_png(&encode_png(8, 8, &grey)[..40], 0.1, 0.2)
+            .unwrap_err()
+            .to_string()
+            .contains("PNG:"));
     }
 
     #[test]
     fn real_floors_import() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps");
-        let Ok(json) = std::fs::read_to_string(dir.join("amrl-vectormaps/GDC1.vectormap.json")) else {
+        let Ok(json) = std::fs::read_to_string(dir.join("amrl-vectormaps/GDC1.vectormap.json"))
+        else {
             panic!("../shared/maps is needed by this test (see the README)");
         };
         let plan = from_vector_map(&json, 0.15, 0.1).unwrap();

@@ -9,7 +9,9 @@
 //! × 28 (deep), doors 6 wide, walls 2 thick; start in the first hallway, goal in the last, with a
 //! known shortest path of at least [`MIN_SHORTEST_PATH`] cells.
 
-use super::{fill_rect, Cell, Pose, SemanticClass, World, DEFAULT_INFLATION_M, DEFAULT_RESOLUTION_M};
+use super::{
+    fill_rect, Cell, Pose, SemanticClass, World, DEFAULT_INFLATION_M, DEFAULT_RESOLUTION_M,
+};
 use crate::grid::Grid;
 use glam::Vec2;
 use rand::{Rng, SeedableRng};
@@ -72,11 +74,18 @@ pub struct Layout {
 /// The Parallel Hallway world of `seed`.
 pub fn generate(seed: u64) -> World {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x4841_4c4c);
-    let passage_colour = if rng.random_bool(0.5) { SemanticClass::Red } else { SemanticClass::Blue };
+    let passage_colour = if rng.random_bool(0.5) {
+        SemanticClass::Red
+    } else {
+        SemanticClass::Blue
+    };
     let mut best: Option<(f64, World)> = None;
     for _ in 0..64 {
         let layout = Layout {
-            passages: [rng.random_range(0..ROOMS_PER_BAND), rng.random_range(0..ROOMS_PER_BAND)],
+            passages: [
+                rng.random_range(0..ROOMS_PER_BAND),
+                rng.random_range(0..ROOMS_PER_BAND),
+            ],
             opens_up: std::array::from_fn(|_| std::array::from_fn(|_| rng.random_bool(0.5))),
             passage_colour,
             start_x: rng.random_range(HALLWAY_X0 + 4..HALLWAY_X1 - 4) as f32 + 0.5,
@@ -106,7 +115,14 @@ pub fn build(layout: &Layout) -> World {
     let g = &mut grid;
     for h in 0..3 {
         let y0 = hallway_y0(h);
-        fill_rect(g, HALLWAY_X0, y0, HALLWAY_X1, y0 + HALLWAY_WIDTH, Cell::HALLWAY);
+        fill_rect(
+            g,
+            HALLWAY_X0,
+            y0,
+            HALLWAY_X1,
+            y0 + HALLWAY_WIDTH,
+            Cell::HALLWAY,
+        );
         end_rooms(g, y0, dead_end);
     }
     // Bands of rooms: band 0 above hallway 0, bands 1 and 2 between hallways, band 3 below.
@@ -117,13 +133,24 @@ pub fn build(layout: &Layout) -> World {
                 0 => (false, true, dead_end),
                 3 => (true, false, dead_end),
                 b if layout.passages[b - 1] == k => (true, true, passage),
-                b => (layout.opens_up[b - 1][k], !layout.opens_up[b - 1][k], dead_end),
+                b => (
+                    layout.opens_up[b - 1][k],
+                    !layout.opens_up[b - 1][k],
+                    dead_end,
+                ),
             };
             let x0 = room_x0(k);
             fill_rect(g, x0, room_y0, x0 + ROOM_WIDTH, room_y0 + ROOM_DEPTH, cell);
             let door_x0 = x0 + (ROOM_WIDTH - DOOR_WIDTH) / 2;
             if door_up {
-                fill_rect(g, door_x0, room_y0 - WALL, door_x0 + DOOR_WIDTH, room_y0, cell);
+                fill_rect(
+                    g,
+                    door_x0,
+                    room_y0 - WALL,
+                    door_x0 + DOOR_WIDTH,
+                    room_y0,
+                    cell,
+                );
             }
             if door_down {
                 let y = room_y0 + ROOM_DEPTH;
@@ -148,7 +175,14 @@ fn end_rooms(g: &mut Grid<Cell>, y0: i64, cell: Cell) {
     let door_y0 = y0 + (HALLWAY_WIDTH - DOOR_WIDTH) / 2;
     for (x0, door_x) in [(1, HALLWAY_X0 - WALL), (HALLWAY_X1 + WALL, HALLWAY_X1)] {
         fill_rect(g, x0, room_y0, x0 + ROOM_DEPTH, room_y0 + ROOM_WIDTH, cell);
-        fill_rect(g, door_x, door_y0, door_x + WALL, door_y0 + DOOR_WIDTH, cell);
+        fill_rect(
+            g,
+            door_x,
+            door_y0,
+            door_x + WALL,
+            door_y0 + DOOR_WIDTH,
+            cell,
+        );
         let (ox, oy) = (x0 + (ROOM_DEPTH - 12) / 2, room_y0 + (ROOM_WIDTH - 10) / 2);
         fill_rect(g, ox, oy, ox + 12, oy + 10, Cell::Wall);
     }
@@ -164,7 +198,9 @@ mod tests {
         let inflation = world.inflation(DEFAULT_INFLATION_M);
         let mut mapper = DistanceMapper::new();
         let start = world.grid.index_of_point(from).unwrap();
-        mapper.distance_field(WIDTH, HEIGHT, |i| !inflation.is_blocked(i), &[start]).to_vec()
+        mapper
+            .distance_field(WIDTH, HEIGHT, |i| !inflation.is_blocked(i), &[start])
+            .to_vec()
     }
 
     fn room_center(band: usize, k: usize) -> Vec2 {
@@ -190,18 +226,30 @@ mod tests {
                     let room_y0 = 1 + band as i64 * (ROOM_DEPTH + 2 * WALL + HALLWAY_WIDTH);
                     for j in 0..ROOMS_PER_BAND {
                         if j != k {
-                            w.fill_rect(room_x0(j), room_y0 - WALL, room_x0(j) + ROOM_WIDTH, room_y0 + ROOM_DEPTH + WALL, Cell::Wall);
+                            w.fill_rect(
+                                room_x0(j),
+                                room_y0 - WALL,
+                                room_x0(j) + ROOM_WIDTH,
+                                room_y0 + ROOM_DEPTH + WALL,
+                                Cell::Wall,
+                            );
                         }
                     }
                     let field = reach_from(&w, room_center(band, k));
                     let up = w.grid.index(100, hallway_y0(band - 1) + 5).unwrap();
                     let down = w.grid.index(100, hallway_y0(band) + 5).unwrap();
-                    let colour = *world.grid.get(room_center(band, k).x as i64, room_center(band, k).y as i64).unwrap();
+                    let colour = *world
+                        .grid
+                        .get(room_center(band, k).x as i64, room_center(band, k).y as i64)
+                        .unwrap();
                     if field[up] != UNREACHABLE && field[down] != UNREACHABLE {
                         passages += 1;
                         colours.insert(colour);
                     } else {
-                        assert!(field[up] != UNREACHABLE || field[down] != UNREACHABLE, "every room has a door");
+                        assert!(
+                            field[up] != UNREACHABLE || field[down] != UNREACHABLE,
+                            "every room has a door"
+                        );
                         dead_colours.insert(colour);
                     }
                 }
@@ -234,7 +282,10 @@ mod tests {
     fn start_in_first_hallway_goal_in_last_and_path_long_enough() {
         for seed in 0..60 {
             let world = generate(seed);
-            assert_eq!(world.grid[world.grid.index_of_point(world.start.position).unwrap()], Cell::HALLWAY);
+            assert_eq!(
+                world.grid[world.grid.index_of_point(world.start.position).unwrap()],
+                Cell::HALLWAY
+            );
             assert_eq!(world.start.position.y, hallway_center_y(0));
             assert_eq!(world.goal.y, hallway_center_y(2));
             let d = world.validate(DEFAULT_INFLATION_M).unwrap();

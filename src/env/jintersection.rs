@@ -52,8 +52,16 @@ pub struct Variant {
 /// The variant of `seed` (side and colour are independent fair coins).
 pub fn variant(seed: u64) -> Variant {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x4a49_4e54);
-    let side = if rng.random_bool(0.5) { GoalSide::Left } else { GoalSide::Right };
-    let goal_colour = if rng.random_bool(0.5) { SemanticClass::Red } else { SemanticClass::Blue };
+    let side = if rng.random_bool(0.5) {
+        GoalSide::Left
+    } else {
+        GoalSide::Right
+    };
+    let goal_colour = if rng.random_bool(0.5) {
+        SemanticClass::Red
+    } else {
+        SemanticClass::Blue
+    };
     Variant { side, goal_colour }
 }
 
@@ -105,7 +113,10 @@ pub fn build(variant: Variant) -> World {
     World {
         grid,
         resolution: DEFAULT_RESOLUTION_M,
-        start: Pose { position: Vec2::new(75.0, 61.0), heading: -std::f32::consts::FRAC_PI_2 },
+        start: Pose {
+            position: Vec2::new(75.0, 61.0),
+            heading: -std::f32::consts::FRAC_PI_2,
+        },
         goal: Vec2::new(GOAL_X, BOTTOM_Y as f32 + 5.0),
     }
 }
@@ -133,7 +144,9 @@ mod tests {
         let mut counts = std::collections::HashMap::new();
         for seed in 0..4000 {
             let v = variant(seed);
-            *counts.entry((v.side == GoalSide::Left, v.goal_colour)).or_insert(0) += 1;
+            *counts
+                .entry((v.side == GoalSide::Left, v.goal_colour))
+                .or_insert(0) += 1;
         }
         assert_eq!(counts.len(), 4);
         for (&k, &n) in &counts {
@@ -148,7 +161,10 @@ mod tests {
             let v = variant(seed);
             let left = reaches_goal_through(&world, 13);
             let right = reaches_goal_through(&world, WIDTH as i64 - 13);
-            assert!(left != right, "seed {seed}: exactly one side must lead to the goal");
+            assert!(
+                left != right,
+                "seed {seed}: exactly one side must lead to the goal"
+            );
             assert_eq!(left, v.side == GoalSide::Left);
             let goal_corridor_x = if left { 13 } else { WIDTH as i64 - 13 };
             let other_corridor_x = WIDTH as i64 - goal_corridor_x;
@@ -156,7 +172,10 @@ mod tests {
             assert_eq!(colour(goal_corridor_x, 50), Cell::Free(v.goal_colour));
             assert_eq!(colour(goal_corridor_x, 10), Cell::Free(v.goal_colour));
             assert_ne!(colour(other_corridor_x, 50), Cell::Free(v.goal_colour));
-            assert_eq!(world.grid[world.grid.index_of_point(world.goal).unwrap()], Cell::Free(v.goal_colour));
+            assert_eq!(
+                world.grid[world.grid.index_of_point(world.goal).unwrap()],
+                Cell::Free(v.goal_colour)
+            );
             // The hook's far end shows the goal colour; the stem is neutral.
             assert_eq!(colour(75, 38), Cell::Free(v.goal_colour));
             assert_eq!(colour(55, 40), Cell::HALLWAY);

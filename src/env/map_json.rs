@@ -119,8 +119,16 @@ pub fn to_json(world: &World, encoding: Encoding) -> String {
         resolution: Some(world.resolution),
         width: Some(grid.width()),
         height: Some(grid.height()),
-        start: Point { x: world.start.position.x, y: world.start.position.y, heading: Some(world.start.heading) },
-        goal: Point { x: world.goal.x, y: world.goal.y, heading: None },
+        start: Point {
+            x: world.start.position.x,
+            y: world.start.position.y,
+            heading: Some(world.start.heading),
+        },
+        goal: Point {
+            x: world.goal.x,
+            y: world.goal.y,
+            heading: None,
+        },
         encoding,
         rows,
     };
@@ -148,7 +156,12 @@ fn format_error(message: impl Into<String>) -> WorldError {
     WorldError::Format(message.into())
 }
 
-fn decode_row(row: &str, y: usize, encoding: Encoding, out: &mut Vec<Cell>) -> Result<(), WorldError> {
+fn decode_row(
+    row: &str,
+    y: usize,
+    encoding: Encoding,
+    out: &mut Vec<Cell>,
+) -> Result<(), WorldError> {
     let bad_char = |x: usize, c: char| {
         format_error(format!(
             "row {y}, column {x}: unknown cell character {c:?} (expected one of # ? . r R B)"
@@ -167,7 +180,10 @@ fn decode_row(row: &str, y: usize, encoding: Encoding, out: &mut Vec<Cell>) -> R
             let mut count: Option<usize> = None;
             for c in row.chars() {
                 if let Some(d) = c.to_digit(10) {
-                    let n = count.unwrap_or(0).saturating_mul(10).saturating_add(d as usize);
+                    let n = count
+                        .unwrap_or(0)
+                        .saturating_mul(10)
+                        .saturating_add(d as usize);
                     if n > MAX_CELLS {
                         return Err(too_big());
                     }
@@ -178,7 +194,9 @@ fn decode_row(row: &str, y: usize, encoding: Encoding, out: &mut Vec<Cell>) -> R
                 let cell = char_cell(c).ok_or_else(|| bad_char(x, c))?;
                 let n = count.take().unwrap_or(1);
                 if n == 0 {
-                    return Err(format_error(format!("row {y}: a run of length 0 before {c:?}")));
+                    return Err(format_error(format!(
+                        "row {y}: a run of length 0 before {c:?}"
+                    )));
                 }
                 if out.len() + n > MAX_CELLS {
                     return Err(too_big());
@@ -186,7 +204,9 @@ fn decode_row(row: &str, y: usize, encoding: Encoding, out: &mut Vec<Cell>) -> R
                 out.extend(std::iter::repeat_n(cell, n));
             }
             if count.is_some() {
-                return Err(format_error(format!("row {y}: ends with a count but no cell character")));
+                return Err(format_error(format!(
+                    "row {y}: ends with a count but no cell character"
+                )));
             }
         }
     }
@@ -210,17 +230,24 @@ pub fn from_json(text: &str, inflation_m: f32) -> Result<World, WorldError> {
 /// Reads a JSON map without checking start and goal (for editors that fix them afterwards).
 pub fn parse(text: &str) -> Result<World, WorldError> {
     if text.len() > MAX_FILE_BYTES {
-        return Err(format_error(format!("file is {} bytes, larger than the {MAX_FILE_BYTES}-byte limit", text.len())));
+        return Err(format_error(format!(
+            "file is {} bytes, larger than the {MAX_FILE_BYTES}-byte limit",
+            text.len()
+        )));
     }
     let file: MapFile = serde_json::from_str(text).map_err(|e| format_error(e.to_string()))?;
     if let Some(format) = &file.format {
         if format != FORMAT {
-            return Err(format_error(format!("format is {format:?}, expected {FORMAT:?}")));
+            return Err(format_error(format!(
+                "format is {format:?}, expected {FORMAT:?}"
+            )));
         }
     }
     if let Some(version) = file.version {
         if version != 1 {
-            return Err(format_error(format!("version {version} is not supported (expected 1)")));
+            return Err(format_error(format!(
+                "version {version} is not supported (expected 1)"
+            )));
         }
     }
     if file.rows.is_empty() {
@@ -235,7 +262,9 @@ pub fn parse(text: &str) -> Result<World, WorldError> {
         match width {
             None => width = Some(len),
             Some(w) if w != len => {
-                return Err(format_error(format!("row {y} has {len} cells, expected {w} (the length of row 0)")))
+                return Err(format_error(format!(
+                    "row {y} has {len} cells, expected {w} (the length of row 0)"
+                )))
             }
             _ => {}
         }
@@ -243,12 +272,19 @@ pub fn parse(text: &str) -> Result<World, WorldError> {
     let width = width.unwrap_or(0);
     let height = file.rows.len();
     if width == 0 {
-        return Err(format_error("rows are empty: a map needs at least one column"));
+        return Err(format_error(
+            "rows are empty: a map needs at least one column",
+        ));
     }
-    for (name, given, actual) in [("width", file.width, width), ("height", file.height, height)] {
+    for (name, given, actual) in [
+        ("width", file.width, width),
+        ("height", file.height, height),
+    ] {
         if let Some(given) = given {
             if given != actual {
-                return Err(format_error(format!("{name} is {given} but the rows give {actual}")));
+                return Err(format_error(format!(
+                    "{name} is {given} but the rows give {actual}"
+                )));
             }
         }
     }
@@ -258,12 +294,17 @@ pub fn parse(text: &str) -> Result<World, WorldError> {
     }
     let heading = file.start.heading.unwrap_or(0.0);
     if !heading.is_finite() {
-        return Err(format_error(format!("start heading {heading} is not a finite number")));
+        return Err(format_error(format!(
+            "start heading {heading} is not a finite number"
+        )));
     }
     Ok(World {
         grid: Grid::from_cells(width, height, cells).expect("rows checked to be equally long"),
         resolution,
-        start: Pose { position: Vec2::new(file.start.x, file.start.y), heading },
+        start: Pose {
+            position: Vec2::new(file.start.x, file.start.y),
+            heading,
+        },
         goal: Vec2::new(file.goal.x, file.goal.y),
     })
 }
@@ -282,7 +323,13 @@ mod tests {
     fn small_map_loads() {
         let text = format!(
             r#"{{"format":"lsp-gnn-map","version":1,"resolution":0.4,"start":{{"x":2.5,"y":2.5}},"goal":{{"x":9.5,"y":2.5}},"rows":{}}}"#,
-            rows(&["############", "#..........#", "#..rrRRBB..#", "#..........#", "############"])
+            rows(&[
+                "############",
+                "#..........#",
+                "#..rrRRBB..#",
+                "#..........#",
+                "############"
+            ])
         );
         let w = from_json(&text, DEFAULT_INFLATION_M).unwrap();
         assert_eq!((w.grid.width(), w.grid.height()), (12, 5));
@@ -298,16 +345,23 @@ mod tests {
                 let text = to_json(&world, encoding);
                 assert_eq!(from_json(&text, DEFAULT_INFLATION_M).unwrap(), world);
             }
-            assert!(to_json(&world, Encoding::Rle).len() < to_json(&world, Encoding::Rows).len() / 3);
+            assert!(
+                to_json(&world, Encoding::Rle).len() < to_json(&world, Encoding::Rows).len() / 3
+            );
         }
     }
 
     fn error_of(text: &str) -> String {
-        from_json(text, DEFAULT_INFLATION_M).unwrap_err().to_string()
+        from_json(text, DEFAULT_INFLATION_M)
+            .unwrap_err()
+            .to_string()
     }
 
     fn with_rows(rows: &str, start: (f32, f32), goal: (f32, f32)) -> String {
-        format!(r#"{{"start":{{"x":{},"y":{}}},"goal":{{"x":{},"y":{}}},"rows":{rows}}}"#, start.0, start.1, goal.0, goal.1)
+        format!(
+            r#"{{"start":{{"x":{},"y":{}}},"goal":{{"x":{},"y":{}}},"rows":{rows}}}"#,
+            start.0, start.1, goal.0, goal.1
+        )
     }
 
     #[test]
@@ -338,7 +392,10 @@ mod tests {
         ];
         for (text, expected) in cases {
             let message = error_of(&text);
-            assert!(message.contains(expected), "{text}\n  gave: {message}\n  expected: {expected}");
+            assert!(
+                message.contains(expected),
+                "{text}\n  gave: {message}\n  expected: {expected}"
+            );
         }
     }
 

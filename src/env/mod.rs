@@ -118,7 +118,10 @@ pub struct Pose {
 impl Pose {
     /// A pose at `position` facing +x.
     pub fn at(position: Vec2) -> Self {
-        Self { position, heading: 0.0 }
+        Self {
+            position,
+            heading: 0.0,
+        }
     }
 }
 
@@ -138,7 +141,12 @@ pub enum EnvKind {
 
 impl EnvKind {
     /// Every generator.
-    pub const ALL: [EnvKind; 4] = [EnvKind::JIntersection, EnvKind::ParallelHallway, EnvKind::University, EnvKind::Random];
+    pub const ALL: [EnvKind; 4] = [
+        EnvKind::JIntersection,
+        EnvKind::ParallelHallway,
+        EnvKind::University,
+        EnvKind::Random,
+    ];
     /// The procedural environments of paper §V–VI-B (small maps: the many-seed tests use them).
     pub const SYNTHETIC: [EnvKind; 2] = [EnvKind::JIntersection, EnvKind::ParallelHallway];
 
@@ -154,7 +162,12 @@ impl EnvKind {
 
     /// Parses a name as given by [`EnvKind::name`] (also accepts a few spellings).
     pub fn parse(name: &str) -> Result<EnvKind, WorldError> {
-        match name.trim().to_ascii_lowercase().replace(['-', '_', ' '], "").as_str() {
+        match name
+            .trim()
+            .to_ascii_lowercase()
+            .replace(['-', '_', ' '], "")
+            .as_str()
+        {
             "jintersection" | "j" => Ok(EnvKind::JIntersection),
             "hallway" | "parallelhallway" => Ok(EnvKind::ParallelHallway),
             "university" | "universitybuilding" => Ok(EnvKind::University),
@@ -176,7 +189,10 @@ impl EnvKind {
     /// The robot of this environment (university floors: finer cells, so a smaller radius).
     pub fn sim_config(self) -> crate::sim::SimConfig {
         match self {
-            EnvKind::University => crate::sim::SimConfig { inflation_m: university::INFLATION_M, ..Default::default() },
+            EnvKind::University => crate::sim::SimConfig {
+                inflation_m: university::INFLATION_M,
+                ..Default::default()
+            },
             _ => crate::sim::SimConfig::default(),
         }
     }
@@ -186,7 +202,9 @@ impl EnvKind {
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum WorldError {
     /// The environment name is not one of the generators.
-    #[error("unknown environment {0:?} (expected one of: jintersection, hallway, university, random)")]
+    #[error(
+        "unknown environment {0:?} (expected one of: jintersection, hallway, university, random)"
+    )]
     UnknownEnvironment(String),
     /// Zero or too many cells.
     #[error("grid size {width}×{height} is not allowed (needs 1 to {max} cells)")]
@@ -274,7 +292,11 @@ impl World {
     pub fn validate(&self, inflation_m: f32) -> Result<f64, WorldError> {
         let (w, h) = (self.grid.width(), self.grid.height());
         if w == 0 || h == 0 || w.saturating_mul(h) > MAX_CELLS {
-            return Err(WorldError::BadSize { width: w, height: h, max: MAX_CELLS });
+            return Err(WorldError::BadSize {
+                width: w,
+                height: h,
+                max: MAX_CELLS,
+            });
         }
         if !(self.resolution.is_finite() && self.resolution > 0.0) {
             return Err(WorldError::BadResolution(self.resolution));
@@ -282,7 +304,10 @@ impl World {
         let start = self.checked_cell("start", self.start.position)?;
         let goal = self.checked_cell("goal", self.goal)?;
         if start == goal {
-            return Err(WorldError::StartIsGoal { x: self.goal.x, y: self.goal.y });
+            return Err(WorldError::StartIsGoal {
+                x: self.goal.x,
+                y: self.goal.y,
+            });
         }
         let inflation = self.inflation(inflation_m);
         let mut mapper = DistanceMapper::new();
@@ -298,7 +323,12 @@ impl World {
     pub fn inflation(&self, inflation_m: f32) -> Inflation {
         let grid = &self.grid;
         // Unknown space in a true map is outside the building: an obstacle.
-        Inflation::of(grid.width(), grid.height(), inflation_m / self.resolution, |i| !grid[i].is_free())
+        Inflation::of(
+            grid.width(),
+            grid.height(),
+            inflation_m / self.resolution,
+            |i| !grid[i].is_free(),
+        )
     }
 
     fn checked_cell(&self, which: &'static str, p: Vec2) -> Result<usize, WorldError> {
@@ -311,8 +341,16 @@ impl World {
         })?;
         match self.grid[index] {
             Cell::Free(_) => Ok(index),
-            Cell::Wall => Err(WorldError::InWall { which, x: p.x, y: p.y }),
-            Cell::Unknown => Err(WorldError::NotFree { which, x: p.x, y: p.y }),
+            Cell::Wall => Err(WorldError::InWall {
+                which,
+                x: p.x,
+                y: p.y,
+            }),
+            Cell::Unknown => Err(WorldError::NotFree {
+                which,
+                x: p.x,
+                y: p.y,
+            }),
         }
     }
 
@@ -363,7 +401,12 @@ mod tests {
         let mut grid = Grid::new(14, width + 2, Cell::Wall);
         fill_rect(&mut grid, 1, 1, 13, 1 + width as i64, Cell::HALLWAY);
         let y = 1.0 + width as f32 / 2.0;
-        World { grid, resolution: 0.4, start: Pose::at(Vec2::new(2.5, y)), goal: Vec2::new(11.5, y) }
+        World {
+            grid,
+            resolution: 0.4,
+            start: Pose::at(Vec2::new(2.5, y)),
+            goal: Vec2::new(11.5, y),
+        }
     }
 
     #[test]
@@ -381,26 +424,42 @@ mod tests {
         // 0.75 m / 0.4 m = 1.875 cells: a 3-wide corridor leaves its centre line open.
         let d = corridor(3).validate(0.75).unwrap();
         assert!((d - 9.0).abs() < 1e-9, "{d}");
-        assert_eq!(corridor(2).validate(0.75), Err(WorldError::NotConnected { inflation_m: 0.75 }));
+        assert_eq!(
+            corridor(2).validate(0.75),
+            Err(WorldError::NotConnected { inflation_m: 0.75 })
+        );
     }
 
     #[test]
     fn validate_names_bad_start_and_goal() {
         let mut w = corridor(3);
         w.goal = Vec2::new(0.5, 0.5);
-        assert!(matches!(w.validate(0.75), Err(WorldError::InWall { which: "goal", .. })));
+        assert!(matches!(
+            w.validate(0.75),
+            Err(WorldError::InWall { which: "goal", .. })
+        ));
         w.goal = Vec2::new(40.0, 1.0);
-        assert!(matches!(w.validate(0.75), Err(WorldError::OutsideGrid { which: "goal", .. })));
+        assert!(matches!(
+            w.validate(0.75),
+            Err(WorldError::OutsideGrid { which: "goal", .. })
+        ));
         let mut w = corridor(3);
         w.start.position = Vec2::new(f32::NAN, 1.0);
-        assert!(matches!(w.validate(0.75), Err(WorldError::OutsideGrid { which: "start", .. })));
+        assert!(matches!(
+            w.validate(0.75),
+            Err(WorldError::OutsideGrid { which: "start", .. })
+        ));
         let mut w = corridor(3);
         w.resolution = -1.0;
         assert_eq!(w.validate(0.75), Err(WorldError::BadResolution(-1.0)));
         let mut w = corridor(3);
         w.goal = w.start.position + Vec2::new(0.2, 0.1);
         let error = w.validate(0.75).unwrap_err();
-        assert!(matches!(error, WorldError::StartIsGoal { .. }) && error.to_string().contains("same cell"), "{error}");
+        assert!(
+            matches!(error, WorldError::StartIsGoal { .. })
+                && error.to_string().contains("same cell"),
+            "{error}"
+        );
     }
 
     #[test]
@@ -408,6 +467,9 @@ mod tests {
         for kind in EnvKind::ALL {
             assert_eq!(EnvKind::parse(kind.name()), Ok(kind));
         }
-        assert!(EnvKind::parse("maze").unwrap_err().to_string().contains("maze"));
+        assert!(EnvKind::parse("maze")
+            .unwrap_err()
+            .to_string()
+            .contains("maze"));
     }
 }

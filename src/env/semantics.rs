@@ -41,7 +41,11 @@ pub fn segment(grid: &Grid<Cell>, resolution: f32) -> Segmentation {
     // Distance of every free cell from the nearest non-free cell, in cells.
     let sources: Vec<usize> = (0..n).filter(|&i| !grid[i].is_free()).collect();
     let mut mapper = DistanceMapper::new();
-    let clearance: Vec<f32> = mapper.distance_field(w, h, |_| true, &sources).iter().map(|&d| d as f32 / STRAIGHT as f32).collect();
+    let clearance: Vec<f32> = mapper
+        .distance_field(w, h, |_| true, &sources)
+        .iter()
+        .map(|&d| d as f32 / STRAIGHT as f32)
+        .collect();
     let cut = 0.5 * DOOR_CUT_M / resolution;
     let is_core = |i: usize| grid[i].is_free() && clearance[i] > cut;
 
@@ -66,7 +70,11 @@ pub fn segment(grid: &Grid<Cell>, resolution: f32) -> Segmentation {
                 }
             }
         }
-        regions.push(Region { cells: 0, width: 2.0 * widest, hallway: false });
+        regions.push(Region {
+            cells: 0,
+            width: 2.0 * widest,
+            hallway: false,
+        });
     }
     // Every other free cell joins the nearest region (breadth first through free space).
     let mut frontier: VecDeque<usize> = (0..n).filter(|&i| region[i].is_some()).collect();
@@ -94,7 +102,11 @@ pub fn label(grid: &mut Grid<Cell>, resolution: f32) -> Segmentation {
     for (cell, r) in grid.cells_mut().iter_mut().zip(&segmentation.region) {
         if cell.is_free() {
             let hallway = r.is_none_or(|r| segmentation.regions[r as usize].hallway);
-            *cell = Cell::Free(if hallway { SemanticClass::Hallway } else { SemanticClass::Room });
+            *cell = Cell::Free(if hallway {
+                SemanticClass::Hallway
+            } else {
+                SemanticClass::Room
+            });
         }
     }
     segmentation
@@ -102,7 +114,14 @@ pub fn label(grid: &mut Grid<Cell>, resolution: f32) -> Segmentation {
 
 fn neighbours(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
     let (x, y) = (i % w, i / w);
-    [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)].into_iter().flatten()
+    [
+        (x > 0).then(|| i - 1),
+        (x + 1 < w).then(|| i + 1),
+        (y > 0).then(|| i - w),
+        (y + 1 < h).then(|| i + w),
+    ]
+    .into_iter()
+    .flatten()
 }
 
 #[cfg(test)]
@@ -135,12 +154,19 @@ mod tests {
         assert_eq!(s.regions.len(), 4, "{:?}", s.regions);
         assert_eq!(s.regions.iter().filter(|r| r.hallway).count(), 1);
         assert_eq!(g[50 * 320 + 100], Cell::HALLWAY, "corridor");
-        assert_eq!(g[100 * 320 + 160], Cell::HALLWAY, "lobby joined by a wide opening");
+        assert_eq!(
+            g[100 * 320 + 160],
+            Cell::HALLWAY,
+            "lobby joined by a wide opening"
+        );
         for k in 0..3 {
             assert_eq!(g[20 * 320 + 50 + 100 * k], ROOM, "room {k}");
         }
         // Every free cell is labelled, and the wall count is unchanged.
-        assert_eq!(g.cells().iter().filter(|c| c.is_free()).count(), floor().cells().iter().filter(|c| c.is_free()).count());
+        assert_eq!(
+            g.cells().iter().filter(|c| c.is_free()).count(),
+            floor().cells().iter().filter(|c| c.is_free()).count()
+        );
     }
 
     #[test]

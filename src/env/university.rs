@@ -61,7 +61,8 @@ pub fn pack(floors: &[FloorData]) -> Vec<u8> {
 /// Unpacks the `floors.bin` format.
 pub fn unpack(bytes: &[u8]) -> Result<Vec<FloorData>, WorldError> {
     let bad = |what: &str| WorldError::Format(format!("floor pack: {what}"));
-    let raw = miniz_oxide::inflate::decompress_to_vec_with_limit(bytes, floor::MAX_FILE_BYTES).map_err(|e| bad(&format!("{e:?}")))?;
+    let raw = miniz_oxide::inflate::decompress_to_vec_with_limit(bytes, floor::MAX_FILE_BYTES)
+        .map_err(|e| bad(&format!("{e:?}")))?;
     let mut pos = 0usize;
     let mut take = |n: usize| -> Result<&[u8], WorldError> {
         let slice = raw.get(pos..pos + n).ok_or_else(|| bad("truncated"))?;
@@ -76,12 +77,17 @@ pub fn unpack(bytes: &[u8]) -> Result<Vec<FloorData>, WorldError> {
     let mut floors = Vec::new();
     for _ in 0..count {
         let len = take(1)?[0] as usize;
-        let name = String::from_utf8(take(len)?.to_vec()).map_err(|_| bad("a name is not UTF-8"))?;
+        let name =
+            String::from_utf8(take(len)?.to_vec()).map_err(|_| bad("a name is not UTF-8"))?;
         let n = u32_of(take(4)?) as usize;
         let data = take(n * 16)?;
         let segments = data
             .chunks_exact(16)
-            .map(|c| std::array::from_fn(|k| f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]])))
+            .map(|c| {
+                std::array::from_fn(|k| {
+                    f32::from_le_bytes([c[4 * k], c[4 * k + 1], c[4 * k + 2], c[4 * k + 3]])
+                })
+            })
             .collect();
         floors.push(FloorData { name, segments });
     }
@@ -100,8 +106,13 @@ pub fn read_vector_maps(dir: &std::path::Path) -> Result<Vec<FloorData>, String>
         .into_iter()
         .map(|name| {
             let path = dir.join(format!("{name}.vectormap.json"));
-            let text = std::fs::read_to_string(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
-            Ok(FloorData { segments: floor::segments_of(&text).map_err(|e| format!("{}: {e}", path.display()))?, name })
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("reading {}: {e}", path.display()))?;
+            Ok(FloorData {
+                segments: floor::segments_of(&text)
+                    .map_err(|e| format!("{}: {e}", path.display()))?,
+                name,
+            })
         })
         .collect()
 }
@@ -113,7 +124,10 @@ pub fn floor_names() -> Vec<&'static str> {
 
 /// The floors a generated seed draws from (all embedded floors but [`HELD_OUT`]).
 pub fn training_floors() -> Vec<&'static str> {
-    floor_names().into_iter().filter(|n| !HELD_OUT.contains(n)).collect()
+    floor_names()
+        .into_iter()
+        .filter(|n| !HELD_OUT.contains(n))
+        .collect()
 }
 
 struct LoadedFloor {
@@ -129,7 +143,11 @@ fn floors() -> &'static [LoadedFloor] {
         unpack(FLOORS_BIN)
             .unwrap_or_default()
             .into_iter()
-            .map(|f| LoadedFloor { name: f.name, segments: f.segments, plan: OnceLock::new() })
+            .map(|f| LoadedFloor {
+                name: f.name,
+                segments: f.segments,
+                plan: OnceLock::new(),
+            })
             .collect()
     })
 }
@@ -139,7 +157,12 @@ pub fn floor_plan(name: &str) -> Result<&'static FloorPlan, WorldError> {
     let f = floors()
         .iter()
         .find(|f| f.name.eq_ignore_ascii_case(name))
-        .ok_or_else(|| WorldError::Format(format!("unknown floor {name:?} (floors: {})", floor_names().join(", "))))?;
+        .ok_or_else(|| {
+            WorldError::Format(format!(
+                "unknown floor {name:?} (floors: {})",
+                floor_names().join(", ")
+            ))
+        })?;
     f.plan
         .get_or_init(|| {
             let mut plan = floor::from_segments(&f.segments, RESOLUTION_M, WALL_THICKNESS_M)?;
@@ -166,7 +189,9 @@ pub fn generate(seed: u64) -> Result<World, WorldError> {
 /// The world of `seed` on one of the embedded floors `names`, picked by the seed.
 pub fn generate_on(names: &[&str], seed: u64) -> Result<World, WorldError> {
     if names.is_empty() {
-        return Err(WorldError::Format("no university floors to draw from".into()));
+        return Err(WorldError::Format(
+            "no university floors to draw from".into(),
+        ));
     }
     let name = names[ChaCha8Rng::seed_from_u64(seed ^ 0x554e_4956).random_range(0..names.len())];
     world_on(floor_plan(name)?, seed)
@@ -180,9 +205,21 @@ pub fn world_on(plan: &FloorPlan, seed: u64) -> Result<World, WorldError> {
     let mut grid = plan.grid.clone();
     let resolution = plan.resolution;
     add_clutter(&mut grid, resolution, &mut rng);
-    let (start, goal) = far_apart(&grid, INFLATION_M / resolution, (MIN_SHORTEST_PATH_M / resolution) as f64, &mut rng)
-        .ok_or(WorldError::NotConnected { inflation_m: INFLATION_M })?;
-    let world = World { start: Pose::at(grid.center(start)), goal: grid.center(goal), grid, resolution };
+    let (start, goal) = far_apart(
+        &grid,
+        INFLATION_M / resolution,
+        (MIN_SHORTEST_PATH_M / resolution) as f64,
+        &mut rng,
+    )
+    .ok_or(WorldError::NotConnected {
+        inflation_m: INFLATION_M,
+    })?;
+    let world = World {
+        start: Pose::at(grid.center(start)),
+        goal: grid.center(goal),
+        grid,
+        resolution,
+    };
     world.validate(INFLATION_M)?;
     Ok(world)
 }
@@ -190,7 +227,12 @@ pub fn world_on(plan: &FloorPlan, seed: u64) -> Result<World, WorldError> {
 /// A start and a goal cell in the largest part of `grid` a robot of radius `radius_cells` can
 /// drive through, the goal at least `min_cells` away along the known shortest path where such a
 /// pair turns up in 16 random starts, else the farthest pair found; `None` if nothing is drivable.
-pub(super) fn far_apart(grid: &Grid<Cell>, radius_cells: f32, min_cells: f64, rng: &mut ChaCha8Rng) -> Option<(usize, usize)> {
+pub(super) fn far_apart(
+    grid: &Grid<Cell>,
+    radius_cells: f32,
+    min_cells: f64,
+    rng: &mut ChaCha8Rng,
+) -> Option<(usize, usize)> {
     let (w, h) = (grid.width(), grid.height());
     let inflation = Inflation::of(w, h, radius_cells, |i| !grid[i].is_free());
     let open = largest_component(w, h, |i| !inflation.is_blocked(i));
@@ -202,13 +244,20 @@ pub(super) fn far_apart(grid: &Grid<Cell>, radius_cells: f32, min_cells: f64, rn
     for _ in 0..16 {
         let start = open[rng.random_range(0..open.len())];
         let field = mapper.distance_field(w, h, |i| !inflation.is_blocked(i), &[start]);
-        let far: Vec<usize> = open.iter().copied().filter(|&i| to_cells(field[i]) >= min_cells).collect();
+        let far: Vec<usize> = open
+            .iter()
+            .copied()
+            .filter(|&i| to_cells(field[i]) >= min_cells)
+            .collect();
         if !far.is_empty() {
             let goal = far[rng.random_range(0..far.len())];
             best = Some((to_cells(field[goal]), start, goal));
             break;
         }
-        let goal = *open.iter().max_by_key(|&&i| field[i]).expect("the component is not empty");
+        let goal = *open
+            .iter()
+            .max_by_key(|&&i| field[i])
+            .expect("the component is not empty");
         if best.is_none_or(|(d, _, _)| to_cells(field[goal]) > d) {
             best = Some((to_cells(field[goal]), start, goal));
         }
@@ -230,7 +279,15 @@ fn largest_component(w: usize, h: usize, open: impl Fn(usize) -> bool) -> Vec<us
         while let Some(i) = stack.pop() {
             component.push(i);
             let (x, y) = (i % w, i / w);
-            for j in [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)].into_iter().flatten() {
+            for j in [
+                (x > 0).then(|| i - 1),
+                (x + 1 < w).then(|| i + 1),
+                (y > 0).then(|| i - w),
+                (y + 1 < h).then(|| i + w),
+            ]
+            .into_iter()
+            .flatten()
+            {
                 if !seen[j] && open(j) {
                     seen[j] = true;
                     stack.push(j);
@@ -261,10 +318,19 @@ fn add_clutter(grid: &mut Grid<Cell>, resolution: f32, rng: &mut ChaCha8Rng) {
         }
         let c = room_cells[rng.random_range(0..room_cells.len())];
         let (cx, cy) = ((c % w) as i64, (c / w) as i64);
-        let side = |rng: &mut ChaCha8Rng| (rng.random_range(0.4..1.4) / resolution).round().max(1.0) as i64;
+        let side = |rng: &mut ChaCha8Rng| {
+            (rng.random_range(0.4..1.4) / resolution).round().max(1.0) as i64
+        };
         let (sx, sy) = (side(rng), side(rng));
-        let cells: Vec<usize> = (0..sy).flat_map(|dy| (0..sx).map(move |dx| (cx + dx, cy + dy))).filter_map(|(x, y)| grid.index(x, y)).collect();
-        if cells.len() as i64 != sx * sy || cells.iter().any(|&i| grid[i] != room || reserved.is_blocked(i)) {
+        let cells: Vec<usize> = (0..sy)
+            .flat_map(|dy| (0..sx).map(move |dx| (cx + dx, cy + dy)))
+            .filter_map(|(x, y)| grid.index(x, y))
+            .collect();
+        if cells.len() as i64 != sx * sy
+            || cells
+                .iter()
+                .any(|&i| grid[i] != room || reserved.is_blocked(i))
+        {
             continue;
         }
         for &i in &cells {
@@ -281,20 +347,40 @@ mod tests {
 
     #[test]
     fn pack_round_trips_and_rejects_damage() {
-        let floors = vec![FloorData { name: "A".into(), segments: vec![[0.0, 1.0, 2.0, 3.5]] }, FloorData { name: "BB".into(), segments: vec![] }];
+        let floors = vec![
+            FloorData {
+                name: "A".into(),
+                segments: vec![[0.0, 1.0, 2.0, 3.5]],
+            },
+            FloorData {
+                name: "BB".into(),
+                segments: vec![],
+            },
+        ];
         let bytes = pack(&floors);
         assert_eq!(unpack(&bytes).unwrap(), floors);
         assert!(unpack(&bytes[..bytes.len() / 2]).is_err());
         assert!(unpack(b"not deflate at all").is_err());
-        assert!(unpack(&miniz_oxide::deflate::compress_to_vec(b"XXXX\0\0\0\0", 6)).unwrap_err().to_string().contains("magic"));
+        assert!(
+            unpack(&miniz_oxide::deflate::compress_to_vec(b"XXXX\0\0\0\0", 6))
+                .unwrap_err()
+                .to_string()
+                .contains("magic")
+        );
     }
 
     #[test]
     fn embedded_floors_are_the_shared_maps() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps/amrl-vectormaps");
-        let shared = read_vector_maps(&dir).expect("../shared/maps is needed by this test (see the README)");
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps/amrl-vectormaps");
+        let shared =
+            read_vector_maps(&dir).expect("../shared/maps is needed by this test (see the README)");
         assert_eq!(shared.len(), 21);
-        assert_eq!(unpack(FLOORS_BIN).unwrap(), shared, "src/env/floors.bin is stale: run `lsp-gnn pack-floors`");
+        assert_eq!(
+            unpack(FLOORS_BIN).unwrap(),
+            shared,
+            "src/env/floors.bin is stale: run `lsp-gnn pack-floors`"
+        );
         assert_eq!(training_floors().len(), 21 - HELD_OUT.len());
     }
 
@@ -309,17 +395,31 @@ mod tests {
         let floor = floor_plan("GDC1").unwrap();
         let (x, y) = (world_on(floor, 1).unwrap(), world_on(floor, 2).unwrap());
         assert_ne!(x.grid, y.grid);
-        let bare = floor.grid.cells().iter().filter(|&&c| c == Cell::Wall).count();
+        let bare = floor
+            .grid
+            .cells()
+            .iter()
+            .filter(|&&c| c == Cell::Wall)
+            .count();
         assert!(plan_walls(&x) > bare + 100, "clutter adds walls");
-        assert!(x.grid.cells().iter().any(|&c| c == Cell::Free(SemanticClass::Room)));
+        assert!(x
+            .grid
+            .cells()
+            .iter()
+            .any(|&c| c == Cell::Free(SemanticClass::Room)));
     }
 
     /// Doors of `grid`: pairs of regions whose cells touch, with the clearance (distance to the
     /// nearest non-free cell, metres) of the widest touching cell — half the door's width.
-    fn doors(grid: &Grid<Cell>, s: &semantics::Segmentation) -> std::collections::BTreeMap<(u32, u32), f32> {
+    fn doors(
+        grid: &Grid<Cell>,
+        s: &semantics::Segmentation,
+    ) -> std::collections::BTreeMap<(u32, u32), f32> {
         let (w, h) = (grid.width(), grid.height());
         let walls: Vec<usize> = (0..w * h).filter(|&i| !grid[i].is_free()).collect();
-        let clearance = DistanceMapper::new().distance_field(w, h, |_| true, &walls).to_vec();
+        let clearance = DistanceMapper::new()
+            .distance_field(w, h, |_| true, &walls)
+            .to_vec();
         let mut doors = std::collections::BTreeMap::new();
         for i in 0..w * h {
             for j in [i + 1, i + w] {
@@ -342,9 +442,15 @@ mod tests {
     fn passes(grid: &Grid<Cell>, s: &semantics::Segmentation, a: u32, b: u32) -> bool {
         let (w, h) = (grid.width(), grid.height());
         let inflation = Inflation::of(w, h, INFLATION_M / RESOLUTION_M, |i| !grid[i].is_free());
-        let inside = |i: usize| !inflation.is_blocked(i) && (s.region[i] == Some(a) || s.region[i] == Some(b));
-        let sources: Vec<usize> = (0..w * h).filter(|&i| inside(i) && s.region[i] == Some(a)).collect();
-        let field = DistanceMapper::new().distance_field(w, h, inside, &sources).to_vec();
+        let inside = |i: usize| {
+            !inflation.is_blocked(i) && (s.region[i] == Some(a) || s.region[i] == Some(b))
+        };
+        let sources: Vec<usize> = (0..w * h)
+            .filter(|&i| inside(i) && s.region[i] == Some(a))
+            .collect();
+        let field = DistanceMapper::new()
+            .distance_field(w, h, inside, &sources)
+            .to_vec();
         (0..w * h).any(|i| s.region[i] == Some(b) && inside(i) && field[i] != UNREACHABLE)
     }
 
@@ -360,13 +466,21 @@ mod tests {
                 if half_width >= 0.375 {
                     total += 1;
                     if !passes(&plan.grid, &s, a, b) {
-                        failed.push(format!("{name}: regions {a}-{b}, {:.2} m wide", 2.0 * half_width));
+                        failed.push(format!(
+                            "{name}: regions {a}-{b}, {:.2} m wide",
+                            2.0 * half_width
+                        ));
                     }
                 }
             }
         }
         assert!(total > 500, "{total} doors");
-        assert!(failed.is_empty(), "{} of {total} doors closed: {:?}", failed.len(), &failed[..failed.len().min(5)]);
+        assert!(
+            failed.is_empty(),
+            "{} of {total} doors closed: {:?}",
+            failed.len(),
+            &failed[..failed.len().min(5)]
+        );
     }
 
     #[test]
@@ -379,8 +493,11 @@ mod tests {
             let s = semantics::segment(&plan.grid, RESOLUTION_M);
             let start = world.grid.index_of_point(world.start.position).unwrap();
             let regions_reached = |grid: &Grid<Cell>| {
-                let inflation = Inflation::of(w, h, INFLATION_M / RESOLUTION_M, |i| !grid[i].is_free());
-                let field = DistanceMapper::new().distance_field(w, h, |i| !inflation.is_blocked(i), &[start]).to_vec();
+                let inflation =
+                    Inflation::of(w, h, INFLATION_M / RESOLUTION_M, |i| !grid[i].is_free());
+                let field = DistanceMapper::new()
+                    .distance_field(w, h, |i| !inflation.is_blocked(i), &[start])
+                    .to_vec();
                 let mut seen = vec![false; s.regions.len()];
                 for (i, r) in s.region.iter().enumerate() {
                     if let Some(r) = r {
@@ -389,7 +506,11 @@ mod tests {
                 }
                 seen
             };
-            assert_eq!(regions_reached(&plan.grid), regions_reached(&world.grid), "{name}: clutter closed a region");
+            assert_eq!(
+                regions_reached(&plan.grid),
+                regions_reached(&world.grid),
+                "{name}: clutter closed a region"
+            );
         }
     }
 }

@@ -13,12 +13,12 @@
 use super::onnx::{FloatTensor, InputTensor, ModelError, OnnxModel};
 use super::{EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties};
 use crate::env::Cell;
-use crate::graph::{self, Graph, NodeKind};
 use crate::frontier::frontier_cells;
+use crate::graph::{self, Graph, NodeKind};
 use crate::grid::incremental::IncrementalField;
 use crate::grid::Grid;
-use glam::Vec2;
 use crate::timing::{Stage, StageTimes, Stopwatch};
+use glam::Vec2;
 
 /// Costs are predicted in units of this many cells.
 pub const COST_SCALE: f32 = 100.0;
@@ -72,7 +72,11 @@ impl LastEstimate {
     fn answers(&self, input: &EstimatorInput) -> bool {
         self.goal == input.goal
             && self.subgoals.len() == input.subgoals.len()
-            && self.subgoals.iter().zip(input.subgoals).all(|(&(id, cell, point), s)| id == s.id && cell == s.cell && point == s.point)
+            && self
+                .subgoals
+                .iter()
+                .zip(input.subgoals)
+                .all(|(&(id, cell, point), s)| id == s.id && cell == s.cell && point == s.point)
             && self.partial == *input.partial
     }
 }
@@ -90,47 +94,101 @@ impl LearnedEstimator {
         };
         let Some(inputs) = inputs else {
             let expected = match kind {
-                ModelKind::Gnn => format!("a GNN model needs [{}] or [{}]", EDGE_LIST_INPUTS.join(", "), NEIGHBOUR_TABLE_INPUTS.join(", ")),
+                ModelKind::Gnn => format!(
+                    "a GNN model needs [{}] or [{}]",
+                    EDGE_LIST_INPUTS.join(", "),
+                    NEIGHBOUR_TABLE_INPUTS.join(", ")
+                ),
                 ModelKind::Local => "a Local model needs [x]".to_string(),
             };
-            return Err(ModelError::Interface(format!("inputs are [{}], {expected}", names.join(", "))));
+            return Err(ModelError::Interface(format!(
+                "inputs are [{}], {expected}",
+                names.join(", ")
+            )));
         };
-        Ok(Self { kind, inputs, model, times: StageTimes::default(), last: None, goal_field: IncrementalField::new() })
+        Ok(Self {
+            kind,
+            inputs,
+            model,
+            times: StageTimes::default(),
+            last: None,
+            goal_field: IncrementalField::new(),
+        })
     }
 
     /// Raw outputs `[N][3]` of the model on `graph`.
     pub fn outputs(&self, graph: &Graph) -> Result<Vec<[f32; 3]>, ModelError> {
         let (src, dst, attr) = graph.directed_edges();
-        self.outputs_of(&graph.node_features(), &graph.local_features(), &src, &dst, &attr)
+        self.outputs_of(
+            &graph.node_features(),
+            &graph.local_features(),
+            &src,
+            &dst,
+            &attr,
+        )
     }
 
     /// Raw outputs `[N][3]` on graph tensors (node features, LSP-Local features, directed edges).
-    pub fn outputs_of(&self, x: &[[f32; 6]], local_x: &[[f32; 7]], src: &[usize], dst: &[usize], attr: &[f32]) -> Result<Vec<[f32; 3]>, ModelError> {
+    pub fn outputs_of(
+        &self,
+        x: &[[f32; 6]],
+        local_x: &[[f32; 7]],
+        src: &[usize],
+        dst: &[usize],
+        attr: &[f32],
+    ) -> Result<Vec<[f32; 3]>, ModelError> {
         let n = x.len();
-        let features = || InputTensor::F32(FloatTensor { shape: vec![n, 6], values: x.iter().flatten().copied().collect() });
+        let features = || {
+            InputTensor::F32(FloatTensor {
+                shape: vec![n, 6],
+                values: x.iter().flatten().copied().collect(),
+            })
+        };
         let inputs = match self.inputs {
             ModelInputs::EdgeList => {
                 let (src, dst, eattr) = edge_list_with_self_loops(n, src, dst, attr);
                 let e = src.len();
-                vec![features(), InputTensor::I64(vec![e], src), InputTensor::I64(vec![e], dst), InputTensor::F32(FloatTensor { shape: vec![e], values: eattr })]
+                vec![
+                    features(),
+                    InputTensor::I64(vec![e], src),
+                    InputTensor::I64(vec![e], dst),
+                    InputTensor::F32(FloatTensor {
+                        shape: vec![e],
+                        values: eattr,
+                    }),
+                ]
             }
             ModelInputs::NeighbourTable => {
                 let (nbr, eattr, mask, k) = neighbour_table_of_edges(n, src, dst, attr);
                 vec![
                     features(),
                     InputTensor::I64(vec![n, k], nbr),
-                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: eattr }),
-                    InputTensor::F32(FloatTensor { shape: vec![n, k], values: mask }),
+                    InputTensor::F32(FloatTensor {
+                        shape: vec![n, k],
+                        values: eattr,
+                    }),
+                    InputTensor::F32(FloatTensor {
+                        shape: vec![n, k],
+                        values: mask,
+                    }),
                 ]
             }
             ModelInputs::NodeFeatures => {
-                vec![InputTensor::F32(FloatTensor { shape: vec![n, 7], values: local_x.iter().flatten().copied().collect() })]
+                vec![InputTensor::F32(FloatTensor {
+                    shape: vec![n, 7],
+                    values: local_x.iter().flatten().copied().collect(),
+                })]
             }
         };
         let out = self.model.run_mixed(&inputs)?;
-        let out = out.first().ok_or_else(|| ModelError::Interface("the model has no output".into()))?;
+        let out = out
+            .first()
+            .ok_or_else(|| ModelError::Interface("the model has no output".into()))?;
         if out.shape != [n, 3] {
-            return Err(ModelError::Interface(format!("output shape {:?}, expected [{n}, 3]", out.shape)));
+            return Err(ModelError::Interface(format!(
+                "output shape {:?}, expected [{n}, 3]",
+                out.shape
+            )));
         }
         Ok(out.values.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
     }
@@ -140,18 +198,34 @@ impl LearnedEstimator {
 /// `(src, dst, eattr)` with node i's self loop at position i (feature: the mean of its incoming
 /// edge features, 0 without any), then every other edge in order (self loops in the list are
 /// dropped, as are edges naming a node ≥ n).
-pub fn edge_list_with_self_loops(n: usize, src: &[usize], dst: &[usize], attr: &[f32]) -> (Vec<i64>, Vec<i64>, Vec<f32>) {
-    let edges: Vec<(usize, usize, f32)> =
-        src.iter().zip(dst).zip(attr).map(|((&j, &i), &f)| (j, i, f)).filter(|&(j, i, _)| i != j && i < n && j < n).collect();
+pub fn edge_list_with_self_loops(
+    n: usize,
+    src: &[usize],
+    dst: &[usize],
+    attr: &[f32],
+) -> (Vec<i64>, Vec<i64>, Vec<f32>) {
+    let edges: Vec<(usize, usize, f32)> = src
+        .iter()
+        .zip(dst)
+        .zip(attr)
+        .map(|((&j, &i), &f)| (j, i, f))
+        .filter(|&(j, i, _)| i != j && i < n && j < n)
+        .collect();
     let (mut sum, mut count) = (vec![0f32; n], vec![0usize; n]);
     for &(_, i, f) in &edges {
         sum[i] += f;
         count[i] += 1;
     }
     let loops = 0..n as i64;
-    let s = loops.clone().chain(edges.iter().map(|e| e.0 as i64)).collect();
+    let s = loops
+        .clone()
+        .chain(edges.iter().map(|e| e.0 as i64))
+        .collect();
     let d = loops.chain(edges.iter().map(|e| e.1 as i64)).collect();
-    let means = sum.iter().zip(&count).map(|(&t, &c)| if c == 0 { 0.0 } else { t / c as f32 });
+    let means = sum
+        .iter()
+        .zip(&count)
+        .map(|(&t, &c)| if c == 0 { 0.0 } else { t / c as f32 });
     (s, d, means.chain(edges.iter().map(|e| e.2)).collect())
 }
 
@@ -163,7 +237,12 @@ pub fn neighbour_table(graph: &Graph) -> (Vec<i64>, Vec<f32>, Vec<f32>, usize) {
 
 /// The padded incoming-neighbour table of `n` nodes with directed edges `src[e] -> dst[e]` of
 /// feature `attr[e]` (self loops in the list are ignored; every node gets its own first).
-pub fn neighbour_table_of_edges(n: usize, src: &[usize], dst: &[usize], attr: &[f32]) -> (Vec<i64>, Vec<f32>, Vec<f32>, usize) {
+pub fn neighbour_table_of_edges(
+    n: usize,
+    src: &[usize],
+    dst: &[usize],
+    attr: &[f32],
+) -> (Vec<i64>, Vec<f32>, Vec<f32>, usize) {
     let mut incoming: Vec<Vec<(usize, f32)>> = vec![Vec::new(); n];
     for ((&j, &i), &a) in src.iter().zip(dst).zip(attr) {
         if i != j && i < n && j < n {
@@ -173,7 +252,11 @@ pub fn neighbour_table_of_edges(n: usize, src: &[usize], dst: &[usize], attr: &[
     let k = 1 + incoming.iter().map(Vec::len).max().unwrap_or(0);
     let (mut nbr, mut eattr, mut mask) = (vec![0i64; n * k], vec![0f32; n * k], vec![0f32; n * k]);
     for (i, edges) in incoming.iter().enumerate() {
-        let mean = if edges.is_empty() { 0.0 } else { edges.iter().map(|e| e.1).sum::<f32>() / edges.len() as f32 };
+        let mean = if edges.is_empty() {
+            0.0
+        } else {
+            edges.iter().map(|e| e.1).sum::<f32>() / edges.len() as f32
+        };
         for c in 0..k {
             let (j, a, m) = match c {
                 0 => (i, mean, 1.0),
@@ -200,7 +283,10 @@ impl SubgoalEstimator for LearnedEstimator {
         self.times
     }
 
-    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
+    fn estimate(
+        &mut self,
+        input: &EstimatorInput,
+    ) -> Result<Vec<SubgoalProperties>, EstimateError> {
         let name = self.name();
         let mut clock = Stopwatch::start();
         self.times = StageTimes::default();
@@ -217,9 +303,18 @@ impl SubgoalEstimator for LearnedEstimator {
                 &computed_frontier
             }
         };
-        let graph = graph::build_reusing(input.partial, input.subgoals, input.goal, frontier, &mut self.goal_field);
+        let graph = graph::build_reusing(
+            input.partial,
+            input.subgoals,
+            input.goal,
+            frontier,
+            &mut self.goal_field,
+        );
         clock.lap_into(&mut self.times, Stage::Graph);
-        let out = self.outputs(&graph).map_err(|e| EstimateError::Failed { estimator: name, message: e.to_string() })?;
+        let out = self.outputs(&graph).map_err(|e| EstimateError::Failed {
+            estimator: name,
+            message: e.to_string(),
+        })?;
         let properties = input
             .subgoals
             .iter()
@@ -228,15 +323,26 @@ impl SubgoalEstimator for LearnedEstimator {
                     .nodes
                     .iter()
                     .position(|n| n.kind == NodeKind::Subgoal && n.subgoal_id == Some(s.id))
-                    .ok_or_else(|| EstimateError::Failed { estimator: name, message: format!("subgoal {} has no graph node", s.id) })?;
+                    .ok_or_else(|| EstimateError::Failed {
+                        estimator: name,
+                        message: format!("subgoal {} has no graph node", s.id),
+                    })?;
                 let [logit, rs, re] = out[node];
-                Ok(SubgoalProperties { ps: 1.0 / (1.0 + (-logit).exp()), rs: (rs * COST_SCALE).max(0.0), re: (re * COST_SCALE).max(0.0) })
+                Ok(SubgoalProperties {
+                    ps: 1.0 / (1.0 + (-logit).exp()),
+                    rs: (rs * COST_SCALE).max(0.0),
+                    re: (re * COST_SCALE).max(0.0),
+                })
             })
             .collect::<Result<Vec<_>, _>>();
         self.last = properties.as_ref().ok().map(|properties| LastEstimate {
             partial: input.partial.clone(),
             goal: input.goal,
-            subgoals: input.subgoals.iter().map(|s| (s.id, s.cell, s.point)).collect(),
+            subgoals: input
+                .subgoals
+                .iter()
+                .map(|s| (s.id, s.cell, s.point))
+                .collect(),
             properties: properties.clone(),
         });
         properties
@@ -250,16 +356,25 @@ mod tests {
     #[test]
     fn edge_list_puts_self_loops_first_with_the_mean_attribute() {
         // Edges 1→0 (0.2), 2→0 (0.6), 0→1 (0.4), a self loop 2→2 (dropped), an edge to node 7.
-        let (src, dst, attr) = edge_list_with_self_loops(3, &[1, 2, 0, 2, 0], &[0, 0, 1, 2, 7], &[0.2, 0.6, 0.4, 0.9, 1.0]);
+        let (src, dst, attr) = edge_list_with_self_loops(
+            3,
+            &[1, 2, 0, 2, 0],
+            &[0, 0, 1, 2, 7],
+            &[0.2, 0.6, 0.4, 0.9, 1.0],
+        );
         assert_eq!(src, [0, 1, 2, 1, 2, 0]);
         assert_eq!(dst, [0, 1, 2, 0, 0, 1]);
         let expected = [0.4, 0.4, 0.0, 0.2, 0.6, 0.4];
-        assert!(attr.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-6), "{attr:?}");
+        assert!(
+            attr.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-6),
+            "{attr:?}"
+        );
     }
 
     #[test]
     fn the_neighbour_table_pads_with_the_node_itself() {
-        let (nbr, eattr, mask, k) = neighbour_table_of_edges(3, &[1, 2, 0], &[0, 0, 1], &[0.2, 0.6, 0.4]);
+        let (nbr, eattr, mask, k) =
+            neighbour_table_of_edges(3, &[1, 2, 0], &[0, 0, 1], &[0.2, 0.6, 0.4]);
         assert_eq!(k, 3);
         assert_eq!(nbr, [0, 1, 2, 1, 0, 1, 2, 2, 2]);
         assert_eq!(mask, [1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 0.0, 0.0]);
@@ -270,26 +385,62 @@ mod tests {
     fn a_repeated_question_gets_the_same_answer_and_a_changed_map_a_new_one() {
         use crate::env::{map_json::char_cell, EnvKind, Pose};
         let grid = |rows: &[&str]| {
-            let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+            let cells = rows
+                .iter()
+                .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+                .collect();
             Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
         };
         // The same corridor and frontiers; only the class of the right half differs.
-        let room = grid(&["?#############?", "?......rrrrrrr?", "?......rrrrrrr?", "?......rrrrrrr?", "?#############?"]);
-        let hall = grid(&["?#############?", "?.............?", "?.............?", "?.............?", "?#############?"]);
+        let room = grid(&[
+            "?#############?",
+            "?......rrrrrrr?",
+            "?......rrrrrrr?",
+            "?......rrrrrrr?",
+            "?#############?",
+        ]);
+        let hall = grid(&[
+            "?#############?",
+            "?.............?",
+            "?.............?",
+            "?.............?",
+            "?#############?",
+        ]);
         let (goal, robot) = (Vec2::new(14.5, 2.5), Pose::at(Vec2::new(3.5, 2.5)));
         let (subgoals, _) = graph::observe(&room, robot.position, goal, 0.5);
         assert_eq!(graph::observe(&hall, robot.position, goal, 0.5).0, subgoals);
-        let input = |partial| EstimatorInput { partial, robot, goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
+        let input = |partial| EstimatorInput {
+            partial,
+            robot,
+            goal,
+            subgoals: &subgoals,
+            resolution: 0.4,
+            frontier: None,
+        };
         let model = crate::estimate::models::embedded(EnvKind::University, ModelKind::Gnn).unwrap();
-        let fresh = |partial| LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap().estimate(&input(partial)).unwrap();
+        let fresh = |partial| {
+            LearnedEstimator::from_bytes(ModelKind::Gnn, model)
+                .unwrap()
+                .estimate(&input(partial))
+                .unwrap()
+        };
         let (on_room, on_hall) = (fresh(&room), fresh(&hall));
-        assert_ne!(on_room, on_hall, "the maps must give different answers for this test to mean anything");
+        assert_ne!(
+            on_room, on_hall,
+            "the maps must give different answers for this test to mean anything"
+        );
         let mut estimator = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap();
         assert_eq!(estimator.estimate(&input(&room)).unwrap(), on_room);
         assert_eq!(estimator.estimate(&input(&room)).unwrap(), on_room);
         assert_eq!(estimator.estimate(&input(&hall)).unwrap(), on_hall);
-        let moved = EstimatorInput { goal: Vec2::new(13.5, 1.5), ..input(&hall) };
-        let on_moved_goal = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap().estimate(&moved).unwrap();
+        let moved = EstimatorInput {
+            goal: Vec2::new(13.5, 1.5),
+            ..input(&hall)
+        };
+        let on_moved_goal = LearnedEstimator::from_bytes(ModelKind::Gnn, model)
+            .unwrap()
+            .estimate(&moved)
+            .unwrap();
         assert_eq!(estimator.estimate(&moved).unwrap(), on_moved_goal);
     }
 }

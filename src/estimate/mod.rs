@@ -88,7 +88,8 @@ pub trait SubgoalEstimator: Send {
     /// Name as the CLI spells it.
     fn name(&self) -> &'static str;
     /// One estimate per subgoal of `input`, in order.
-    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError>;
+    fn estimate(&mut self, input: &EstimatorInput)
+        -> Result<Vec<SubgoalProperties>, EstimateError>;
     /// Time the last estimate spent per stage, where the estimator knows (the planner counts
     /// the rest as inference).
     fn stage_times(&self) -> crate::timing::StageTimes {
@@ -104,7 +105,11 @@ pub fn validate(
     estimates: Vec<SubgoalProperties>,
 ) -> Result<Vec<SubgoalProperties>, EstimateError> {
     if estimates.len() != subgoals.len() {
-        return Err(EstimateError::WrongCount { estimator, expected: subgoals.len(), got: estimates.len() });
+        return Err(EstimateError::WrongCount {
+            estimator,
+            expected: subgoals.len(),
+            got: estimates.len(),
+        });
     }
     estimates
         .into_iter()
@@ -112,10 +117,19 @@ pub fn validate(
         .map(|(p, s)| {
             for (field, value) in [("ps", p.ps), ("rs", p.rs), ("re", p.re)] {
                 if !value.is_finite() {
-                    return Err(EstimateError::NonFinite { estimator, field, value, subgoal: s.id });
+                    return Err(EstimateError::NonFinite {
+                        estimator,
+                        field,
+                        value,
+                        subgoal: s.id,
+                    });
                 }
             }
-            Ok(SubgoalProperties { ps: p.ps.clamp(0.0, 1.0), rs: p.rs.max(0.0), re: p.re.max(0.0) })
+            Ok(SubgoalProperties {
+                ps: p.ps.clamp(0.0, 1.0),
+                rs: p.rs.max(0.0),
+                re: p.re.max(0.0),
+            })
         })
         .collect()
 }
@@ -128,7 +142,10 @@ impl SubgoalEstimator for ConstantEstimator {
     fn name(&self) -> &'static str {
         "constant"
     }
-    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
+    fn estimate(
+        &mut self,
+        input: &EstimatorInput,
+    ) -> Result<Vec<SubgoalProperties>, EstimateError> {
         Ok(vec![self.0; input.subgoals.len()])
     }
 }
@@ -147,12 +164,17 @@ impl SubgoalEstimator for RandomEstimator {
     fn name(&self) -> &'static str {
         "random"
     }
-    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
+    fn estimate(
+        &mut self,
+        input: &EstimatorInput,
+    ) -> Result<Vec<SubgoalProperties>, EstimateError> {
         Ok(input
             .subgoals
             .iter()
             .map(|s| {
-                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ s.id as u64);
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(
+                    self.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ s.id as u64,
+                );
                 SubgoalProperties {
                     ps: rng.random_range(0.0..=1.0),
                     rs: rng.random_range(0.0..=self.max_cost),
@@ -171,8 +193,18 @@ impl SubgoalEstimator for NanEstimator {
     fn name(&self) -> &'static str {
         "nan"
     }
-    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
-        Ok(vec![SubgoalProperties { ps: f32::NAN, rs: f32::NAN, re: f32::NAN }; input.subgoals.len()])
+    fn estimate(
+        &mut self,
+        input: &EstimatorInput,
+    ) -> Result<Vec<SubgoalProperties>, EstimateError> {
+        Ok(vec![
+            SubgoalProperties {
+                ps: f32::NAN,
+                rs: f32::NAN,
+                re: f32::NAN
+            };
+            input.subgoals.len()
+        ])
     }
 }
 
@@ -181,35 +213,102 @@ mod tests {
     use super::*;
 
     fn subgoal(id: u32) -> Subgoal {
-        Subgoal { id, cell: 0, point: Vec2::ZERO, cells: vec![0], robot_distance: 0 }
+        Subgoal {
+            id,
+            cell: 0,
+            point: Vec2::ZERO,
+            cells: vec![0],
+            robot_distance: 0,
+        }
     }
 
     #[test]
     fn validation_clamps_ranges_and_rejects_non_finite_values() {
         let subgoals = [subgoal(4), subgoal(9)];
-        let ok = validate("t", &subgoals, vec![
-            SubgoalProperties { ps: 1.5, rs: -3.0, re: 2.0 },
-            SubgoalProperties { ps: -0.1, rs: 1.0, re: -1.0 },
-        ]).unwrap();
-        assert_eq!(ok[0], SubgoalProperties { ps: 1.0, rs: 0.0, re: 2.0 });
-        assert_eq!(ok[1], SubgoalProperties { ps: 0.0, rs: 1.0, re: 0.0 });
-        let err = validate("t", &subgoals, vec![ok[0], SubgoalProperties { ps: 0.5, rs: f32::INFINITY, re: 0.0 }]).unwrap_err();
-        assert_eq!(err.to_string(), "estimator t gave a non-finite rs = inf for subgoal 9");
-        assert!(matches!(validate("t", &subgoals, vec![ok[0]]), Err(EstimateError::WrongCount { expected: 2, got: 1, .. })));
+        let ok = validate(
+            "t",
+            &subgoals,
+            vec![
+                SubgoalProperties {
+                    ps: 1.5,
+                    rs: -3.0,
+                    re: 2.0,
+                },
+                SubgoalProperties {
+                    ps: -0.1,
+                    rs: 1.0,
+                    re: -1.0,
+                },
+            ],
+        )
+        .unwrap();
+        assert_eq!(
+            ok[0],
+            SubgoalProperties {
+                ps: 1.0,
+                rs: 0.0,
+                re: 2.0
+            }
+        );
+        assert_eq!(
+            ok[1],
+            SubgoalProperties {
+                ps: 0.0,
+                rs: 1.0,
+                re: 0.0
+            }
+        );
+        let err = validate(
+            "t",
+            &subgoals,
+            vec![
+                ok[0],
+                SubgoalProperties {
+                    ps: 0.5,
+                    rs: f32::INFINITY,
+                    re: 0.0,
+                },
+            ],
+        )
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "estimator t gave a non-finite rs = inf for subgoal 9"
+        );
+        assert!(matches!(
+            validate("t", &subgoals, vec![ok[0]]),
+            Err(EstimateError::WrongCount {
+                expected: 2,
+                got: 1,
+                ..
+            })
+        ));
     }
 
     #[test]
     fn random_estimates_are_fixed_per_subgoal_id() {
         let partial = Grid::new(1, 1, Cell::Unknown);
-        let input = |s: &'static [Subgoal]| EstimatorInput { partial: &partial, robot: Pose::at(Vec2::ZERO), goal: Vec2::ZERO, subgoals: s, resolution: 0.4, frontier: None };
+        let input = |s: &'static [Subgoal]| EstimatorInput {
+            partial: &partial,
+            robot: Pose::at(Vec2::ZERO),
+            goal: Vec2::ZERO,
+            subgoals: s,
+            resolution: 0.4,
+            frontier: None,
+        };
         let a: &'static [Subgoal] = Box::leak(vec![subgoal(1), subgoal(2)].into_boxed_slice());
         let b: &'static [Subgoal] = Box::leak(vec![subgoal(2)].into_boxed_slice());
-        let mut e = RandomEstimator { seed: 3, max_cost: 100.0 };
+        let mut e = RandomEstimator {
+            seed: 3,
+            max_cost: 100.0,
+        };
         let first = e.estimate(&input(a)).unwrap();
         let second = e.estimate(&input(b)).unwrap();
         assert_eq!(first[1], second[0]);
         assert_ne!(first[0], first[1]);
-        assert!(first.iter().all(|p| (0.0..=1.0).contains(&p.ps) && p.rs >= 0.0 && p.re <= 100.0));
+        assert!(first
+            .iter()
+            .all(|p| (0.0..=1.0).contains(&p.ps) && p.rs >= 0.0 && p.re <= 100.0));
     }
 }
 
@@ -218,15 +317,34 @@ pub const STRESS_ESTIMATORS: [&str; 6] = ["ps=0.5", "ps=0", "ps=1", "random", "n
 
 /// A stress estimator for `world` (`seed` seeds the random one): constant `ps` 0.5, 0 or 1
 /// (`rs = re = 50`), random (fixed per subgoal id), NaN, or `ps = 1` exactly on dead ends.
-pub fn stress_estimator(name: &str, world: &crate::env::World, seed: u64, inflation_m: f32) -> Result<Box<dyn SubgoalEstimator>, String> {
-    let constant = |ps| Box::new(ConstantEstimator(SubgoalProperties { ps, rs: 50.0, re: 50.0 }));
+pub fn stress_estimator(
+    name: &str,
+    world: &crate::env::World,
+    seed: u64,
+    inflation_m: f32,
+) -> Result<Box<dyn SubgoalEstimator>, String> {
+    let constant = |ps| {
+        Box::new(ConstantEstimator(SubgoalProperties {
+            ps,
+            rs: 50.0,
+            re: 50.0,
+        }))
+    };
     Ok(match name {
         "ps=0.5" => constant(0.5),
         "ps=0" => constant(0.0),
         "ps=1" => constant(1.0),
-        "random" => Box::new(RandomEstimator { seed, max_cost: 300.0 }),
+        "random" => Box::new(RandomEstimator {
+            seed,
+            max_cost: 300.0,
+        }),
         "nan" => Box::new(NanEstimator),
         "dead-ends" => Box::new(oracle::OracleEstimator::inverted(world, inflation_m)),
-        other => return Err(format!("unknown stress estimator {other:?} (expected one of: {})", STRESS_ESTIMATORS.join(", "))),
+        other => {
+            return Err(format!(
+                "unknown stress estimator {other:?} (expected one of: {})",
+                STRESS_ESTIMATORS.join(", ")
+            ))
+        }
     })
 }

@@ -7,11 +7,21 @@ use crate::env::EnvKind;
 /// The embedded model of `kind` trained for `env`.
 pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
     Some(match (env, kind) {
-        (EnvKind::JIntersection, ModelKind::Gnn) => include_bytes!("../../models/jintersection-gnn.onnx"),
-        (EnvKind::JIntersection, ModelKind::Local) => include_bytes!("../../models/jintersection-local.onnx"),
-        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Gnn) => include_bytes!("../../models/hallway-gnn.onnx"),
-        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Local) => include_bytes!("../../models/hallway-local.onnx"),
+        (EnvKind::JIntersection, ModelKind::Gnn) => {
+            include_bytes!("../../models/jintersection-gnn.onnx")
+        }
+        (EnvKind::JIntersection, ModelKind::Local) => {
+            include_bytes!("../../models/jintersection-local.onnx")
+        }
+        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Gnn) => {
+            include_bytes!("../../models/hallway-gnn.onnx")
+        }
+        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Local) => {
+            include_bytes!("../../models/hallway-local.onnx")
+        }
         (EnvKind::University, ModelKind::Gnn) => include_bytes!("../../models/university-gnn.onnx"),
-        (EnvKind::University, ModelKind::Local) => include_bytes!("../../models/university-local.onnx"),
+        (EnvKind::University, ModelKind::Local) => {
+            include_bytes!("../../models/university-local.onnx")
+        }
     })
 }

@@ -42,7 +42,10 @@ pub struct OnnxModel {
 
 impl std::fmt::Debug for OnnxModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("OnnxModel").field("inputs", &self.input_names).field("outputs", &self.output_names).finish()
+        f.debug_struct("OnnxModel")
+            .field("inputs", &self.input_names)
+            .field("outputs", &self.output_names)
+            .finish()
     }
 }
 
@@ -68,9 +71,12 @@ impl OnnxModel {
     /// Like [`OnnxModel::from_bytes`], but parsing and optimising each distinct model only once
     /// per process (the last few are kept): every trial of an evaluation shares one plan.
     pub fn from_bytes_cached(bytes: &[u8]) -> Result<Self, ModelError> {
-        static CACHE: std::sync::Mutex<Vec<(u64, usize, OnnxModel)>> = std::sync::Mutex::new(Vec::new());
+        static CACHE: std::sync::Mutex<Vec<(u64, usize, OnnxModel)>> =
+            std::sync::Mutex::new(Vec::new());
         // FNV-1a: bytes that differ get another entry (a hash collision would need equal lengths too).
-        let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
+        let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+            (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+        });
         let key = (hash, bytes.len());
         if let Ok(cache) = CACHE.lock() {
             if let Some((_, _, model)) = cache.iter().find(|(h, n, _)| (*h, *n) == key) {
@@ -93,22 +99,35 @@ impl OnnxModel {
             return Err(ModelError::Load("the byte buffer is empty".into()));
         }
         if bytes.len() > MAX_MODEL_BYTES {
-            return Err(ModelError::Load(format!("{} bytes is over the {MAX_MODEL_BYTES}-byte limit", bytes.len())));
+            return Err(ModelError::Load(format!(
+                "{} bytes is over the {MAX_MODEL_BYTES}-byte limit",
+                bytes.len()
+            )));
         }
         let onnx = tract_onnx::onnx();
-        let proto = onnx.proto_model_for_read(&mut Cursor::new(bytes)).map_err(|e| ModelError::Load(format!("{e:#}")))?;
+        let proto = onnx
+            .proto_model_for_read(&mut Cursor::new(bytes))
+            .map_err(|e| ModelError::Load(format!("{e:#}")))?;
         // tract panics on a graph output that nothing produces (found by fuzzing): refuse it first.
         if let Some(graph) = &proto.graph {
             if let Some(name) = dangling_output(graph) {
-                return Err(ModelError::Load(format!("graph output \"{name}\" is not produced by any node, input or initializer")));
+                return Err(ModelError::Load(format!(
+                    "graph output \"{name}\" is not produced by any node, input or initializer"
+                )));
             }
         }
-        let model = onnx.model_for_proto_model(&proto).map_err(|e| ModelError::Load(format!("{e:#}")))?;
-        let input_names = model.input_outlets().map_err(|e| ModelError::Load(e.to_string()))?
+        let model = onnx
+            .model_for_proto_model(&proto)
+            .map_err(|e| ModelError::Load(format!("{e:#}")))?;
+        let input_names = model
+            .input_outlets()
+            .map_err(|e| ModelError::Load(e.to_string()))?
             .iter()
             .map(|o| model.node(o.node).name.clone())
             .collect();
-        let output_names = model.output_outlets().map_err(|e| ModelError::Load(e.to_string()))?
+        let output_names = model
+            .output_outlets()
+            .map_err(|e| ModelError::Load(e.to_string()))?
             .iter()
             .map(|o| model.node(o.node).name.clone())
             .collect();
@@ -116,7 +135,11 @@ impl OnnxModel {
             .into_optimized()
             .and_then(|m| m.into_runnable())
             .map_err(|e| ModelError::Load(format!("{e:#}")))?;
-        Ok(Self { plan, input_names, output_names })
+        Ok(Self {
+            plan,
+            input_names,
+            output_names,
+        })
     }
 
     /// Names of the model's inputs, in order.
@@ -155,7 +178,10 @@ impl OnnxModel {
             .map_err(|e| ModelError::Interface(format!("input {name}: {e}")))?;
             values.push(tensor.into_tvalue());
         }
-        let outputs = self.plan.run(values).map_err(|e| ModelError::Run(format!("{e:#}")))?;
+        let outputs = self
+            .plan
+            .run(values)
+            .map_err(|e| ModelError::Run(format!("{e:#}")))?;
         let mut result = Vec::with_capacity(outputs.len());
         for (k, output) in outputs.iter().enumerate() {
             let view = output
@@ -163,9 +189,15 @@ impl OnnxModel {
                 .map_err(|e| ModelError::Interface(format!("output {k} is not f32: {e}")))?;
             let values: Vec<f32> = view.iter().copied().collect();
             if let Some(position) = values.iter().position(|v| !v.is_finite()) {
-                return Err(ModelError::NonFinite { output: k, position });
+                return Err(ModelError::NonFinite {
+                    output: k,
+                    position,
+                });
             }
-            result.push(FloatTensor { shape: view.shape().to_vec(), values });
+            result.push(FloatTensor {
+                shape: view.shape().to_vec(),
+                values,
+            });
         }
         Ok(result)
     }
@@ -179,9 +211,18 @@ fn dangling_output(graph: &tract_onnx::pb::GraphProto) -> Option<String> {
         .iter()
         .map(|v| v.name.as_str())
         .chain(graph.initializer.iter().map(|t| t.name.as_str()))
-        .chain(graph.node.iter().flat_map(|n| n.output.iter().map(String::as_str)))
+        .chain(
+            graph
+                .node
+                .iter()
+                .flat_map(|n| n.output.iter().map(String::as_str)),
+        )
         .collect();
-    if let Some(output) = graph.output.iter().find(|o| !defined.contains(o.name.as_str())) {
+    if let Some(output) = graph
+        .output
+        .iter()
+        .find(|o| !defined.contains(o.name.as_str()))
+    {
         return Some(output.name.clone());
     }
     graph
@@ -204,7 +245,12 @@ mod tests {
         assert_eq!(model.input_names(), ["x"]);
         for n in [1usize, 5, 40] {
             let values: Vec<f32> = (0..n * 3).map(|i| i as f32 - 4.0).collect();
-            let out = model.run(&[FloatTensor { shape: vec![n, 3], values: values.clone() }]).unwrap();
+            let out = model
+                .run(&[FloatTensor {
+                    shape: vec![n, 3],
+                    values: values.clone(),
+                }])
+                .unwrap();
             assert_eq!(out[0].shape, vec![n, 3]);
             let expected: Vec<f32> = values.iter().map(|v| 2.0 * v + 1.0).collect();
             assert_eq!(out[0].values, expected);
@@ -213,9 +259,18 @@ mod tests {
 
     #[test]
     fn corrupt_and_truncated_models_are_errors() {
-        assert!(OnnxModel::from_bytes(&[]).unwrap_err().to_string().contains("empty"));
-        assert!(matches!(OnnxModel::from_bytes(b"not a model at all"), Err(ModelError::Load(_))));
-        assert!(matches!(OnnxModel::from_bytes(&AFFINE[..AFFINE.len() / 2]), Err(ModelError::Load(_))));
+        assert!(OnnxModel::from_bytes(&[])
+            .unwrap_err()
+            .to_string()
+            .contains("empty"));
+        assert!(matches!(
+            OnnxModel::from_bytes(b"not a model at all"),
+            Err(ModelError::Load(_))
+        ));
+        assert!(matches!(
+            OnnxModel::from_bytes(&AFFINE[..AFFINE.len() / 2]),
+            Err(ModelError::Load(_))
+        ));
     }
 
     #[test]
@@ -224,7 +279,10 @@ mod tests {
         // no node writes "y"; tract 0.23 panics on it ("no entry found for key").
         const CRASH: &[u8] = include_bytes!("../../tests/fixtures/fuzz/onnx-dangling-output.onnx");
         let error = OnnxModel::from_bytes(CRASH).unwrap_err().to_string();
-        assert!(error.contains("graph output") && error.contains("not produced"), "{error}");
+        assert!(
+            error.contains("graph output") && error.contains("not produced"),
+            "{error}"
+        );
         // The well-formed model still loads.
         assert!(OnnxModel::from_bytes(AFFINE).is_ok());
     }
@@ -233,9 +291,24 @@ mod tests {
     fn wrong_inputs_and_nan_outputs_are_errors() {
         let model = OnnxModel::from_bytes(AFFINE).unwrap();
         assert!(matches!(model.run(&[]), Err(ModelError::Interface(_))));
-        let bad_shape = FloatTensor { shape: vec![2, 3], values: vec![0.0; 5] };
-        assert!(matches!(model.run(&[bad_shape]), Err(ModelError::Interface(_))));
-        let nan = FloatTensor { shape: vec![1, 3], values: vec![0.0, f32::NAN, 0.0] };
-        assert_eq!(model.run(&[nan]), Err(ModelError::NonFinite { output: 0, position: 1 }));
+        let bad_shape = FloatTensor {
+            shape: vec![2, 3],
+            values: vec![0.0; 5],
+        };
+        assert!(matches!(
+            model.run(&[bad_shape]),
+            Err(ModelError::Interface(_))
+        ));
+        let nan = FloatTensor {
+            shape: vec![1, 3],
+            values: vec![0.0, f32::NAN, 0.0],
+        };
+        assert_eq!(
+            model.run(&[nan]),
+            Err(ModelError::NonFinite {
+                output: 0,
+                position: 1
+            })
+        );
     }
 }

@@ -59,7 +59,10 @@ impl OracleEstimator {
 
     /// An adversary: the oracle with `ps` flipped (1 exactly on dead ends, 0 on the way to the goal).
     pub fn inverted(world: &World, inflation_m: f32) -> Self {
-        Self { invert: true, ..Self::new(world, inflation_m) }
+        Self {
+            invert: true,
+            ..Self::new(world, inflation_m)
+        }
     }
 
     /// Whether the robot of `input` reaches the goal through known space (LSP then drives
@@ -74,9 +77,17 @@ impl OracleEstimator {
         // A robot driving through space it has seen asks the same question again: the same map,
         // the same subgoals, itself in the same drivable part of the map.
         let robot = input.partial.index_of_point(input.robot.position);
-        let drivable = robot.filter(|&r| input.partial[r].is_free() && (!self.inflation.is_blocked(r) || r == self.goal_cell));
+        let drivable = robot.filter(|&r| {
+            input.partial[r].is_free() && (!self.inflation.is_blocked(r) || r == self.goal_cell)
+        });
         if let (Some(last), Some(r)) = (&self.last, drivable) {
-            if last.reach[r] && last.partial == input.partial.cells() && last.subgoal_cells.iter().eq(input.subgoals.iter().map(|s| &s.cells)) {
+            if last.reach[r]
+                && last.partial == input.partial.cells()
+                && last
+                    .subgoal_cells
+                    .iter()
+                    .eq(input.subgoals.iter().map(|s| &s.cells))
+            {
                 return last.labels.clone();
             }
         }
@@ -93,21 +104,41 @@ impl OracleEstimator {
     fn fresh_labels(&mut self, input: &EstimatorInput) -> Vec<SubgoalProperties> {
         self.update_known_reach(input);
         let (w, h) = (self.truth.width(), self.truth.height());
-        let (truth, inflation, goal, reach) = (&self.truth, &self.inflation, self.goal_cell, &self.in_known_reach);
+        let (truth, inflation, goal, reach) = (
+            &self.truth,
+            &self.inflation,
+            self.goal_cell,
+            &self.in_known_reach,
+        );
         let goal_in_reach = reach[goal];
-        let beyond = |i: usize| !reach[i] && truth[i].is_free() && (!inflation.is_blocked(i) || i == goal);
+        let beyond =
+            |i: usize| !reach[i] && truth[i].is_free() && (!inflation.is_blocked(i) || i == goal);
         input
             .subgoals
             .iter()
             .map(|s| {
-                let sources: Vec<usize> = s.cells.iter().copied().filter(|&c| truth[c].is_free()).collect();
+                let sources: Vec<usize> = s
+                    .cells
+                    .iter()
+                    .copied()
+                    .filter(|&c| truth[c].is_free())
+                    .collect();
                 let field = self.mapper.distance_field(w, h, beyond, &sources);
-                let farthest = field.iter().filter(|&&d| d != UNREACHABLE).max().copied().unwrap_or(0);
+                let farthest = field
+                    .iter()
+                    .filter(|&&d| d != UNREACHABLE)
+                    .max()
+                    .copied()
+                    .unwrap_or(0);
                 let to_goal = field[goal];
                 let reached = to_goal != UNREACHABLE && !goal_in_reach;
                 SubgoalProperties {
                     ps: if reached { 1.0 } else { 0.0 },
-                    rs: if reached { to_cells(to_goal) as f32 } else { 0.0 },
+                    rs: if reached {
+                        to_cells(to_goal) as f32
+                    } else {
+                        0.0
+                    },
                     re: 2.0 * to_cells(farthest) as f32,
                 }
             })
@@ -119,18 +150,29 @@ impl OracleEstimator {
         let (w, h) = (self.truth.width(), self.truth.height());
         let (partial, inflation, goal) = (input.partial, &self.inflation, self.goal_cell);
         let drivable = |i: usize| partial[i].is_free() && (!inflation.is_blocked(i) || i == goal);
-        let robot: Vec<usize> = partial.index_of_point(input.robot.position).into_iter().collect();
+        let robot: Vec<usize> = partial
+            .index_of_point(input.robot.position)
+            .into_iter()
+            .collect();
         let field = self.mapper.distance_field(w, h, drivable, &robot);
         self.in_known_reach.clear();
-        self.in_known_reach.extend(field.iter().map(|&d| d != UNREACHABLE));
+        self.in_known_reach
+            .extend(field.iter().map(|&d| d != UNREACHABLE));
     }
 }
 
 impl SubgoalEstimator for OracleEstimator {
     fn name(&self) -> &'static str {
-        if self.invert { "inverted-oracle" } else { "oracle" }
+        if self.invert {
+            "inverted-oracle"
+        } else {
+            "oracle"
+        }
     }
-    fn estimate(&mut self, input: &EstimatorInput) -> Result<Vec<SubgoalProperties>, EstimateError> {
+    fn estimate(
+        &mut self,
+        input: &EstimatorInput,
+    ) -> Result<Vec<SubgoalProperties>, EstimateError> {
         let mut labels = self.labels(input);
         if self.invert {
             for l in &mut labels {
@@ -156,7 +198,16 @@ pub fn class_weights(ps_labels: &[f32]) -> Vec<f32> {
     if positives == 0.0 || negatives == 0.0 {
         return vec![1.0; ps_labels.len()];
     }
-    ps_labels.iter().map(|&p| if p >= 0.5 { n / (2.0 * positives) } else { n / (2.0 * negatives) }).collect()
+    ps_labels
+        .iter()
+        .map(|&p| {
+            if p >= 0.5 {
+                n / (2.0 * positives)
+            } else {
+                n / (2.0 * negatives)
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -168,7 +219,10 @@ mod tests {
     use glam::Vec2;
 
     fn grid(rows: &[&str]) -> Grid<Cell> {
-        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+            .collect();
         Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
     }
 
@@ -176,9 +230,20 @@ mod tests {
     fn labels_of_a_corridor_with_a_dead_end_and_the_goal() {
         // A 3-wide corridor, 21 long; the robot has seen the middle (columns 7..=13).
         // Left of it a dead end 6 cells deep, right of it 7 cells to the goal at column 19.
-        let rows = ["#######################", "##.....................", "##.....................", "##.....................", "#######################"];
+        let rows = [
+            "#######################",
+            "##.....................",
+            "##.....................",
+            "##.....................",
+            "#######################",
+        ];
         let truth = grid(&rows);
-        let world = World { grid: truth.clone(), resolution: 0.4, start: Pose::at(Vec2::new(10.5, 2.5)), goal: Vec2::new(19.5, 2.5) };
+        let world = World {
+            grid: truth.clone(),
+            resolution: 0.4,
+            start: Pose::at(Vec2::new(10.5, 2.5)),
+            goal: Vec2::new(19.5, 2.5),
+        };
         let mut partial = Grid::new(truth.width(), truth.height(), Cell::Unknown);
         for y in 0..5 {
             for x in 7..=13 {
@@ -187,13 +252,31 @@ mod tests {
         }
         let mut mapper = DistanceMapper::new();
         let robot = partial.index(10, 2).unwrap();
-        let field = mapper.distance_field(partial.width(), partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let field = mapper
+            .distance_field(
+                partial.width(),
+                partial.height(),
+                |i| partial[i].is_free(),
+                &[robot],
+            )
+            .to_vec();
         let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
         assert_eq!(subgoals.len(), 2);
-        let (left, right) = if subgoals[0].point.x < 10.0 { (0, 1) } else { (1, 0) };
+        let (left, right) = if subgoals[0].point.x < 10.0 {
+            (0, 1)
+        } else {
+            (1, 0)
+        };
         // A robot of radius 0.3 m (0.75 cells) fits through the 3-wide corridor anywhere.
         let mut oracle = OracleEstimator::new(&world, 0.3);
-        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
+        let input = EstimatorInput {
+            partial: &partial,
+            robot: world.start,
+            goal: world.goal,
+            subgoals: &subgoals,
+            resolution: 0.4,
+            frontier: None,
+        };
         let labels = oracle.labels(&input);
         assert_eq!(labels[left].ps, 0.0);
         // From the left frontier (column 6) the farthest unknown cell is column 2: 4 cells.
@@ -201,7 +284,9 @@ mod tests {
         assert_eq!(labels[right].ps, 1.0);
         // From the right frontier (column 14, row 2) straight to the goal at column 19: 5 cells.
         assert!((labels[right].rs - 5.0).abs() < 1e-4, "{:?}", labels[right]);
-        let flipped = OracleEstimator::inverted(&world, 0.3).estimate(&input).unwrap();
+        let flipped = OracleEstimator::inverted(&world, 0.3)
+            .estimate(&input)
+            .unwrap();
         assert_eq!((flipped[left].ps, flipped[right].ps), (1.0, 0.0));
     }
 
@@ -209,9 +294,20 @@ mod tests {
     fn a_goal_seen_beyond_unknown_cells_is_behind_the_frontier_that_leads_there() {
         // The corridor of the test above; besides the middle (columns 7..=13) the robot has
         // glimpsed columns 17..=20 around the goal (column 19), cut off by unknown columns 14..=16.
-        let rows = ["#######################", "##.....................", "##.....................", "##.....................", "#######################"];
+        let rows = [
+            "#######################",
+            "##.....................",
+            "##.....................",
+            "##.....................",
+            "#######################",
+        ];
         let truth = grid(&rows);
-        let world = World { grid: truth.clone(), resolution: 0.4, start: Pose::at(Vec2::new(10.5, 2.5)), goal: Vec2::new(19.5, 2.5) };
+        let world = World {
+            grid: truth.clone(),
+            resolution: 0.4,
+            start: Pose::at(Vec2::new(10.5, 2.5)),
+            goal: Vec2::new(19.5, 2.5),
+        };
         let w = truth.width();
         let reveal = |partial: &mut Grid<Cell>, columns: std::ops::RangeInclusive<usize>| {
             for y in 0..5 {
@@ -225,25 +321,55 @@ mod tests {
         reveal(&mut partial, 17..=20);
         let mut mapper = DistanceMapper::new();
         let robot = partial.index(10, 2).unwrap();
-        let field = mapper.distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let field = mapper
+            .distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot])
+            .to_vec();
         let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
         assert_eq!(subgoals.len(), 2);
-        let (left, right) = if subgoals[0].point.x < 10.0 { (0, 1) } else { (1, 0) };
+        let (left, right) = if subgoals[0].point.x < 10.0 {
+            (0, 1)
+        } else {
+            (1, 0)
+        };
         let mut oracle = OracleEstimator::new(&world, 0.3);
-        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
+        let input = EstimatorInput {
+            partial: &partial,
+            robot: world.start,
+            goal: world.goal,
+            subgoals: &subgoals,
+            resolution: 0.4,
+            frontier: None,
+        };
         assert!(!oracle.goal_in_known_reach(&input));
         let labels = oracle.labels(&input);
-        assert_eq!((labels[left].ps, labels[right].ps), (0.0, 1.0), "{labels:?}");
+        assert_eq!(
+            (labels[left].ps, labels[right].ps),
+            (0.0, 1.0),
+            "{labels:?}"
+        );
         // Through the unknown gap and the glimpsed cells: column 14 to column 19, 5 cells.
         assert!((labels[right].rs - 5.0).abs() < 1e-4, "{:?}", labels[right]);
         // The farthest cell beyond the right frontier is the corridor's end, column 22: 8 cells.
-        assert!((labels[right].re - 16.0).abs() < 1e-4, "{:?}", labels[right]);
+        assert!(
+            (labels[right].re - 16.0).abs() < 1e-4,
+            "{:?}",
+            labels[right]
+        );
 
         // Once the gap is seen, the goal is in known reach and no subgoal leads to it.
         reveal(&mut partial, 14..=16);
-        let field = mapper.distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let field = mapper
+            .distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot])
+            .to_vec();
         let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
-        let input = EstimatorInput { partial: &partial, robot: world.start, goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None };
+        let input = EstimatorInput {
+            partial: &partial,
+            robot: world.start,
+            goal: world.goal,
+            subgoals: &subgoals,
+            resolution: 0.4,
+            frontier: None,
+        };
         assert!(oracle.goal_in_known_reach(&input));
         assert!(oracle.labels(&input).iter().all(|l| l.ps == 0.0));
     }
@@ -251,9 +377,20 @@ mod tests {
     #[test]
     fn a_repeated_question_gets_the_same_labels_and_a_changed_map_new_ones() {
         // The corridor of the tests above, the robot seeing columns 7..=13.
-        let rows = ["#######################", "##.....................", "##.....................", "##.....................", "#######################"];
+        let rows = [
+            "#######################",
+            "##.....................",
+            "##.....................",
+            "##.....................",
+            "#######################",
+        ];
         let truth = grid(&rows);
-        let world = World { grid: truth.clone(), resolution: 0.4, start: Pose::at(Vec2::new(10.5, 2.5)), goal: Vec2::new(19.5, 2.5) };
+        let world = World {
+            grid: truth.clone(),
+            resolution: 0.4,
+            start: Pose::at(Vec2::new(10.5, 2.5)),
+            goal: Vec2::new(19.5, 2.5),
+        };
         let w = truth.width();
         let mut partial = Grid::new(w, truth.height(), Cell::Unknown);
         for y in 0..5 {
@@ -263,17 +400,29 @@ mod tests {
         }
         let mut mapper = DistanceMapper::new();
         let robot = partial.index(10, 2).unwrap();
-        let field = mapper.distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot]).to_vec();
+        let field = mapper
+            .distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot])
+            .to_vec();
         let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
         let mut oracle = OracleEstimator::new(&world, 0.3);
         let ask = |oracle: &mut OracleEstimator, partial: &Grid<Cell>, at: Vec2| {
-            oracle.labels(&EstimatorInput { partial, robot: Pose::at(at), goal: world.goal, subgoals: &subgoals, resolution: 0.4, frontier: None })
+            oracle.labels(&EstimatorInput {
+                partial,
+                robot: Pose::at(at),
+                goal: world.goal,
+                subgoals: &subgoals,
+                resolution: 0.4,
+                frontier: None,
+            })
         };
         let first = ask(&mut oracle, &partial, world.start.position);
         assert!(first.iter().any(|l| l.ps == 1.0));
         // The robot moved within what it has seen: the answer a fresh oracle gives.
         let moved = Vec2::new(8.5, 1.5);
-        assert_eq!(ask(&mut oracle, &partial, moved), ask(&mut OracleEstimator::new(&world, 0.3), &partial, moved));
+        assert_eq!(
+            ask(&mut oracle, &partial, moved),
+            ask(&mut OracleEstimator::new(&world, 0.3), &partial, moved)
+        );
         assert_eq!(ask(&mut oracle, &partial, moved), first);
         // The same subgoals on a map where the goal is in known reach: every ps is 0 now.
         let mut seen = partial.clone();
@@ -284,6 +433,9 @@ mod tests {
         }
         let changed = ask(&mut oracle, &seen, moved);
         assert!(changed.iter().all(|l| l.ps == 0.0), "{changed:?}");
-        assert_eq!(changed, ask(&mut OracleEstimator::new(&world, 0.3), &seen, moved));
+        assert_eq!(
+            changed,
+            ask(&mut OracleEstimator::new(&world, 0.3), &seen, moved)
+        );
     }
 }

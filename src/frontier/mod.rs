@@ -50,7 +50,9 @@ pub fn frontier_cells(partial: &Grid<Cell>) -> Vec<usize> {
             if partial[i] != Cell::Unknown {
                 continue;
             }
-            let touches_free = MOVES.iter().any(|&(dx, dy, _)| partial.get(x + dx, y + dy).is_some_and(|c| c.is_free()));
+            let touches_free = MOVES
+                .iter()
+                .any(|&(dx, dy, _)| partial.get(x + dx, y + dy).is_some_and(|c| c.is_free()));
             if touches_free {
                 out.push(i);
             }
@@ -127,7 +129,13 @@ impl FrontierSet {
 /// `robot_field` (computed over cells where `passable` holds) plus the move into the cell. A
 /// diagonal move needs both cells it cuts past passable (or `cell` itself), as in
 /// `grid::distance`, so the result equals a distance field that admits `cell` as a target.
-pub fn entry_distance(robot_field: &[u32], width: usize, height: usize, cell: usize, passable: impl Fn(usize) -> bool) -> u32 {
+pub fn entry_distance(
+    robot_field: &[u32],
+    width: usize,
+    height: usize,
+    cell: usize,
+    passable: impl Fn(usize) -> bool,
+) -> u32 {
     let (x, y) = ((cell % width) as i64, (cell / width) as i64);
     let open = |cx: i64, cy: i64| {
         let i = cy as usize * width + cx as usize;
@@ -166,18 +174,32 @@ impl SubgoalTracker {
     /// The subgoals of `partial` for a robot whose distance field `robot_field` was computed
     /// over the cells where `passable` holds. Groups none of whose cells can be entered are
     /// dropped. Order: by id.
-    pub fn update(&mut self, partial: &Grid<Cell>, robot_field: &[u32], passable: impl Fn(usize) -> bool) -> Vec<Subgoal> {
+    pub fn update(
+        &mut self,
+        partial: &Grid<Cell>,
+        robot_field: &[u32],
+        passable: impl Fn(usize) -> bool,
+    ) -> Vec<Subgoal> {
         let cells = frontier_cells(partial);
         self.update_with(partial, &cells, robot_field, passable)
     }
 
     /// Like [`update`](Self::update) with the frontier cells given (e.g. from a [`FrontierSet`]).
-    pub fn update_with(&mut self, partial: &Grid<Cell>, cells: &[usize], robot_field: &[u32], passable: impl Fn(usize) -> bool) -> Vec<Subgoal> {
+    pub fn update_with(
+        &mut self,
+        partial: &Grid<Cell>,
+        cells: &[usize],
+        robot_field: &[u32],
+        passable: impl Fn(usize) -> bool,
+    ) -> Vec<Subgoal> {
         let (w, h) = (partial.width(), partial.height());
         let groups = group(cells, w, h);
         let mut found: Vec<Subgoal> = Vec::new();
         for group in groups {
-            let mean = group.iter().fold(Vec2::ZERO, |acc, &c| acc + partial.center(c)) / group.len() as f32;
+            let mean = group
+                .iter()
+                .fold(Vec2::ZERO, |acc, &c| acc + partial.center(c))
+                / group.len() as f32;
             let mut best: Option<(f32, usize, u32)> = None;
             for &c in &group {
                 let d = entry_distance(robot_field, w, h, c, &passable);
@@ -190,7 +212,13 @@ impl SubgoalTracker {
                 }
             }
             if let Some((_, cell, robot_distance)) = best {
-                found.push(Subgoal { id: 0, cell, point: partial.center(cell), cells: group, robot_distance });
+                found.push(Subgoal {
+                    id: 0,
+                    cell,
+                    point: partial.center(cell),
+                    cells: group,
+                    robot_distance,
+                });
             }
         }
         self.assign_ids(&mut found);
@@ -266,7 +294,9 @@ pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
         let (x, y) = ((c % width) as i64, (c / width) as i64);
         (-r..=r)
             .flat_map(move |dy| (-r..=r).map(move |dx| (x + dx, y + dy)))
-            .filter(move |&(nx, ny)| nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height)
+            .filter(move |&(nx, ny)| {
+                nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height
+            })
             .map(move |(nx, ny)| ny as usize * width + nx as usize)
     };
     for &c in cells {
@@ -355,13 +385,18 @@ mod tests {
     use crate::grid::distance::DistanceMapper;
 
     fn grid(rows: &[&str]) -> Grid<Cell> {
-        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+            .collect();
         Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
     }
 
     fn open_field(g: &Grid<Cell>, from: usize) -> Vec<u32> {
         // (tests pass `|i| g[i].is_free()` as the passability to `update`)
-        DistanceMapper::new().distance_field(g.width(), g.height(), |i| g[i].is_free(), &[from]).to_vec()
+        DistanceMapper::new()
+            .distance_field(g.width(), g.height(), |i| g[i].is_free(), &[from])
+            .to_vec()
     }
 
     #[test]
@@ -383,12 +418,20 @@ mod tests {
         let at = |x: usize, y: usize| y * w + x;
         // A hallway's frontier (x = 8, y = 0..6) ends two cells from a door's (y = 7, x = 2..7):
         // two frontiers. A 2-cell fragment (x = 10, y = 2..4) one cell off the first joins it.
-        let mut cells: Vec<usize> = (0..6).map(|y| at(8, y)).chain((2..7).map(|x| at(x, 7))).chain([at(10, 2), at(10, 3)]).collect();
+        let mut cells: Vec<usize> = (0..6)
+            .map(|y| at(8, y))
+            .chain((2..7).map(|x| at(x, 7)))
+            .chain([at(10, 2), at(10, 3)])
+            .collect();
         cells.sort_unstable();
         let groups = group(&cells, w, 10);
         assert_eq!(groups.len(), 2, "{groups:?}");
         let hallway = groups.iter().find(|g| g.contains(&at(8, 0))).unwrap();
-        assert!(hallway.contains(&at(10, 2)) && hallway.contains(&at(10, 3)) && !hallway.contains(&at(6, 7)));
+        assert!(
+            hallway.contains(&at(10, 2))
+                && hallway.contains(&at(10, 3))
+                && !hallway.contains(&at(6, 7))
+        );
         assert_eq!(hallway.len(), 8);
     }
 
@@ -400,7 +443,10 @@ mod tests {
         let field = open_field(&g, g.index(3, 2).unwrap());
         let subgoals = SubgoalTracker::new().update(&g, &field, |i| g[i].is_free());
         assert_eq!(subgoals.len(), 2, "{subgoals:?}");
-        assert!(subgoals.iter().all(|s| s.cells.len() == 2), "each end's two cells form one frontier");
+        assert!(
+            subgoals.iter().all(|s| s.cells.len() == 2),
+            "each end's two cells form one frontier"
+        );
     }
 
     #[test]
@@ -409,7 +455,9 @@ mod tests {
         let g = grid(&["#######", "#..#.?#", "#######"]);
         let field = open_field(&g, g.index(1, 1).unwrap());
         assert_eq!(frontier_cells(&g), vec![g.index(5, 1).unwrap()]);
-        assert!(SubgoalTracker::new().update(&g, &field, |i| g[i].is_free()).is_empty());
+        assert!(SubgoalTracker::new()
+            .update(&g, &field, |i| g[i].is_free())
+            .is_empty());
     }
 
     #[test]
@@ -419,11 +467,19 @@ mod tests {
         use crate::sim::SimConfig;
         use crate::trial::Trial;
         for kind in EnvKind::SYNTHETIC {
-            let mut trial = Trial::new(kind.generate(1).unwrap(), PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            let mut trial = Trial::new(
+                kind.generate(1).unwrap(),
+                PlannerKind::Optimistic,
+                SimConfig::default(),
+            )
+            .unwrap();
             let mut set = FrontierSet::new();
             for _ in 0..60 {
                 let partial = trial.partial();
-                assert_eq!(set.update(&partial.grid, &partial.newly_revealed), frontier_cells(&partial.grid).as_slice());
+                assert_eq!(
+                    set.update(&partial.grid, &partial.newly_revealed),
+                    frontier_cells(&partial.grid).as_slice()
+                );
                 trial.step();
             }
         }
@@ -433,16 +489,22 @@ mod tests {
     fn ids_persist_while_the_frontier_persists() {
         let mut tracker = SubgoalTracker::new();
         let a = grid(&["#########", "#....????", "#....????", "#########"]);
-        let first = tracker.update(&a, &open_field(&a, a.index(1, 1).unwrap()), |i| a[i].is_free());
+        let first = tracker.update(&a, &open_field(&a, a.index(1, 1).unwrap()), |i| {
+            a[i].is_free()
+        });
         // The robot saw one column further: the frontier moved by one cell.
         let b = grid(&["#########", "#.....???", "#.....???", "#########"]);
-        let second = tracker.update(&b, &open_field(&b, b.index(1, 1).unwrap()), |i| b[i].is_free());
+        let second = tracker.update(&b, &open_field(&b, b.index(1, 1).unwrap()), |i| {
+            b[i].is_free()
+        });
         assert_eq!(first.len(), 1);
         assert_eq!(second.len(), 1);
         assert_eq!(first[0].id, second[0].id);
         // A new, separate frontier gets a new id.
         let c = grid(&["##?######", "#.....???", "#.....???", "#########"]);
-        let third = tracker.update(&c, &open_field(&c, c.index(1, 1).unwrap()), |i| c[i].is_free());
+        let third = tracker.update(&c, &open_field(&c, c.index(1, 1).unwrap()), |i| {
+            c[i].is_free()
+        });
         assert_eq!(third.len(), 2);
         assert!(third.iter().any(|s| s.id == first[0].id));
         assert!(third.iter().any(|s| s.id != first[0].id));

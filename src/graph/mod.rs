@@ -118,7 +118,14 @@ impl Graph {
             .map(|(n, d)| {
                 let [red_or_room, blue, other] = class_one_hot(n.class);
                 let flag = |k| if n.kind == k { 1.0 } else { 0.0 };
-                [red_or_room, blue, other, d as f32 / DEGREE_SCALE, flag(NodeKind::Subgoal), flag(NodeKind::Goal)]
+                [
+                    red_or_room,
+                    blue,
+                    other,
+                    d as f32 / DEGREE_SCALE,
+                    flag(NodeKind::Subgoal),
+                    flag(NodeKind::Goal),
+                ]
             })
             .collect()
     }
@@ -128,7 +135,17 @@ impl Graph {
         self.node_features()
             .into_iter()
             .zip(&self.nodes)
-            .map(|(f, n)| [f[0], f[1], f[2], f[3], f[4], f[5], n.goal_distance / EDGE_SCALE])
+            .map(|(f, n)| {
+                [
+                    f[0],
+                    f[1],
+                    f[2],
+                    f[3],
+                    f[4],
+                    f[5],
+                    n.goal_distance / EDGE_SCALE,
+                ]
+            })
             .collect()
     }
 
@@ -164,20 +181,42 @@ pub fn build(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2) -> Graph {
 }
 
 /// [`build`] with the frontier cells of `partial` (any order) given, as LSP keeps them.
-pub fn build_with_frontier(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2, frontier: &[usize]) -> Graph {
+pub fn build_with_frontier(
+    partial: &Grid<Cell>,
+    subgoals: &[Subgoal],
+    goal: Vec2,
+    frontier: &[usize],
+) -> Graph {
     // Goal distances searched only until every node is settled (exact there, as a full field).
     build_from_parts(partial, subgoals, goal, frontier, |goal_cell, targets| {
         let mut mapper = DistanceMapper::new();
-        let field = mapper.distance_field_until(partial.width(), partial.height(), |i| partial[i] != Cell::Wall, &[goal_cell], targets);
+        let field = mapper.distance_field_until(
+            partial.width(),
+            partial.height(),
+            |i| partial[i] != Cell::Wall,
+            &[goal_cell],
+            targets,
+        );
         targets.iter().map(|&t| field[t]).collect()
     })
 }
 
 /// [`build_with_frontier`] for a robot's successive maps: `goal_field` keeps the goal-distance
 /// field between calls and only repairs it where new walls cut paths. Same graph.
-pub fn build_reusing(partial: &Grid<Cell>, subgoals: &[Subgoal], goal: Vec2, frontier: &[usize], goal_field: &mut IncrementalField) -> Graph {
+pub fn build_reusing(
+    partial: &Grid<Cell>,
+    subgoals: &[Subgoal],
+    goal: Vec2,
+    frontier: &[usize],
+    goal_field: &mut IncrementalField,
+) -> Graph {
     build_from_parts(partial, subgoals, goal, frontier, |goal_cell, targets| {
-        let field = goal_field.field(partial.width(), partial.height(), |i| partial[i] != Cell::Wall, goal_cell);
+        let field = goal_field.field(
+            partial.width(),
+            partial.height(),
+            |i| partial[i] != Cell::Wall,
+            goal_cell,
+        );
         targets.iter().map(|&t| field[t]).collect()
     })
 }
@@ -193,27 +232,58 @@ fn build_from_parts(
 ) -> Graph {
     let w = partial.width();
     let skeleton = skeleton_of(partial, subgoals, frontier);
-    let mut builder = Builder { partial, w, nodes: Vec::new(), edges: Vec::new() };
+    let mut builder = Builder {
+        partial,
+        w,
+        nodes: Vec::new(),
+        edges: Vec::new(),
+    };
     builder.structural(&skeleton);
     builder.attach_subgoals(subgoals);
     builder.prune();
     let mut graph = builder.finish();
     let goal_cell = partial.index_of_point(goal);
-    let node_cells: Vec<Option<usize>> = graph.nodes.iter().map(|n| partial.index_of_point(n.position)).collect();
+    let node_cells: Vec<Option<usize>> = graph
+        .nodes
+        .iter()
+        .map(|n| partial.index_of_point(n.position))
+        .collect();
     let targets: Vec<usize> = node_cells.iter().flatten().copied().collect();
-    let mut distances = goal_cell.map(|g| goal_distances(g, &targets)).unwrap_or_default().into_iter();
+    let mut distances = goal_cell
+        .map(|g| goal_distances(g, &targets))
+        .unwrap_or_default()
+        .into_iter();
     for (node, cell) in graph.nodes.iter_mut().zip(node_cells) {
         let d = cell.and_then(|_| distances.next()).unwrap_or(UNREACHABLE);
-        node.goal_distance = if d == UNREACHABLE { node.position.distance(goal) } else { to_cells(d) as f32 };
+        node.goal_distance = if d == UNREACHABLE {
+            node.position.distance(goal)
+        } else {
+            to_cells(d) as f32
+        };
     }
     let goal_index = graph.nodes.len();
     let goal_class = goal_cell.and_then(|c| match partial[c] {
         Cell::Free(k) => Some(k),
         _ => None,
     });
-    let goal_edges: Vec<Edge> = graph.nodes.iter().enumerate().map(|(i, n)| Edge { a: i, b: goal_index, length: n.goal_distance }).collect();
+    let goal_edges: Vec<Edge> = graph
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| Edge {
+            a: i,
+            b: goal_index,
+            length: n.goal_distance,
+        })
+        .collect();
     graph.edges.extend(goal_edges);
-    graph.nodes.push(Node { position: goal, kind: NodeKind::Goal, class: goal_class, subgoal_id: None, goal_distance: 0.0 });
+    graph.nodes.push(Node {
+        position: goal,
+        kind: NodeKind::Goal,
+        class: goal_class,
+        subgoal_id: None,
+        goal_distance: 0.0,
+    });
     graph
 }
 
@@ -223,7 +293,10 @@ fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -
     // The bounding box of known cells, row by row.
     let (mut x0, mut y0, mut x1, mut y1) = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
     for (y, row) in partial.cells().chunks_exact(w.max(1)).enumerate() {
-        if let (Some(first), Some(last)) = (row.iter().position(|c| c.is_known()), row.iter().rposition(|c| c.is_known())) {
+        if let (Some(first), Some(last)) = (
+            row.iter().position(|c| c.is_known()),
+            row.iter().rposition(|c| c.is_known()),
+        ) {
             x0 = x0.min(first as i64);
             x1 = x1.max(last as i64);
             y0 = y0.min(y as i64);
@@ -235,7 +308,10 @@ fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -
         return skeleton;
     }
     let (x0, y0) = ((x0 - MARGIN).max(0) as usize, (y0 - MARGIN).max(0) as usize);
-    let (x1, y1) = ((x1 + MARGIN).min(w as i64 - 1) as usize, (y1 + MARGIN).min(h as i64 - 1) as usize);
+    let (x1, y1) = (
+        (x1 + MARGIN).min(w as i64 - 1) as usize,
+        (y1 + MARGIN).min(h as i64 - 1) as usize,
+    );
     let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
     let mut is_frontier = vec![false; w * h];
     for &c in frontier {
@@ -284,8 +360,24 @@ impl Builder<'_> {
 
     fn crossings(&self, skeleton: &[bool], i: usize) -> usize {
         let (x, y) = ((i % self.w) as i64, (i / self.w) as i64);
-        const RING: [(i64, i64); 8] = [(0, -1), (1, -1), (1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1)];
-        let on: Vec<bool> = RING.iter().map(|&(dx, dy)| self.partial.index(x + dx, y + dy).is_some_and(|n| skeleton[n])).collect();
+        const RING: [(i64, i64); 8] = [
+            (0, -1),
+            (1, -1),
+            (1, 0),
+            (1, 1),
+            (0, 1),
+            (-1, 1),
+            (-1, 0),
+            (-1, -1),
+        ];
+        let on: Vec<bool> = RING
+            .iter()
+            .map(|&(dx, dy)| {
+                self.partial
+                    .index(x + dx, y + dy)
+                    .is_some_and(|n| skeleton[n])
+            })
+            .collect();
         (0..8).filter(|&k| !on[k] && on[(k + 1) % 8]).count()
     }
 
@@ -305,7 +397,13 @@ impl Builder<'_> {
 
     fn add_node(&mut self, position: Vec2, kind: NodeKind, subgoal_id: Option<u32>) -> usize {
         let class = self.class_near(position);
-        self.nodes.push(Node { position, kind, class, subgoal_id, goal_distance: 0.0 });
+        self.nodes.push(Node {
+            position,
+            kind,
+            class,
+            subgoal_id,
+            goal_distance: 0.0,
+        });
         self.nodes.len() - 1
     }
 
@@ -328,7 +426,10 @@ impl Builder<'_> {
         let pixels: Vec<usize> = (0..n).filter(|&i| skeleton[i]).collect();
         // Branches meeting at a pixel: 0→1 transitions around its 8-neighbourhood (the crossing
         // number), which unlike a neighbour count is not fooled by staircase corners.
-        let degree: Vec<usize> = pixels.iter().map(|&i| self.crossings(skeleton, i)).collect();
+        let degree: Vec<usize> = pixels
+            .iter()
+            .map(|&i| self.crossings(skeleton, i))
+            .collect();
         // Junction clusters.
         for (k, &p) in pixels.iter().enumerate() {
             if degree[k] < 3 || node_of[p] != usize::MAX {
@@ -346,7 +447,10 @@ impl Builder<'_> {
                     }
                 }
             }
-            let centre = members.iter().fold(Vec2::ZERO, |a, &m| a + self.partial.center(m)) / members.len() as f32;
+            let centre = members
+                .iter()
+                .fold(Vec2::ZERO, |a, &m| a + self.partial.center(m))
+                / members.len() as f32;
             let id = self.add_node(centre, NodeKind::Structural, None);
             for m in members {
                 node_of[m] = id;
@@ -359,7 +463,11 @@ impl Builder<'_> {
         }
         let mut visited = vec![false; n];
         let trace_from = |builder: &mut Self, node_of: &mut Vec<usize>, visited: &mut Vec<bool>| {
-            let node_pixels: Vec<usize> = pixels.iter().copied().filter(|&p| node_of[p] < usize::MAX - 1).collect();
+            let node_pixels: Vec<usize> = pixels
+                .iter()
+                .copied()
+                .filter(|&p| node_of[p] < usize::MAX - 1)
+                .collect();
             for p in node_pixels {
                 for q in builder.neighbours(skeleton, p) {
                     if node_of[q] == node_of[p] || visited[q] {
@@ -381,9 +489,22 @@ impl Builder<'_> {
     }
 
     /// Walks a branch from node pixel `start` through `next` to the next node pixel.
-    fn trace(&mut self, skeleton: &[bool], node_of: &mut [usize], visited: &mut [bool], start: usize, next: usize) {
+    fn trace(
+        &mut self,
+        skeleton: &[bool],
+        node_of: &mut [usize],
+        visited: &mut [bool],
+        start: usize,
+        next: usize,
+    ) {
         let from = node_of[start];
-        let step = |a: usize, b: usize, w: usize| if a % w != b % w && a / w != b / w { std::f32::consts::SQRT_2 } else { 1.0 };
+        let step = |a: usize, b: usize, w: usize| {
+            if a % w != b % w && a / w != b / w {
+                std::f32::consts::SQRT_2
+            } else {
+                1.0
+            }
+        };
         let mut length = step(start, next, self.w);
         let (mut prev, mut cur) = (start, next);
         let mut path = vec![];
@@ -414,14 +535,21 @@ impl Builder<'_> {
                 .into_iter()
                 .filter(|&q| {
                     q != prev
-                        && if node_of[q] < usize::MAX - 1 { node_of[q] != from || path.len() >= 2 } else { !visited[q] }
+                        && if node_of[q] < usize::MAX - 1 {
+                            node_of[q] != from || path.len() >= 2
+                        } else {
+                            !visited[q]
+                        }
                 })
                 .collect();
             // Prefer a node pixel, then a straight move.
-            let pick = options
-                .iter()
-                .copied()
-                .min_by_key(|&q| (node_of[q] >= usize::MAX - 1, (step(cur, q, self.w) * 10.0) as u32, q));
+            let pick = options.iter().copied().min_by_key(|&q| {
+                (
+                    node_of[q] >= usize::MAX - 1,
+                    (step(cur, q, self.w) * 10.0) as u32,
+                    q,
+                )
+            });
             let Some(q) = pick else { return };
             length += step(cur, q, self.w);
             prev = cur;
@@ -437,7 +565,12 @@ impl Builder<'_> {
                 .iter()
                 .copied()
                 .filter(|&i| self.nodes[i].kind == NodeKind::Structural)
-                .min_by(|&a, &b| self.nodes[a].position.distance(s.point).total_cmp(&self.nodes[b].position.distance(s.point)));
+                .min_by(|&a, &b| {
+                    self.nodes[a]
+                        .position
+                        .distance(s.point)
+                        .total_cmp(&self.nodes[b].position.distance(s.point))
+                });
             match nearest {
                 Some(i) if self.nodes[i].position.distance(s.point) <= 1.5 => {
                     self.nodes[i].kind = NodeKind::Subgoal;
@@ -460,18 +593,30 @@ impl Builder<'_> {
     /// Step 4's pruning: dead-end stubs and pass-through nodes right next to subgoals.
     fn prune(&mut self) {
         let near_subgoal = |nodes: &[Node], i: usize| {
-            nodes.iter().any(|n| n.kind == NodeKind::Subgoal && n.position.distance(nodes[i].position) <= PRUNE_RADIUS)
+            nodes.iter().any(|n| {
+                n.kind == NodeKind::Subgoal
+                    && n.position.distance(nodes[i].position) <= PRUNE_RADIUS
+            })
         };
         let mut removed = vec![false; self.nodes.len()];
         loop {
             let mut changed = false;
             for i in 0..self.nodes.len() {
-                if removed[i] || self.nodes[i].kind != NodeKind::Structural || !near_subgoal(&self.nodes, i) {
+                if removed[i]
+                    || self.nodes[i].kind != NodeKind::Structural
+                    || !near_subgoal(&self.nodes, i)
+                {
                     continue;
                 }
-                let incident: Vec<usize> = (0..self.edges.len()).filter(|&e| self.edges[e].a == i || self.edges[e].b == i).collect();
+                let incident: Vec<usize> = (0..self.edges.len())
+                    .filter(|&e| self.edges[e].a == i || self.edges[e].b == i)
+                    .collect();
                 if incident.len() == 1 {
-                    let other = if self.edges[incident[0]].a == i { self.edges[incident[0]].b } else { self.edges[incident[0]].a };
+                    let other = if self.edges[incident[0]].a == i {
+                        self.edges[incident[0]].b
+                    } else {
+                        self.edges[incident[0]].a
+                    };
                     if self.nodes[other].kind == NodeKind::Subgoal {
                         continue; // the subgoal's own link
                     }
@@ -513,21 +658,31 @@ impl Builder<'_> {
     }
 
     fn finish(self) -> Graph {
-        Graph { nodes: self.nodes, edges: self.edges }
+        Graph {
+            nodes: self.nodes,
+            edges: self.edges,
+        }
     }
 }
 
 /// The subgoals and graph of an observation, for callers without an LSP planner (data
 /// generation, rendering): subgoals from the frontier of `partial` as seen from `robot`, walls
 /// inflated by `radius` cells for reachability.
-pub fn observe(partial: &Grid<Cell>, robot: Vec2, goal: Vec2, radius: f32) -> (Vec<Subgoal>, Graph) {
+pub fn observe(
+    partial: &Grid<Cell>,
+    robot: Vec2,
+    goal: Vec2,
+    radius: f32,
+) -> (Vec<Subgoal>, Graph) {
     let (w, h) = (partial.width(), partial.height());
     let inflation = crate::grid::inflate::Inflation::of(w, h, radius, |i| partial[i] == Cell::Wall);
     let known = |i: usize| partial[i].is_free() && !inflation.is_blocked(i);
     let Some(robot_cell) = partial.index_of_point(robot) else {
         return (Vec::new(), build(partial, &[], goal));
     };
-    let field = DistanceMapper::new().distance_field(w, h, known, &[robot_cell]).to_vec();
+    let field = DistanceMapper::new()
+        .distance_field(w, h, known, &[robot_cell])
+        .to_vec();
     let subgoals = crate::frontier::SubgoalTracker::new().update(partial, &field, known);
     let graph = build(partial, &subgoals, goal);
     (subgoals, graph)
@@ -539,14 +694,20 @@ mod tests {
     use crate::env::map_json::char_cell;
 
     fn grid(rows: &[&str]) -> Grid<Cell> {
-        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+            .collect();
         Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
     }
 
     fn of(rows: &[&str], goal: Vec2) -> (Vec<Subgoal>, Graph) {
         let g = grid(rows);
         // Robot in the first free cell; radius 0.5 so 3-wide corridors stay open.
-        let robot = (0..g.len()).find(|&i| g[i].is_free()).map(|i| g.center(i)).unwrap();
+        let robot = (0..g.len())
+            .find(|&i| g[i].is_free())
+            .map(|i| g.center(i))
+            .unwrap();
         observe(&g, robot, goal, 0.5)
     }
 
@@ -573,17 +734,39 @@ mod tests {
         assert_eq!(kinds(&graph, NodeKind::Structural), 4, "{:#?}", graph.nodes);
         assert_eq!(kinds(&graph, NodeKind::Goal), 1);
         let degree = graph.degrees();
-        let mut structural: Vec<usize> = (0..graph.nodes.len()).filter(|&i| graph.nodes[i].kind == NodeKind::Structural).map(|i| degree[i]).collect();
+        let mut structural: Vec<usize> = (0..graph.nodes.len())
+            .filter(|&i| graph.nodes[i].kind == NodeKind::Structural)
+            .map(|i| degree[i])
+            .collect();
         structural.sort();
         assert_eq!(structural, vec![1, 1, 1, 3]);
         // Skeleton edges (not the goal's) sum to about the arms' lengths: 2 × 7 + 5.
         let goal = graph.goal_node();
-        let total: f32 = graph.edges.iter().filter(|e| e.a != goal && e.b != goal).map(|e| e.length).sum();
+        let total: f32 = graph
+            .edges
+            .iter()
+            .filter(|e| e.a != goal && e.b != goal)
+            .map(|e| e.length)
+            .sum();
         assert!((14.0..=21.0).contains(&total), "{total}");
         // The goal node joins every other node; both directions are exported.
-        assert_eq!(graph.edges.iter().filter(|e| e.b == goal || e.a == goal).count(), graph.nodes.len() - 1);
+        assert_eq!(
+            graph
+                .edges
+                .iter()
+                .filter(|e| e.b == goal || e.a == goal)
+                .count(),
+            graph.nodes.len() - 1
+        );
         let (s, t, f) = graph.directed_edges();
-        assert_eq!((s.len(), t.len(), f.len()), (2 * graph.edges.len(), 2 * graph.edges.len(), 2 * graph.edges.len()));
+        assert_eq!(
+            (s.len(), t.len(), f.len()),
+            (
+                2 * graph.edges.len(),
+                2 * graph.edges.len(),
+                2 * graph.edges.len()
+            )
+        );
     }
 
     #[test]
@@ -601,12 +784,20 @@ mod tests {
         ];
         let (_, graph) = of(&rows, Vec2::new(1.5, 1.5));
         let goal = graph.goal_node();
-        let skeleton_edges: Vec<&Edge> = graph.edges.iter().filter(|e| e.a != goal && e.b != goal).collect();
+        let skeleton_edges: Vec<&Edge> = graph
+            .edges
+            .iter()
+            .filter(|e| e.a != goal && e.b != goal)
+            .collect();
         let structural = kinds(&graph, NodeKind::Structural);
         assert!(structural >= 3, "{structural}");
         // A cycle: as many edges as nodes, every node of degree 2.
         assert_eq!(skeleton_edges.len(), structural);
-        assert!(graph.degrees()[..goal].iter().all(|&d| d == 2), "{:?}", graph.degrees());
+        assert!(
+            graph.degrees()[..goal].iter().all(|&d| d == 2),
+            "{:?}",
+            graph.degrees()
+        );
         let perimeter: f32 = skeleton_edges.iter().map(|e| e.length).sum();
         assert!((18.0..=32.0).contains(&perimeter), "{perimeter}");
     }
@@ -614,17 +805,35 @@ mod tests {
     #[test]
     fn a_dead_end_and_a_frontier() {
         // A corridor open to unknown space on the right: a dead end on the left, a subgoal right.
-        let rows = ["##############?", "#.............?", "#.............?", "#.............?", "##############?"];
+        let rows = [
+            "##############?",
+            "#.............?",
+            "#.............?",
+            "#.............?",
+            "##############?",
+        ];
         let (subgoals, graph) = of(&rows, Vec2::new(14.5, 2.5));
         assert_eq!(subgoals.len(), 1);
         assert_eq!(kinds(&graph, NodeKind::Subgoal), 1, "{:#?}", graph.nodes);
         assert_eq!(kinds(&graph, NodeKind::Structural), 1, "{:#?}", graph.nodes);
         let goal = graph.goal_node();
-        let skeleton_edges: Vec<&Edge> = graph.edges.iter().filter(|e| e.a != goal && e.b != goal).collect();
+        let skeleton_edges: Vec<&Edge> = graph
+            .edges
+            .iter()
+            .filter(|e| e.a != goal && e.b != goal)
+            .collect();
         assert_eq!(skeleton_edges.len(), 1);
-        assert!((9.0..=14.0).contains(&skeleton_edges[0].length), "{}", skeleton_edges[0].length);
+        assert!(
+            (9.0..=14.0).contains(&skeleton_edges[0].length),
+            "{}",
+            skeleton_edges[0].length
+        );
         let features = graph.node_features();
-        let subgoal = graph.nodes.iter().position(|n| n.kind == NodeKind::Subgoal).unwrap();
+        let subgoal = graph
+            .nodes
+            .iter()
+            .position(|n| n.kind == NodeKind::Subgoal)
+            .unwrap();
         assert_eq!(features[subgoal], [0.0, 0.0, 1.0, 0.25, 1.0, 0.0]);
         assert_eq!(features[goal][5], 1.0);
         assert_eq!(graph.nodes[subgoal].subgoal_id, Some(subgoals[0].id));
@@ -632,37 +841,79 @@ mod tests {
 
     #[test]
     fn two_frontiers_are_joined_and_colours_are_observed() {
-        let rows = ["?#############?", "?......RRRRRRR?", "?......RRRRRRR?", "?......RRRRRRR?", "?#############?"];
+        let rows = [
+            "?#############?",
+            "?......RRRRRRR?",
+            "?......RRRRRRR?",
+            "?......RRRRRRR?",
+            "?#############?",
+        ];
         let (subgoals, graph) = of(&rows, Vec2::new(14.5, 2.5));
         assert_eq!(subgoals.len(), 2);
         assert_eq!(kinds(&graph, NodeKind::Subgoal), 2, "{:#?}", graph.nodes);
         assert_eq!(kinds(&graph, NodeKind::Structural), 0, "{:#?}", graph.nodes);
         let goal = graph.goal_node();
-        let skeleton_edges: Vec<&Edge> = graph.edges.iter().filter(|e| e.a != goal && e.b != goal).collect();
+        let skeleton_edges: Vec<&Edge> = graph
+            .edges
+            .iter()
+            .filter(|e| e.a != goal && e.b != goal)
+            .collect();
         assert_eq!(skeleton_edges.len(), 1);
         let features = graph.node_features();
-        let red: Vec<bool> = graph.nodes[..goal].iter().zip(&features).map(|(_, f)| f[0] == 1.0).collect();
-        assert_eq!(red.iter().filter(|&&r| r).count(), 1, "the right subgoal sees red");
+        let red: Vec<bool> = graph.nodes[..goal]
+            .iter()
+            .zip(&features)
+            .map(|(_, f)| f[0] == 1.0)
+            .collect();
+        assert_eq!(
+            red.iter().filter(|&&r| r).count(),
+            1,
+            "the right subgoal sees red"
+        );
         // LSP-Local's extra input: the right subgoal is next to the goal.
         let local = graph.local_features();
-        let right = graph.nodes.iter().position(|n| n.kind == NodeKind::Subgoal && n.position.x > 7.0).unwrap();
+        let right = graph
+            .nodes
+            .iter()
+            .position(|n| n.kind == NodeKind::Subgoal && n.position.x > 7.0)
+            .unwrap();
         assert!(local[right][6] < 0.02, "{:?}", local[right]);
     }
 
     #[test]
     fn rooms_and_hallways_are_told_apart() {
         // A hallway (left) opening into a room (right): frontiers at both ends.
-        let rows = ["?#############?", "?......rrrrrrr?", "?......rrrrrrr?", "?......rrrrrrr?", "?#############?"];
+        let rows = [
+            "?#############?",
+            "?......rrrrrrr?",
+            "?......rrrrrrr?",
+            "?......rrrrrrr?",
+            "?#############?",
+        ];
         let (_, graph) = of(&rows, Vec2::new(14.5, 2.5));
         let features = graph.node_features();
         let subgoal_class = |right: bool| {
-            let i = graph.nodes.iter().position(|n| n.kind == NodeKind::Subgoal && (n.position.x > 7.0) == right).unwrap();
+            let i = graph
+                .nodes
+                .iter()
+                .position(|n| n.kind == NodeKind::Subgoal && (n.position.x > 7.0) == right)
+                .unwrap();
             [features[i][0], features[i][1], features[i][2]]
         };
         assert_eq!(subgoal_class(true), [1.0, 0.0, 0.0], "the room's frontier");
-        assert_eq!(subgoal_class(false), [0.0, 0.0, 1.0], "the hallway's frontier");
-        assert_eq!(class_one_hot(Some(SemanticClass::Room)), class_one_hot(Some(SemanticClass::Red)));
-        assert_ne!(class_one_hot(Some(SemanticClass::Room)), class_one_hot(Some(SemanticClass::Hallway)));
+        assert_eq!(
+            subgoal_class(false),
+            [0.0, 0.0, 1.0],
+            "the hallway's frontier"
+        );
+        assert_eq!(
+            class_one_hot(Some(SemanticClass::Room)),
+            class_one_hot(Some(SemanticClass::Red))
+        );
+        assert_ne!(
+            class_one_hot(Some(SemanticClass::Room)),
+            class_one_hot(Some(SemanticClass::Hallway))
+        );
     }
 
     #[test]
@@ -675,13 +926,20 @@ mod tests {
         for seed in [2, 5] {
             let world = crate::env::jintersection::generate(seed);
             let goal = world.goal;
-            let mut trial = Trial::new(world, PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            let mut trial =
+                Trial::new(world, PlannerKind::Optimistic, SimConfig::default()).unwrap();
             let mut kept = IncrementalField::new();
             let mut steps = 0;
             while !trial.stats().done {
                 let partial = &trial.partial().grid;
                 let (subgoals, fresh) = observe(partial, trial.pose().position, goal, 2.0);
-                let repaired = build_reusing(partial, &subgoals, goal, &frontier_cells(partial), &mut kept);
+                let repaired = build_reusing(
+                    partial,
+                    &subgoals,
+                    goal,
+                    &frontier_cells(partial),
+                    &mut kept,
+                );
                 assert_eq!(repaired, fresh, "seed {seed}, step {steps}");
                 trial.step();
                 steps += 1;

@@ -33,7 +33,18 @@ pub fn thin(mask: &mut [bool], width: usize, height: usize) {
     // boundary at the start, then the foreground neighbours of every pixel removed since the
     // list was last tested. Same result as testing every pixel, in time proportional to the
     // pixels removed rather than the area per iteration.
-    let neighbours = |i: usize| [i - width - 1, i - width, i - width + 1, i - 1, i + 1, i + width - 1, i + width, i + width + 1];
+    let neighbours = |i: usize| {
+        [
+            i - width - 1,
+            i - width,
+            i - width + 1,
+            i - 1,
+            i + 1,
+            i + width - 1,
+            i + width,
+            i + width + 1,
+        ]
+    };
     let mut boundary = Vec::new();
     for y in 1..height - 1 {
         for i in y * width + 1..(y + 1) * width - 1 {
@@ -144,7 +155,13 @@ mod tests {
     use super::*;
 
     fn from_rows(rows: &[&str]) -> (Vec<bool>, usize, usize) {
-        (rows.iter().flat_map(|r| r.chars().map(|c| c == '#')).collect(), rows[0].len(), rows.len())
+        (
+            rows.iter()
+                .flat_map(|r| r.chars().map(|c| c == '#'))
+                .collect(),
+            rows[0].len(),
+            rows.len(),
+        )
     }
 
     fn components(mask: &[bool], w: usize, h: usize) -> usize {
@@ -179,11 +196,24 @@ mod tests {
     /// The Zhang–Suen test written out as published, pixel by pixel (independent of the table).
     fn deletable_reference(mask: &[bool], w: usize, i: usize, pass: usize) -> bool {
         // P2..P9 clockwise from north.
-        let p = [mask[i - w], mask[i - w + 1], mask[i + 1], mask[i + w + 1], mask[i + w], mask[i + w - 1], mask[i - 1], mask[i - w - 1]];
+        let p = [
+            mask[i - w],
+            mask[i - w + 1],
+            mask[i + 1],
+            mask[i + w + 1],
+            mask[i + w],
+            mask[i + w - 1],
+            mask[i - 1],
+            mask[i - w - 1],
+        ];
         let b = p.iter().filter(|&&v| v).count();
         let a = (0..8).filter(|&k| !p[k] && p[(k + 1) % 8]).count();
         let (p2, p4, p6, p8) = (p[0], p[2], p[4], p[6]);
-        let side = if pass == 0 { !(p2 && p4 && p6) && !(p4 && p6 && p8) } else { !(p2 && p4 && p8) && !(p2 && p6 && p8) };
+        let side = if pass == 0 {
+            !(p2 && p4 && p6) && !(p4 && p6 && p8)
+        } else {
+            !(p2 && p4 && p8) && !(p2 && p6 && p8)
+        };
         (2..=6).contains(&b) && a == 1 && side
     }
 
@@ -197,7 +227,9 @@ mod tests {
         loop {
             let mut changed = false;
             for pass in 0..2 {
-                let remove: Vec<usize> = (0..w * h).filter(|&i| mask[i] && deletable_reference(mask, w, i, pass)).collect();
+                let remove: Vec<usize> = (0..w * h)
+                    .filter(|&i| mask[i] && deletable_reference(mask, w, i, pass))
+                    .collect();
                 remove.iter().for_each(|&i| mask[i] = false);
                 changed |= !remove.is_empty();
             }
@@ -212,7 +244,9 @@ mod tests {
         // Random blobs of varied density on varied grids (a fixed LCG, so the test is stable).
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut next = move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 33) as u32
         };
         for case in 0..300 {
@@ -222,7 +256,10 @@ mod tests {
             let mut mask = vec![false; w * h];
             for _ in 0..1 + next() % 6 {
                 let (x0, y0) = ((next() as usize) % w, (next() as usize) % h);
-                let (x1, y1) = ((x0 + (next() as usize) % w).min(w - 1), (y0 + (next() as usize) % h).min(h - 1));
+                let (x1, y1) = (
+                    (x0 + (next() as usize) % w).min(w - 1),
+                    (y0 + (next() as usize) % h).min(h - 1),
+                );
                 for y in y0..=y1 {
                     for x in x0..=x1 {
                         mask[y * w + x] = next() % 100 < density;
@@ -256,7 +293,19 @@ mod tests {
         // Each pixel of a ring skeleton has exactly 2 skeleton neighbours in 4-connectivity terms
         // or forms a closed curve: no pixel is an end point (exactly one 8-neighbour).
         for i in (0..w * h).filter(|&i| mask[i]) {
-            let n = [i - w - 1, i - w, i - w + 1, i - 1, i + 1, i + w - 1, i + w, i + w + 1].iter().filter(|&&j| mask[j]).count();
+            let n = [
+                i - w - 1,
+                i - w,
+                i - w + 1,
+                i - 1,
+                i + 1,
+                i + w - 1,
+                i + w,
+                i + w + 1,
+            ]
+            .iter()
+            .filter(|&&j| mask[j])
+            .count();
             assert!(n >= 2, "ring skeleton pixel {:?} is an end", (i % w, i / w));
         }
     }
@@ -284,11 +333,16 @@ mod tests {
         for y in 0..h - 1 {
             for x in 0..w - 1 {
                 let i = y * w + x;
-                assert!(!(mask[i] && mask[i + 1] && mask[i + w] && mask[i + w + 1]), "thick at {x},{y}");
+                assert!(
+                    !(mask[i] && mask[i + 1] && mask[i + w] && mask[i + w + 1]),
+                    "thick at {x},{y}"
+                );
             }
         }
         // The four arms survive: the skeleton reaches within 2 pixels of each arm's end.
-        let reach = |x0: usize, y0: usize| (0..w * h).any(|i| mask[i] && (i % w).abs_diff(x0) <= 2 && (i / w).abs_diff(y0) <= 2);
+        let reach = |x0: usize, y0: usize| {
+            (0..w * h).any(|i| mask[i] && (i % w).abs_diff(x0) <= 2 && (i / w).abs_diff(y0) <= 2)
+        };
         assert!(reach(6, 1) && reach(6, 11) && reach(1, 6) && reach(11, 6));
     }
 }

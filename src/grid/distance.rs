@@ -208,9 +208,19 @@ impl DistanceMapper {
                     }
                     let candidate = current + DIAGONAL;
                     // (1, 1), (-1, 1), (1, -1), (-1, -1) and the two straight cells each cuts past.
-                    let diagonal = [(cell + width + 1, 0, 2), (cell + width - 1, 1, 2), (cell - width + 1, 0, 3), (cell - width - 1, 1, 3)];
+                    let diagonal = [
+                        (cell + width + 1, 0, 2),
+                        (cell + width - 1, 1, 2),
+                        (cell - width + 1, 0, 3),
+                        (cell - width - 1, 1, 3),
+                    ];
                     for (next, a, b) in diagonal {
-                        if open[a] && open[b] && candidate < self.distance[next] && candidate <= limit && passable(next) {
+                        if open[a]
+                            && open[b]
+                            && candidate < self.distance[next]
+                            && candidate <= limit
+                            && passable(next)
+                        {
                             self.distance[next] = candidate;
                             self.buckets[candidate as usize % BUCKETS].push(next as u32);
                             queued += 1;
@@ -227,7 +237,11 @@ impl DistanceMapper {
                     if !passable(next) {
                         continue;
                     }
-                    if dx != 0 && dy != 0 && !(passable((cell as i64 + dx) as usize) && passable((cell as i64 + dy * width as i64) as usize)) {
+                    if dx != 0
+                        && dy != 0
+                        && !(passable((cell as i64 + dx) as usize)
+                            && passable((cell as i64 + dy * width as i64) as usize))
+                    {
                         continue;
                     }
                     let candidate = current + cost;
@@ -310,7 +324,12 @@ mod tests {
     use super::*;
 
     /// Brute-force reference: Bellman-Ford relaxation until nothing changes.
-    fn bellman_ford(width: usize, height: usize, passable: &dyn Fn(usize) -> bool, source: usize) -> Vec<u32> {
+    fn bellman_ford(
+        width: usize,
+        height: usize,
+        passable: &dyn Fn(usize) -> bool,
+        source: usize,
+    ) -> Vec<u32> {
         let n = width * height;
         let mut d = vec![UNREACHABLE; n];
         d[source] = 0;
@@ -330,7 +349,11 @@ mod tests {
                     if !passable(m) {
                         continue;
                     }
-                    if dx != 0 && dy != 0 && !(passable(y as usize * width + nx as usize) && passable(ny as usize * width + x as usize)) {
+                    if dx != 0
+                        && dy != 0
+                        && !(passable(y as usize * width + nx as usize)
+                            && passable(ny as usize * width + x as usize))
+                    {
                         continue;
                     }
                     if d[c] + cost < d[m] {
@@ -362,11 +385,19 @@ mod tests {
                 if d == UNREACHABLE || !passable(cell) {
                     continue;
                 }
-                let path = descend(&field, w, h, passable, cell).expect("reachable cell has a path");
-                let length: u32 = path.windows(2).map(|p| {
-                    let (a, b) = ((p[0] % w, p[0] / w), (p[1] % w, p[1] / w));
-                    if a.0 != b.0 && a.1 != b.1 { DIAGONAL } else { STRAIGHT }
-                }).sum();
+                let path =
+                    descend(&field, w, h, passable, cell).expect("reachable cell has a path");
+                let length: u32 = path
+                    .windows(2)
+                    .map(|p| {
+                        let (a, b) = ((p[0] % w, p[0] / w), (p[1] % w, p[1] / w));
+                        if a.0 != b.0 && a.1 != b.1 {
+                            DIAGONAL
+                        } else {
+                            STRAIGHT
+                        }
+                    })
+                    .sum();
                 assert_eq!(length, d);
                 assert_eq!(*path.last().unwrap(), source);
             }
@@ -389,14 +420,35 @@ mod tests {
             let density = rng.random_range(0.0..0.6);
             let walls: Vec<bool> = (0..w * h).map(|_| rng.random_bool(density)).collect();
             let passable = |i: usize| !walls[i];
-            let sources: Vec<usize> = (0..rng.random_range(1..3)).map(|_| rng.random_range(0..w * h)).collect();
-            let targets: Vec<usize> = (0..rng.random_range(0..4)).map(|_| rng.random_range(0..w * h + 2)).collect();
+            let sources: Vec<usize> = (0..rng.random_range(1..3))
+                .map(|_| rng.random_range(0..w * h))
+                .collect();
+            let targets: Vec<usize> = (0..rng.random_range(0..4))
+                .map(|_| rng.random_range(0..w * h + 2))
+                .collect();
             let limit = rng.random_range(0..20 * STRAIGHT);
             let mut fresh = DistanceMapper::new();
             let (got, expected) = match round % 3 {
-                0 => (reused.distance_field(w, h, passable, &sources).to_vec(), fresh.distance_field(w, h, passable, &sources).to_vec()),
-                1 => (reused.distance_field_within(w, h, passable, &sources, limit).to_vec(), fresh.distance_field_within(w, h, passable, &sources, limit).to_vec()),
-                _ => (reused.distance_field_until(w, h, passable, &sources, &targets).to_vec(), fresh.distance_field_until(w, h, passable, &sources, &targets).to_vec()),
+                0 => (
+                    reused.distance_field(w, h, passable, &sources).to_vec(),
+                    fresh.distance_field(w, h, passable, &sources).to_vec(),
+                ),
+                1 => (
+                    reused
+                        .distance_field_within(w, h, passable, &sources, limit)
+                        .to_vec(),
+                    fresh
+                        .distance_field_within(w, h, passable, &sources, limit)
+                        .to_vec(),
+                ),
+                _ => (
+                    reused
+                        .distance_field_until(w, h, passable, &sources, &targets)
+                        .to_vec(),
+                    fresh
+                        .distance_field_until(w, h, passable, &sources, &targets)
+                        .to_vec(),
+                ),
             };
             assert_eq!(got, expected, "round {round}, {w}×{h}");
         }
@@ -414,11 +466,16 @@ mod tests {
             let source = rng.random_range(0..w * h);
             let targets: Vec<usize> = (0..3).map(|_| rng.random_range(0..w * h)).collect();
             let exact = full.distance_field(w, h, passable, &[source]).to_vec();
-            let partial = early.distance_field_until(w, h, passable, &[source], &targets).to_vec();
+            let partial = early
+                .distance_field_until(w, h, passable, &[source], &targets)
+                .to_vec();
             for &t in &targets {
                 assert_eq!(partial[t], exact[t]);
                 if exact[t] != UNREACHABLE && passable(t) {
-                    assert_eq!(descend(&partial, w, h, passable, t), descend(&exact, w, h, passable, t));
+                    assert_eq!(
+                        descend(&partial, w, h, passable, t),
+                        descend(&exact, w, h, passable, t)
+                    );
                 }
             }
         }

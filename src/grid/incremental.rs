@@ -78,7 +78,11 @@ impl SeededQueue {
                 let &(key, _) = self.seeds.get(self.next_seed)?;
                 self.current = self.current.max(key);
             }
-            while let Some(&(key, cell)) = self.seeds.get(self.next_seed).filter(|s| s.0 == self.current) {
+            while let Some(&(key, cell)) = self
+                .seeds
+                .get(self.next_seed)
+                .filter(|s| s.0 == self.current)
+            {
                 self.buckets[key as usize % BUCKETS].push(cell);
                 self.queued += 1;
                 self.next_seed += 1;
@@ -94,11 +98,16 @@ impl SeededQueue {
 }
 
 /// The in-grid neighbours of `cell` as (neighbour, dx, dy, cost), in [`MOVES`] order.
-fn neighbours(width: usize, height: usize, cell: usize) -> impl Iterator<Item = (usize, i64, i64, u32)> {
+fn neighbours(
+    width: usize,
+    height: usize,
+    cell: usize,
+) -> impl Iterator<Item = (usize, i64, i64, u32)> {
     let (x, y) = ((cell % width) as i64, (cell / width) as i64);
     MOVES.iter().filter_map(move |&(dx, dy, cost)| {
         let (nx, ny) = (x + dx, y + dy);
-        (nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height).then(|| (ny as usize * width + nx as usize, dx, dy, cost))
+        (nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height)
+            .then(|| (ny as usize * width + nx as usize, dx, dy, cost))
     })
 }
 
@@ -121,9 +130,16 @@ impl IncrementalField {
     /// let after = field.field(5, 1, |i| i != 2, 0);
     /// assert_eq!((after[1], after[3], after[4]), (STRAIGHT, UNREACHABLE, UNREACHABLE));
     /// ```
-    pub fn field(&mut self, width: usize, height: usize, passable: impl Fn(usize) -> bool, source: usize) -> &[u32] {
+    pub fn field(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: impl Fn(usize) -> bool,
+        source: usize,
+    ) -> &[u32] {
         let n = width * height;
-        let same_search = (width, height, source) == (self.width, self.height, self.source) && self.distance.len() == n;
+        let same_search = (width, height, source) == (self.width, self.height, self.source)
+            && self.distance.len() == n;
         let mut closed = Vec::new();
         let mut opened = false;
         if same_search {
@@ -161,7 +177,10 @@ impl IncrementalField {
     /// [`DistanceMapper`]: `to` passable, a diagonal only past two passable cells).
     fn move_allowed(&self, from: usize, dx: i64, dy: i64, to: usize) -> bool {
         self.passable[to]
-            && (dx == 0 || dy == 0 || (self.passable[(from as i64 + dx) as usize] && self.passable[(from as i64 + dy * self.width as i64) as usize]))
+            && (dx == 0
+                || dy == 0
+                || (self.passable[(from as i64 + dx) as usize]
+                    && self.passable[(from as i64 + dy * self.width as i64) as usize]))
     }
 
     fn neighbours(&self, cell: usize) -> impl Iterator<Item = (usize, i64, i64, u32)> {
@@ -178,7 +197,10 @@ impl IncrementalField {
     /// Whether `next` is a cell whose distance may need checking: reachable, open, not the
     /// source, not seen by the repair yet.
     fn checkable(&self, next: usize) -> bool {
-        self.mark[next] == Mark::Untouched && self.distance[next] != UNREACHABLE && next != self.source && self.passable[next]
+        self.mark[next] == Mark::Untouched
+            && self.distance[next] != UNREACHABLE
+            && next != self.source
+            && self.passable[next]
     }
 
     fn repair(&mut self, closed: &[usize]) {
@@ -239,7 +261,9 @@ impl IncrementalField {
         for &cell in &self.affected {
             let best = self
                 .neighbours(cell)
-                .filter(|&(from, dx, dy, _)| self.distance[from] != UNREACHABLE && self.move_allowed(from, -dx, -dy, cell))
+                .filter(|&(from, dx, dy, _)| {
+                    self.distance[from] != UNREACHABLE && self.move_allowed(from, -dx, -dy, cell)
+                })
                 .map(|(from, _, _, cost)| self.distance[from] + cost)
                 .min();
             if let Some(best) = best {
@@ -301,7 +325,9 @@ mod tests {
                         }
                     }
                 }
-                let expected = fresh.distance_field(w, h, |i| !walls[i], &[source]).to_vec();
+                let expected = fresh
+                    .distance_field(w, h, |i| !walls[i], &[source])
+                    .to_vec();
                 assert_eq!(kept.field(w, h, |i| !walls[i], source), &expected[..]);
             }
         }
@@ -325,8 +351,17 @@ mod tests {
         let mut kept = IncrementalField::new();
         let wall_at = |c: usize| move |i: usize| i != c;
         kept.field(6, 4, wall_at(8), 0);
-        assert_eq!(kept.field(6, 4, wall_at(9), 0), fresh.distance_field(6, 4, wall_at(9), &[0]));
-        assert_eq!(kept.field(6, 4, wall_at(9), 23), fresh.distance_field(6, 4, wall_at(9), &[23]));
-        assert_eq!(kept.field(4, 6, wall_at(9), 23), fresh.distance_field(4, 6, wall_at(9), &[23]));
+        assert_eq!(
+            kept.field(6, 4, wall_at(9), 0),
+            fresh.distance_field(6, 4, wall_at(9), &[0])
+        );
+        assert_eq!(
+            kept.field(6, 4, wall_at(9), 23),
+            fresh.distance_field(6, 4, wall_at(9), &[23])
+        );
+        assert_eq!(
+            kept.field(4, 6, wall_at(9), 23),
+            fresh.distance_field(4, 6, wall_at(9), &[23])
+        );
     }
 }

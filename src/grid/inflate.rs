@@ -14,7 +14,11 @@
 /// assert_eq!(disc_offsets(2.0).len(), 13);
 /// ```
 pub fn disc_offsets(radius: f32) -> Vec<(i64, i64)> {
-    let radius = if radius.is_finite() { radius.max(0.0) } else { 0.0 };
+    let radius = if radius.is_finite() {
+        radius.max(0.0)
+    } else {
+        0.0
+    };
     let r = radius.floor() as i64;
     let r2 = radius * radius;
     let mut offsets = Vec::new();
@@ -40,7 +44,12 @@ pub struct Inflation {
 impl Inflation {
     /// No obstacles yet on a `width × height` grid, for a robot of `radius` cells.
     pub fn new(width: usize, height: usize, radius: f32) -> Self {
-        Self { width, height, offsets: disc_offsets(radius), blocked: vec![false; width * height] }
+        Self {
+            width,
+            height,
+            offsets: disc_offsets(radius),
+            blocked: vec![false; width * height],
+        }
     }
 
     /// The inflation of every cell for which `is_obstacle(index)` holds.
@@ -52,7 +61,12 @@ impl Inflation {
     /// assert_eq!(inflation.blocked().iter().filter(|&&b| b).count(), 9);
     /// assert!(inflation.is_blocked(6) && !inflation.is_blocked(2));
     /// ```
-    pub fn of(width: usize, height: usize, radius: f32, is_obstacle: impl Fn(usize) -> bool) -> Self {
+    pub fn of(
+        width: usize,
+        height: usize,
+        radius: f32,
+        is_obstacle: impl Fn(usize) -> bool,
+    ) -> Self {
         let mut inflation = Self::new(width, height, radius);
         for cell in 0..width * height {
             if is_obstacle(cell) {

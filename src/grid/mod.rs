@@ -22,14 +22,22 @@ pub struct Grid<T> {
 impl<T: Clone> Grid<T> {
     /// A grid of `width × height` cells, all equal to `fill`.
     pub fn new(width: usize, height: usize, fill: T) -> Self {
-        Self { width, height, cells: vec![fill; width * height] }
+        Self {
+            width,
+            height,
+            cells: vec![fill; width * height],
+        }
     }
 }
 
 impl<T> Grid<T> {
     /// Wraps `cells` (row-major); `None` when the length is not `width * height`.
     pub fn from_cells(width: usize, height: usize, cells: Vec<T>) -> Option<Self> {
-        (cells.len() == width * height).then_some(Self { width, height, cells })
+        (cells.len() == width * height).then_some(Self {
+            width,
+            height,
+            cells,
+        })
     }
     /// Number of columns.
     pub fn width(&self) -> usize {
@@ -86,7 +94,11 @@ impl<T> Grid<T> {
     }
     /// Applies `f` to every cell, giving a grid of the same shape.
     pub fn map<U>(&self, f: impl FnMut(&T) -> U) -> Grid<U> {
-        Grid { width: self.width, height: self.height, cells: self.cells.iter().map(f).collect() }
+        Grid {
+            width: self.width,
+            height: self.height,
+            cells: self.cells.iter().map(f).collect(),
+        }
     }
 }
 

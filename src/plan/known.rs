@@ -27,7 +27,12 @@ impl KnownPlanner {
         let goal_cell = world.grid.index_of_point(world.goal).unwrap_or(0);
         let mut mapper = DistanceMapper::new();
         let goal_field = mapper
-            .distance_field(width, height, |i| !inflation.is_blocked(i) || i == goal_cell, &[goal_cell])
+            .distance_field(
+                width,
+                height,
+                |i| !inflation.is_blocked(i) || i == goal_cell,
+                &[goal_cell],
+            )
             .to_vec();
         Self {
             width,
@@ -62,6 +67,10 @@ impl Planner for KnownPlanner {
             &mut self.scratch,
         )
         .map(|path| Plan { path })
-        .ok_or(PlanError::NoPath { planner: "known", x: p.x, y: p.y })
+        .ok_or(PlanError::NoPath {
+            planner: "known",
+            x: p.x,
+            y: p.y,
+        })
     }
 }

@@ -49,15 +49,25 @@ impl RouteField {
     /// search, and the cell nearer the target than where that search stopped (a Dijkstra
     /// stopped at distance `d` is exact on every cell it gives less than `d`, and so is the
     /// descent from there; a robot that drove along the route always is).
-    fn serves(&self, known_version: u64, targets: &[usize], target: usize, robot_distance: u32) -> bool {
-        self.known_version == known_version && self.targets == targets && self.target == target && robot_distance < self.settled
+    fn serves(
+        &self,
+        known_version: u64,
+        targets: &[usize],
+        target: usize,
+        robot_distance: u32,
+    ) -> bool {
+        self.known_version == known_version
+            && self.targets == targets
+            && self.target == target
+            && robot_distance < self.settled
     }
 }
 
 impl BetweenCache {
     /// The stored distances, if they were computed for `targets` on mask `known_version`.
     fn lookup(&self, known_version: u64, targets: &[usize]) -> Option<&[f64]> {
-        (self.known_version == known_version && self.targets == targets).then_some(&self.between[..])
+        (self.known_version == known_version && self.targets == targets)
+            .then_some(&self.between[..])
     }
 }
 
@@ -93,7 +103,12 @@ pub struct LspPlanner {
 
 impl LspPlanner {
     /// LSP for `world`'s size and goal with `estimator`; `name` is how trials report it.
-    pub fn new(name: &'static str, world: &World, config: &SimConfig, estimator: Box<dyn SubgoalEstimator>) -> Self {
+    pub fn new(
+        name: &'static str,
+        world: &World,
+        config: &SimConfig,
+        estimator: Box<dyn SubgoalEstimator>,
+    ) -> Self {
         let (width, height) = (world.grid.width(), world.grid.height());
         let radius = config.inflation_m / world.resolution;
         Self {
@@ -169,7 +184,13 @@ impl Planner for LspPlanner {
         // Where the robot may drive through known space, as a flat mask for the many searches.
         let blocked = self.inflation.blocked();
         self.known.clear();
-        self.known.extend(partial.cells().iter().zip(blocked).map(|(c, &b)| c.is_free() && !b));
+        self.known.extend(
+            partial
+                .cells()
+                .iter()
+                .zip(blocked)
+                .map(|(c, &b)| c.is_free() && !b),
+        );
         if self.known != self.previous_known {
             self.known_version += 1;
             self.previous_known.clone_from(&self.known);
@@ -181,47 +202,96 @@ impl Planner for LspPlanner {
         // Every observation updates the frontier, also on steps that drive straight to the goal:
         // the set is incremental, and a skipped update would leave stale frontier cells behind.
         clock.lap_into(&mut self.times, Stage::Observe);
-        self.frontier.update(partial, &observation.partial.newly_revealed);
+        self.frontier
+            .update(partial, &observation.partial.newly_revealed);
         clock.lap_into(&mut self.times, Stage::Frontiers);
 
         // The goal in known space: go straight to it.
         if partial[goal].is_free() {
             let to_goal = |i: usize| known(i) || i == goal;
-            let field = self.subgoal_mapper.distance_field_until(w, h, to_goal, &[goal], &[robot]);
-            if let Some(path) = route(field, w, h, to_goal, is_wall, robot, self.radius, &mut self.scratch) {
+            let field = self
+                .subgoal_mapper
+                .distance_field_until(w, h, to_goal, &[goal], &[robot]);
+            if let Some(path) = route(
+                field,
+                w,
+                h,
+                to_goal,
+                is_wall,
+                robot,
+                self.radius,
+                &mut self.scratch,
+            ) {
                 return Ok(Plan { path });
             }
         }
 
         let robot_field = self.robot_mapper.distance_field(w, h, known, &[robot]);
         let frontier = self.frontier.cells();
-        let subgoals = self.tracker.update_with(partial, frontier, robot_field, known);
+        let subgoals = self
+            .tracker
+            .update_with(partial, frontier, robot_field, known);
         if subgoals.is_empty() {
-            return Err(PlanError::NoPath { planner: self.name, x: p.x, y: p.y });
+            return Err(PlanError::NoPath {
+                planner: self.name,
+                x: p.x,
+                y: p.y,
+            });
         }
         clock.lap_into(&mut self.times, Stage::Frontiers);
-        let input = EstimatorInput { partial, robot: observation.robot, goal: observation.goal, subgoals: &subgoals, resolution: observation.resolution, frontier: Some(frontier) };
+        let input = EstimatorInput {
+            partial,
+            robot: observation.robot,
+            goal: observation.goal,
+            subgoals: &subgoals,
+            resolution: observation.resolution,
+            frontier: Some(frontier),
+        };
         let name = self.estimator.name();
-        let properties = match self.estimator.estimate(&input).and_then(|e| validate(name, &subgoals, e)) {
+        let properties = match self
+            .estimator
+            .estimate(&input)
+            .and_then(|e| validate(name, &subgoals, e))
+        {
             Ok(p) => {
                 self.last_estimate_error = None;
                 p
             }
             Err(e) => {
                 self.last_estimate_error = Some(e.to_string());
-                vec![SubgoalProperties { ps: 0.5, rs: 0.0, re: 0.0 }; subgoals.len()]
+                vec![
+                    SubgoalProperties {
+                        ps: 0.5,
+                        rs: 0.0,
+                        re: 0.0
+                    };
+                    subgoals.len()
+                ]
             }
         };
 
         let estimated = self.estimator.stage_times();
         self.times.merge(&estimated);
-        self.times.add(Stage::Inference, clock.lap() - estimated.total());
+        self.times
+            .add(Stage::Inference, clock.lap() - estimated.total());
 
-        let mut chosen = select(&subgoals.iter().map(|s| s.robot_distance).collect::<Vec<_>>(), &properties, self.max_subgoals);
+        let mut chosen = select(
+            &subgoals
+                .iter()
+                .map(|s| s.robot_distance)
+                .collect::<Vec<_>>(),
+            &properties,
+            self.max_subgoals,
+        );
         // The last step's subgoal stays in the search (if it still exists), so the hysteresis
         // below can weigh staying with it against switching.
-        if let Some(k) = self.previous_target.and_then(|id| subgoals.iter().position(|s| s.id == id)) {
-            if !chosen.contains(&k) && (properties[k].ps > 0.0 || chosen.iter().all(|&c| properties[c].ps <= 0.0)) {
+        if let Some(k) = self
+            .previous_target
+            .and_then(|id| subgoals.iter().position(|s| s.id == id))
+        {
+            if !chosen.contains(&k)
+                && (properties[k].ps > 0.0 || chosen.iter().all(|&c| properties[c].ps <= 0.0))
+            {
                 if chosen.len() >= self.max_subgoals {
                     chosen.pop();
                 }
@@ -251,25 +321,46 @@ impl Planner for LspPlanner {
         self.target_mask[robot] = true;
         let target_mask = &self.target_mask;
         let passable = |i: usize| target_mask[i];
-        let cached = self.between_cache.as_ref().filter(|_| robot_in_mask).and_then(|c| c.lookup(self.known_version, &targets));
+        let cached = self
+            .between_cache
+            .as_ref()
+            .filter(|_| robot_in_mask)
+            .and_then(|c| c.lookup(self.known_version, &targets));
         let between = match cached {
             Some(between) => between.to_vec(),
             None => {
                 let mut between = vec![0.0; n * n];
                 for a in 0..n.saturating_sub(1) {
-                    let field = self.subgoal_mapper.distance_field_until(w, h, passable, &[targets[a]], &targets[a + 1..]);
+                    let field = self.subgoal_mapper.distance_field_until(
+                        w,
+                        h,
+                        passable,
+                        &[targets[a]],
+                        &targets[a + 1..],
+                    );
                     for b in a + 1..n {
-                        let d = if field[targets[b]] == UNREACHABLE { f64::INFINITY } else { to_cells(field[targets[b]]) };
+                        let d = if field[targets[b]] == UNREACHABLE {
+                            f64::INFINITY
+                        } else {
+                            to_cells(field[targets[b]])
+                        };
                         between[a * n + b] = d;
                         between[b * n + a] = d;
                     }
                 }
-                self.between_cache = robot_in_mask.then(|| BetweenCache { known_version: self.known_version, targets: targets.clone(), between: between.clone() });
+                self.between_cache = robot_in_mask.then(|| BetweenCache {
+                    known_version: self.known_version,
+                    targets: targets.clone(),
+                    between: between.clone(),
+                });
                 between
             }
         };
         let problem = OrderingProblem {
-            robot_distance: chosen.iter().map(|&i| to_cells(subgoals[i].robot_distance)).collect(),
+            robot_distance: chosen
+                .iter()
+                .map(|&i| to_cells(subgoals[i].robot_distance))
+                .collect(),
             between,
             properties: props,
         };
@@ -284,37 +375,73 @@ impl Planner for LspPlanner {
         // forever as the nearest-two selection changes with its position), and else unless
         // switching saves more than `switch_margin` cells of expected cost, so that small changes
         // of the estimates or of the frontier do not make it dither.
-        let previous = self.previous_target.and_then(|id| chosen.iter().position(|&i| subgoals[i].id == id));
+        let previous = self
+            .previous_target
+            .and_then(|id| chosen.iter().position(|&i| subgoals[i].id == id));
         if let Some(j) = previous {
             if order[0] != j {
                 let (stay_cost, stay_order) = best_ordering_from(&problem, j);
                 let nothing_new = observation.partial.newly_revealed.is_empty();
-                if !stay_order.is_empty() && (nothing_new || stay_cost <= best_cost + self.switch_margin) {
+                if !stay_order.is_empty()
+                    && (nothing_new || stay_cost <= best_cost + self.switch_margin)
+                {
                     order = stay_order;
                 }
             }
         }
         self.previous_target = Some(subgoals[chosen[order[0]]].id);
         for (k, s) in subgoals.iter().enumerate() {
-            let rank = chosen.iter().position(|&c| c == k).and_then(|c| order.iter().position(|&o| o == c));
-            self.view.push(SubgoalView { subgoal: s.clone(), properties: properties[k], order: rank });
+            let rank = chosen
+                .iter()
+                .position(|&c| c == k)
+                .and_then(|c| order.iter().position(|&o| o == c));
+            self.view.push(SubgoalView {
+                subgoal: s.clone(),
+                properties: properties[k],
+                order: rank,
+            });
         }
 
         clock.lap_into(&mut self.times, Stage::Ordering);
         let target = targets[order[0]];
         let reusable = self.route_field.as_ref().is_some_and(|r| {
-            let robot_distance = self.route_mapper.last_field().get(robot).copied().unwrap_or(UNREACHABLE);
+            let robot_distance = self
+                .route_mapper
+                .last_field()
+                .get(robot)
+                .copied()
+                .unwrap_or(UNREACHABLE);
             robot_in_mask && r.serves(self.known_version, &targets, target, robot_distance)
         });
         if !reusable {
-            let field = self.route_mapper.distance_field_until(w, h, passable, &[target], &[robot]);
+            let field = self
+                .route_mapper
+                .distance_field_until(w, h, passable, &[target], &[robot]);
             let settled = field.get(robot).copied().unwrap_or(UNREACHABLE);
-            self.route_field = robot_in_mask.then(|| RouteField { known_version: self.known_version, targets: targets.clone(), target, settled });
+            self.route_field = robot_in_mask.then(|| RouteField {
+                known_version: self.known_version,
+                targets: targets.clone(),
+                target,
+                settled,
+            });
         }
         let field = self.route_mapper.last_field();
-        route(field, w, h, passable, is_wall, robot, self.radius, &mut self.scratch)
-            .map(|path| Plan { path })
-            .ok_or(PlanError::NoPath { planner: self.name, x: p.x, y: p.y })
+        route(
+            field,
+            w,
+            h,
+            passable,
+            is_wall,
+            robot,
+            self.radius,
+            &mut self.scratch,
+        )
+        .map(|path| Plan { path })
+        .ok_or(PlanError::NoPath {
+            planner: self.name,
+            x: p.x,
+            y: p.y,
+        })
     }
 }
 
@@ -323,11 +450,18 @@ impl Planner for LspPlanner {
 /// no subgoal has `ps > 0`.
 pub fn select(robot_distance: &[u32], properties: &[SubgoalProperties], max: usize) -> Vec<usize> {
     let any_hopeful = properties.iter().any(|p| p.ps > 0.0);
-    let mut pool: Vec<usize> = (0..properties.len()).filter(|&i| !any_hopeful || properties[i].ps > 0.0).collect();
+    let mut pool: Vec<usize> = (0..properties.len())
+        .filter(|&i| !any_hopeful || properties[i].ps > 0.0)
+        .collect();
     pool.sort_by_key(|&i| (robot_distance[i], i));
     let mut chosen: Vec<usize> = pool.iter().take(2.min(max)).copied().collect();
     let mut rest: Vec<usize> = pool.iter().skip(chosen.len()).copied().collect();
-    rest.sort_by(|&a, &b| properties[b].ps.total_cmp(&properties[a].ps).then(robot_distance[a].cmp(&robot_distance[b])));
+    rest.sort_by(|&a, &b| {
+        properties[b]
+            .ps
+            .total_cmp(&properties[a].ps)
+            .then(robot_distance[a].cmp(&robot_distance[b]))
+    });
     chosen.extend(rest.into_iter().take(max.saturating_sub(chosen.len())));
     chosen
 }
@@ -337,35 +471,72 @@ mod tests {
     use super::*;
 
     fn props(ps: &[f32]) -> Vec<SubgoalProperties> {
-        ps.iter().map(|&ps| SubgoalProperties { ps, rs: 1.0, re: 1.0 }).collect()
+        ps.iter()
+            .map(|&ps| SubgoalProperties {
+                ps,
+                rs: 1.0,
+                re: 1.0,
+            })
+            .collect()
     }
 
     #[test]
     fn stored_subgoal_distances_are_reused_only_for_the_same_mask_and_targets() {
-        let cache = BetweenCache { known_version: 3, targets: vec![10, 20], between: vec![0.0, 5.0, 5.0, 0.0] };
+        let cache = BetweenCache {
+            known_version: 3,
+            targets: vec![10, 20],
+            between: vec![0.0, 5.0, 5.0, 0.0],
+        };
         assert_eq!(cache.lookup(3, &[10, 20]), Some(&[0.0, 5.0, 5.0, 0.0][..]));
         assert_eq!(cache.lookup(4, &[10, 20]), None, "the known mask changed");
-        assert_eq!(cache.lookup(3, &[20, 10]), None, "another order is another matrix");
+        assert_eq!(
+            cache.lookup(3, &[20, 10]),
+            None,
+            "another order is another matrix"
+        );
         assert_eq!(cache.lookup(3, &[10, 20, 30]), None);
     }
 
     #[test]
     fn a_route_field_serves_only_the_same_search_and_cells_it_settled() {
-        let last = RouteField { known_version: 2, targets: vec![10, 20], target: 20, settled: 700 };
-        assert!(last.serves(2, &[10, 20], 20, 630), "the robot drove towards the target");
-        assert!(!last.serves(2, &[10, 20], 20, 700), "at the stopping distance other cells may be unsettled");
+        let last = RouteField {
+            known_version: 2,
+            targets: vec![10, 20],
+            target: 20,
+            settled: 700,
+        };
+        assert!(
+            last.serves(2, &[10, 20], 20, 630),
+            "the robot drove towards the target"
+        );
+        assert!(
+            !last.serves(2, &[10, 20], 20, 700),
+            "at the stopping distance other cells may be unsettled"
+        );
         assert!(!last.serves(2, &[10, 20], 20, UNREACHABLE));
-        assert!(!last.serves(3, &[10, 20], 20, 630), "the known mask changed");
+        assert!(
+            !last.serves(3, &[10, 20], 20, 630),
+            "the known mask changed"
+        );
         assert!(!last.serves(2, &[10, 20], 10, 630), "another target");
-        assert!(!last.serves(2, &[10, 20, 30], 20, 630), "another passable set");
+        assert!(
+            !last.serves(2, &[10, 20, 30], 20, 630),
+            "another passable set"
+        );
     }
 
     #[test]
     fn select_keeps_the_nearest_then_the_most_promising() {
         let d = [50, 10, 20, 30, 40];
-        assert_eq!(select(&d, &props(&[0.9, 0.1, 0.2, 0.3, 0.8]), 3), vec![1, 2, 0]);
+        assert_eq!(
+            select(&d, &props(&[0.9, 0.1, 0.2, 0.3, 0.8]), 3),
+            vec![1, 2, 0]
+        );
         // ps = 0 subgoals are left out while any other exists...
-        assert_eq!(select(&d, &props(&[0.0, 0.0, 0.5, 0.0, 0.1]), 8), vec![2, 4]);
+        assert_eq!(
+            select(&d, &props(&[0.0, 0.0, 0.5, 0.0, 0.1]), 8),
+            vec![2, 4]
+        );
         // ...and all kept when none has hope, so the robot still has a move.
         assert_eq!(select(&d, &props(&[0.0; 5]), 8).len(), 5);
     }

@@ -7,15 +7,15 @@ pub mod optimistic;
 pub mod ordering;
 pub mod route;
 
-use crate::env::World;
-use crate::sim::{PartialMap, SimConfig};
-use crate::env::Pose;
 use crate::env::EnvKind;
+use crate::env::Pose;
+use crate::env::World;
 use crate::estimate::learned::{LearnedEstimator, ModelKind};
 use crate::estimate::models::embedded;
 use crate::estimate::oracle::OracleEstimator;
 use crate::estimate::SubgoalProperties;
 use crate::frontier::Subgoal;
+use crate::sim::{PartialMap, SimConfig};
 use crate::timing::StageTimes;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
@@ -42,7 +42,12 @@ impl Models {
 
 /// The environments with embedded models, for messages.
 fn with_models() -> String {
-    EnvKind::ALL.iter().filter(|&&e| embedded(e, ModelKind::Gnn).is_some()).map(|e| e.name()).collect::<Vec<_>>().join(", ")
+    EnvKind::ALL
+        .iter()
+        .filter(|&&e| embedded(e, ModelKind::Gnn).is_some())
+        .map(|e| e.name())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// What a planner sees at a step.
@@ -62,7 +67,10 @@ impl Observation<'_> {
     /// The row-major index of the robot's cell.
     pub fn robot_cell(&self) -> Result<usize, PlanError> {
         let p = self.robot.position;
-        self.partial.grid.index_of_point(p).ok_or(PlanError::RobotOutside { x: p.x, y: p.y })
+        self.partial
+            .grid
+            .index_of_point(p)
+            .ok_or(PlanError::RobotOutside { x: p.x, y: p.y })
     }
 }
 
@@ -150,10 +158,19 @@ pub enum PlannerKind {
 
 impl PlannerKind {
     /// Every planner kind.
-    pub const ALL: [PlannerKind; 5] =
-        [PlannerKind::Known, PlannerKind::Optimistic, PlannerKind::LspOracle, PlannerKind::LspGnn, PlannerKind::LspLocal];
+    pub const ALL: [PlannerKind; 5] = [
+        PlannerKind::Known,
+        PlannerKind::Optimistic,
+        PlannerKind::LspOracle,
+        PlannerKind::LspGnn,
+        PlannerKind::LspLocal,
+    ];
     /// The planners that need no learned model.
-    pub const MODEL_FREE: [PlannerKind; 3] = [PlannerKind::Known, PlannerKind::Optimistic, PlannerKind::LspOracle];
+    pub const MODEL_FREE: [PlannerKind; 3] = [
+        PlannerKind::Known,
+        PlannerKind::Optimistic,
+        PlannerKind::LspOracle,
+    ];
 
     /// The name used by the CLI and the wasm API.
     pub fn name(self) -> &'static str {
@@ -181,12 +198,23 @@ impl PlannerKind {
     /// A planner of this kind for `world` (Known reads the true map; the others only
     /// observations). Learned planners use the embedded model trained for `env`; without one
     /// (or without `env`, e.g. for a map file) the error says so.
-    pub fn build(self, world: &World, config: &SimConfig, env: Option<EnvKind>) -> Result<Box<dyn Planner>, String> {
+    pub fn build(
+        self,
+        world: &World,
+        config: &SimConfig,
+        env: Option<EnvKind>,
+    ) -> Result<Box<dyn Planner>, String> {
         self.build_with(world, config, env, &Models::default())
     }
 
     /// Like [`PlannerKind::build`], with `models` in place of the embedded ones where given.
-    pub fn build_with(self, world: &World, config: &SimConfig, env: Option<EnvKind>, models: &Models) -> Result<Box<dyn Planner>, String> {
+    pub fn build_with(
+        self,
+        world: &World,
+        config: &SimConfig,
+        env: Option<EnvKind>,
+        models: &Models,
+    ) -> Result<Box<dyn Planner>, String> {
         let learned = |kind: ModelKind| -> Result<Box<dyn Planner>, String> {
             let bytes: &[u8] = match models.get(kind) {
                 Some(bytes) => bytes,
@@ -195,8 +223,14 @@ impl PlannerKind {
                     embedded(env, kind).ok_or_else(|| format!("no {} model for {} is embedded (embedded models exist for: {}); give a model file", self.name(), env.name(), with_models()))?
                 }
             };
-            let estimator = LearnedEstimator::from_bytes(kind, bytes).map_err(|e| format!("{} model: {e}", self.name()))?;
-            Ok(Box::new(lsp::LspPlanner::new(self.name(), world, config, Box::new(estimator))))
+            let estimator = LearnedEstimator::from_bytes(kind, bytes)
+                .map_err(|e| format!("{} model: {e}", self.name()))?;
+            Ok(Box::new(lsp::LspPlanner::new(
+                self.name(),
+                world,
+                config,
+                Box::new(estimator),
+            )))
         };
         Ok(match self {
             PlannerKind::Known => Box::new(known::KnownPlanner::new(world, config)),

@@ -55,9 +55,24 @@ impl Planner for OptimisticPlanner {
         // The whole field, kept between steps and repaired where new walls cut paths (inflation
         // only grows). The descent from the robot reads only cells nearer than it, so the path
         // is the one a search stopped at the robot's cell gives.
-        let field = self.goal_field.field(self.width, self.height, passable, goal_cell);
-        route(field, self.width, self.height, passable, |i| partial[i] == Cell::Wall, robot, self.radius, &mut self.scratch)
-            .map(|path| Plan { path })
-            .ok_or(PlanError::NoPath { planner: "optimistic", x: p.x, y: p.y })
+        let field = self
+            .goal_field
+            .field(self.width, self.height, passable, goal_cell);
+        route(
+            field,
+            self.width,
+            self.height,
+            passable,
+            |i| partial[i] == Cell::Wall,
+            robot,
+            self.radius,
+            &mut self.scratch,
+        )
+        .map(|path| Plan { path })
+        .ok_or(PlanError::NoPath {
+            planner: "optimistic",
+            x: p.x,
+            y: p.y,
+        })
     }
 }

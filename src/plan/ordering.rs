@@ -88,7 +88,13 @@ pub fn best_ordering(problem: &OrderingProblem) -> (f64, Vec<usize>) {
     if n == 0 {
         return (0.0, Vec::new());
     }
-    let mut search = Search { problem, best_cost: f64::INFINITY, best: Vec::new(), prefix: Vec::with_capacity(n), used: vec![false; n] };
+    let mut search = Search {
+        problem,
+        best_cost: f64::INFINITY,
+        best: Vec::new(),
+        prefix: Vec::with_capacity(n),
+        used: vec![false; n],
+    };
     search.extend(None, 0.0, 1.0);
     (search.best_cost, search.best)
 }
@@ -97,7 +103,13 @@ pub fn best_ordering(problem: &OrderingProblem) -> (f64, Vec<usize>) {
 /// problem).
 pub fn best_ordering_from(problem: &OrderingProblem, first: usize) -> (f64, Vec<usize>) {
     let n = problem.len();
-    let mut search = Search { problem, best_cost: f64::INFINITY, best: Vec::new(), prefix: vec![first], used: vec![false; n] };
+    let mut search = Search {
+        problem,
+        best_cost: f64::INFINITY,
+        best: Vec::new(),
+        prefix: vec![first],
+        used: vec![false; n],
+    };
     search.used[first] = true;
     let reach = 1.0 - problem.properties[first].ps as f64;
     search.extend(Some(first), problem.term(None, first), reach);
@@ -124,8 +136,10 @@ impl Search<'_> {
             }
             return;
         }
-        let mut children: Vec<(f64, usize)> =
-            (0..n).filter(|&s| !self.used[s]).map(|s| (self.problem.term(last, s), s)).collect();
+        let mut children: Vec<(f64, usize)> = (0..n)
+            .filter(|&s| !self.used[s])
+            .map(|s| (self.problem.term(last, s), s))
+            .collect();
         children.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         if cost + reach * children[0].0 >= self.best_cost {
             return;
@@ -137,7 +151,11 @@ impl Search<'_> {
             }
             self.used[s] = true;
             self.prefix.push(s);
-            self.extend(Some(s), next_cost, reach * (1.0 - self.problem.properties[s].ps as f64));
+            self.extend(
+                Some(s),
+                next_cost,
+                reach * (1.0 - self.problem.properties[s].ps as f64),
+            );
             self.prefix.pop();
             self.used[s] = false;
         }
@@ -146,7 +164,12 @@ impl Search<'_> {
 
 /// The cheapest order by trying every permutation (for tests; `n!` work).
 pub fn brute_force(problem: &OrderingProblem) -> (f64, Vec<usize>) {
-    fn permute(problem: &OrderingProblem, order: &mut Vec<usize>, k: usize, best: &mut (f64, Vec<usize>)) {
+    fn permute(
+        problem: &OrderingProblem,
+        order: &mut Vec<usize>,
+        k: usize,
+        best: &mut (f64, Vec<usize>),
+    ) {
         if k == order.len() {
             let c = expected_cost(problem, order);
             if c < best.0 {
@@ -161,7 +184,10 @@ pub fn brute_force(problem: &OrderingProblem) -> (f64, Vec<usize>) {
         }
     }
     let mut order: Vec<usize> = (0..problem.len()).collect();
-    let mut best = (if order.is_empty() { 0.0 } else { f64::INFINITY }, Vec::new());
+    let mut best = (
+        if order.is_empty() { 0.0 } else { f64::INFINITY },
+        Vec::new(),
+    );
     permute(problem, &mut order, 0, &mut best);
     best
 }
@@ -175,8 +201,19 @@ mod tests {
         // Both reachable from the robot, unreachable from each other: every order that visits
         // both costs infinity, so the search returns no order and the planner falls back to the
         // nearest subgoal (src/plan/lsp.rs).
-        let props = vec![SubgoalProperties { ps: 0.5, rs: 10.0, re: 10.0 }; 2];
-        let problem = OrderingProblem { robot_distance: vec![3.0, 5.0], between: vec![0.0, f64::INFINITY, f64::INFINITY, 0.0], properties: props };
+        let props = vec![
+            SubgoalProperties {
+                ps: 0.5,
+                rs: 10.0,
+                re: 10.0
+            };
+            2
+        ];
+        let problem = OrderingProblem {
+            robot_distance: vec![3.0, 5.0],
+            between: vec![0.0, f64::INFINITY, f64::INFINITY, 0.0],
+            properties: props,
+        };
         assert!(best_ordering(&problem).1.is_empty());
         assert!(best_ordering_from(&problem, 1).1.is_empty());
     }
@@ -184,15 +221,24 @@ mod tests {
 
     fn random_problem(rng: &mut impl Rng, n: usize) -> OrderingProblem {
         // Subgoals at random points; distances Euclidean (a metric, as grid distances are).
-        let points: Vec<(f64, f64)> = (0..n).map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0))).collect();
+        let points: Vec<(f64, f64)> = (0..n)
+            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
+            .collect();
         let robot = (50.0, 50.0);
         let d = |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
         OrderingProblem {
             robot_distance: points.iter().map(|&p| d(robot, p)).collect(),
-            between: points.iter().flat_map(|&a| points.iter().map(move |&b| d(a, b))).collect(),
+            between: points
+                .iter()
+                .flat_map(|&a| points.iter().map(move |&b| d(a, b)))
+                .collect(),
             properties: (0..n)
                 .map(|_| SubgoalProperties {
-                    ps: if rng.random_bool(0.2) { rng.random_range(0..2) as f32 } else { rng.random_range(0.0..1.0) },
+                    ps: if rng.random_bool(0.2) {
+                        rng.random_range(0..2) as f32
+                    } else {
+                        rng.random_range(0.0..1.0)
+                    },
                     rs: rng.random_range(0.0..200.0),
                     re: rng.random_range(0.0..100.0),
                 })
@@ -208,9 +254,14 @@ mod tests {
             let problem = random_problem(&mut rng, n);
             let (bb_cost, bb_order) = best_ordering(&problem);
             let (bf_cost, _) = brute_force(&problem);
-            assert!((bb_cost - bf_cost).abs() <= 1e-9 * bf_cost.max(1.0), "n={n}: {bb_cost} vs {bf_cost}");
+            assert!(
+                (bb_cost - bf_cost).abs() <= 1e-9 * bf_cost.max(1.0),
+                "n={n}: {bb_cost} vs {bf_cost}"
+            );
             assert_eq!(bb_order.len(), n);
-            assert!((expected_cost(&problem, &bb_order) - bb_cost).abs() <= 1e-9 * bb_cost.max(1.0));
+            assert!(
+                (expected_cost(&problem, &bb_order) - bb_cost).abs() <= 1e-9 * bb_cost.max(1.0)
+            );
         }
     }
 
@@ -226,20 +277,39 @@ mod tests {
             // Brute force over the orders of the rest.
             let rest: Vec<usize> = (0..n).filter(|&s| s != first).collect();
             let sub = OrderingProblem {
-                robot_distance: rest.iter().map(|&s| problem.between[first * n + s]).collect(),
-                between: rest.iter().flat_map(|&a| rest.iter().map(|&b| problem.between[a * n + b]).collect::<Vec<_>>()).collect(),
+                robot_distance: rest
+                    .iter()
+                    .map(|&s| problem.between[first * n + s])
+                    .collect(),
+                between: rest
+                    .iter()
+                    .flat_map(|&a| {
+                        rest.iter()
+                            .map(|&b| problem.between[a * n + b])
+                            .collect::<Vec<_>>()
+                    })
+                    .collect(),
                 properties: rest.iter().map(|&s| problem.properties[s]).collect(),
             };
             let (sub_cost, _) = brute_force(&sub);
             let p = problem.properties[first];
-            let expected = problem.robot_distance[first] + p.ps as f64 * p.rs as f64 + (1.0 - p.ps as f64) * (p.re as f64 + sub_cost);
-            assert!((cost - expected).abs() <= 1e-9 * expected.max(1.0), "{cost} vs {expected}");
+            let expected = problem.robot_distance[first]
+                + p.ps as f64 * p.rs as f64
+                + (1.0 - p.ps as f64) * (p.re as f64 + sub_cost);
+            assert!(
+                (cost - expected).abs() <= 1e-9 * expected.max(1.0),
+                "{cost} vs {expected}"
+            );
         }
     }
 
     #[test]
     fn empty_problem_has_no_order() {
-        let p = OrderingProblem { robot_distance: vec![], between: vec![], properties: vec![] };
+        let p = OrderingProblem {
+            robot_distance: vec![],
+            between: vec![],
+            properties: vec![],
+        };
         assert_eq!(best_ordering(&p), (0.0, vec![]));
     }
 }

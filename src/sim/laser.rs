@@ -23,8 +23,16 @@ use glam::Vec2;
 /// scan(&grid, glam::Vec2::new(0.5, 0.5), 10.0, 64, |i| seen[i] = true);
 /// assert_eq!(seen, vec![true, true, true, false]);
 /// ```
-pub fn scan(truth: &Grid<Cell>, origin: Vec2, range: f32, beams: u32, mut reveal: impl FnMut(usize)) {
-    let Some(start) = truth.index_of_point(origin) else { return };
+pub fn scan(
+    truth: &Grid<Cell>,
+    origin: Vec2,
+    range: f32,
+    beams: u32,
+    mut reveal: impl FnMut(usize),
+) {
+    let Some(start) = truth.index_of_point(origin) else {
+        return;
+    };
     reveal(start);
     if !(range.is_finite() && range > 0.0) {
         return;
@@ -50,7 +58,13 @@ fn beam_direction(beam: u32, beams: u32) -> Vec2 {
     Vec2::new(libm::cosf(angle), libm::sinf(angle))
 }
 
-fn trace(truth: &Grid<Cell>, origin: Vec2, direction: Vec2, range: f32, reveal: &mut impl FnMut(usize)) {
+fn trace(
+    truth: &Grid<Cell>,
+    origin: Vec2,
+    direction: Vec2,
+    range: f32,
+    reveal: &mut impl FnMut(usize),
+) {
     let (width, height) = (truth.width() as i64, truth.height() as i64);
     let mut x = origin.x.floor() as i64;
     let mut y = origin.y.floor() as i64;
@@ -68,8 +82,16 @@ fn trace(truth: &Grid<Cell>, origin: Vec2, direction: Vec2, range: f32, reveal: 
     };
     let mut t_max_x = boundary(origin.x, x, direction.x);
     let mut t_max_y = boundary(origin.y, y, direction.y);
-    let t_delta_x = if direction.x.abs() < 1e-12 { f32::INFINITY } else { 1.0 / direction.x.abs() };
-    let t_delta_y = if direction.y.abs() < 1e-12 { f32::INFINITY } else { 1.0 / direction.y.abs() };
+    let t_delta_x = if direction.x.abs() < 1e-12 {
+        f32::INFINITY
+    } else {
+        1.0 / direction.x.abs()
+    };
+    let t_delta_y = if direction.y.abs() < 1e-12 {
+        f32::INFINITY
+    } else {
+        1.0 / direction.y.abs()
+    };
     let inside = |x: i64, y: i64| x >= 0 && y >= 0 && x < width && y < height;
     let index = |x: i64, y: i64| (y * width + x) as usize;
     loop {
@@ -120,7 +142,10 @@ mod tests {
     use crate::env::map_json::char_cell;
 
     fn grid(rows: &[&str]) -> Grid<Cell> {
-        let cells = rows.iter().flat_map(|r| r.chars().map(|c| char_cell(c).unwrap())).collect();
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+            .collect();
         Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
     }
 
@@ -162,11 +187,20 @@ mod tests {
             "#.........#..#",
             "##############",
         ]);
-        for origin in [Vec2::new(1.5, 1.5), Vec2::new(8.7, 3.2), Vec2::new(12.5, 5.5), Vec2::new(2.0, 5.9)] {
+        for origin in [
+            Vec2::new(1.5, 1.5),
+            Vec2::new(8.7, 3.2),
+            Vec2::new(12.5, 5.5),
+            Vec2::new(2.0, 5.9),
+        ] {
             let s = seen(&g, origin, 100.0);
             for cell in 0..g.len() {
                 if s[cell] {
-                    assert!(visible_brute_force(&g, origin, cell), "origin {origin:?} saw hidden cell {:?}", g.coords(cell));
+                    assert!(
+                        visible_brute_force(&g, origin, cell),
+                        "origin {origin:?} saw hidden cell {:?}",
+                        g.coords(cell)
+                    );
                 }
             }
             // The closed box's inside (5..7, 3) is never seen.
@@ -176,7 +210,11 @@ mod tests {
 
     #[test]
     fn open_cells_in_range_are_seen_and_range_limits() {
-        let g = grid(&["#########################", "#.......................#", "#########################"]);
+        let g = grid(&[
+            "#########################",
+            "#.......................#",
+            "#########################",
+        ]);
         let s = seen(&g, Vec2::new(1.5, 1.5), 10.0);
         for x in 1..=10 {
             assert!(s[g.index(x, 1).unwrap()], "cell {x} within range");
@@ -189,8 +227,14 @@ mod tests {
         // Every line from inside (0, 1) into (1, 0) crosses a wall or the walls' shared corner.
         let g = grid(&["#.", ".#"]);
         let s = seen(&g, Vec2::new(0.5, 1.5), 10.0);
-        assert!(!s[g.index(1, 0).unwrap()], "the closed diagonal hides the far corner cell");
-        assert!(s[g.index(0, 0).unwrap()] && s[g.index(1, 1).unwrap()], "the two walls are seen");
+        assert!(
+            !s[g.index(1, 0).unwrap()],
+            "the closed diagonal hides the far corner cell"
+        );
+        assert!(
+            s[g.index(0, 0).unwrap()] && s[g.index(1, 1).unwrap()],
+            "the two walls are seen"
+        );
     }
 
     #[test]

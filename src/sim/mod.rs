@@ -27,13 +27,20 @@ pub struct SimConfig {
 
 impl Default for SimConfig {
     fn default() -> Self {
-        Self { beams: 1024, range_m: 12.0, step_m: 0.72, inflation_m: DEFAULT_INFLATION_M, budget_factor: 30.0 }
+        Self {
+            beams: 1024,
+            range_m: 12.0,
+            step_m: 0.72,
+            inflation_m: DEFAULT_INFLATION_M,
+            budget_factor: 30.0,
+        }
     }
 }
 
 impl SimConfig {
     /// The field names, as files and JS objects spell them.
-    pub const FIELDS: [&'static str; 5] = ["beams", "range_m", "step_m", "inflation_m", "budget_factor"];
+    pub const FIELDS: [&'static str; 5] =
+        ["beams", "range_m", "step_m", "inflation_m", "budget_factor"];
 
     /// Checks every field is a sane positive number; the error names the field.
     pub fn validate(&self) -> Result<(), String> {
@@ -48,10 +55,16 @@ impl SimConfig {
         positive("step_m", self.step_m as f64)?;
         positive("budget_factor", self.budget_factor)?;
         if !(self.inflation_m.is_finite() && self.inflation_m >= 0.0) {
-            return Err(format!("inflation_m must be a non-negative finite number, got {}", self.inflation_m));
+            return Err(format!(
+                "inflation_m must be a non-negative finite number, got {}",
+                self.inflation_m
+            ));
         }
         if !(1..=65_536).contains(&self.beams) {
-            return Err(format!("beams must be between 1 and 65536, got {}", self.beams));
+            return Err(format!(
+                "beams must be between 1 and 65536, got {}",
+                self.beams
+            ));
         }
         Ok(())
     }
@@ -69,12 +82,18 @@ pub struct PartialMap {
 impl PartialMap {
     /// An all-unknown map of the world's size.
     pub fn new(world: &World) -> Self {
-        Self { grid: Grid::new(world.grid.width(), world.grid.height(), Cell::Unknown), newly_revealed: Vec::new() }
+        Self {
+            grid: Grid::new(world.grid.width(), world.grid.height(), Cell::Unknown),
+            newly_revealed: Vec::new(),
+        }
     }
 
     /// The walls among the cells revealed by the last observation.
     pub fn revealed_walls(&self) -> impl Iterator<Item = usize> + '_ {
-        self.newly_revealed.iter().copied().filter(|&c| self.grid[c] == Cell::Wall)
+        self.newly_revealed
+            .iter()
+            .copied()
+            .filter(|&c| self.grid[c] == Cell::Wall)
     }
 
     /// Scans from `origin` (cell units) and copies every cell a beam reaches from the true map.
@@ -86,7 +105,11 @@ impl PartialMap {
         laser::scan(&world.grid, origin, range, config.beams, |cell| {
             if partial[cell] == Cell::Unknown {
                 // The outside of the building (unknown in a true map) is seen as an obstacle.
-                partial[cell] = if world.grid[cell] == Cell::Unknown { Cell::Wall } else { world.grid[cell] };
+                partial[cell] = if world.grid[cell] == Cell::Unknown {
+                    Cell::Wall
+                } else {
+                    world.grid[cell]
+                };
                 revealed.push(cell);
             }
         });
@@ -102,22 +125,47 @@ mod tests {
     #[test]
     fn field_names_are_the_serialised_ones_and_unknown_fields_are_refused() {
         let value = serde_json::to_value(SimConfig::default()).unwrap();
-        let keys: Vec<&str> = value.as_object().unwrap().keys().map(String::as_str).collect();
+        let keys: Vec<&str> = value
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
         let mut expected = SimConfig::FIELDS.to_vec();
         expected.sort_unstable();
         assert_eq!(keys, expected);
-        let error = serde_json::from_str::<SimConfig>(r#"{"range_m": 5, "speed": 2}"#).unwrap_err().to_string();
+        let error = serde_json::from_str::<SimConfig>(r#"{"range_m": 5, "speed": 2}"#)
+            .unwrap_err()
+            .to_string();
         assert!(error.contains("unknown field `speed`"), "{error}");
-        assert_eq!(serde_json::from_str::<SimConfig>(r#"{"range_m": 5}"#).unwrap().range_m, 5.0);
+        assert_eq!(
+            serde_json::from_str::<SimConfig>(r#"{"range_m": 5}"#)
+                .unwrap()
+                .range_m,
+            5.0
+        );
     }
 
     #[test]
     fn the_outside_of_a_building_is_observed_as_a_wall_and_stops_beams() {
         // One row: free, free, outside (unknown in the true map), free.
-        let grid = Grid::from_cells(4, 1, vec![Cell::HALLWAY, Cell::HALLWAY, Cell::Unknown, Cell::HALLWAY]).unwrap();
-        let world = World { grid, resolution: 0.4, start: Pose::at(Vec2::new(0.5, 0.5)), goal: Vec2::new(1.5, 0.5) };
+        let grid = Grid::from_cells(
+            4,
+            1,
+            vec![Cell::HALLWAY, Cell::HALLWAY, Cell::Unknown, Cell::HALLWAY],
+        )
+        .unwrap();
+        let world = World {
+            grid,
+            resolution: 0.4,
+            start: Pose::at(Vec2::new(0.5, 0.5)),
+            goal: Vec2::new(1.5, 0.5),
+        };
         let mut partial = PartialMap::new(&world);
         partial.observe(&world, world.start.position, &SimConfig::default());
-        assert_eq!(partial.grid.cells(), &[Cell::HALLWAY, Cell::HALLWAY, Cell::Wall, Cell::Unknown]);
+        assert_eq!(
+            partial.grid.cells(),
+            &[Cell::HALLWAY, Cell::HALLWAY, Cell::Wall, Cell::Unknown]
+        );
     }
 }
