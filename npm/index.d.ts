@@ -14,10 +14,10 @@ export type Environment = 'jintersection' | 'hallway' | 'university' | 'random';
 export type Planner = 'known' | 'optimistic' | 'lsp-oracle' | 'lsp-gnn' | 'lsp-local';
 
 /** The semantic class of a free cell. */
-export type SemanticClass = 'hallway' | 'room' | 'red' | 'blue';
+export type SemanticClass = 'hallway' | 'room' | 'red' | 'blue' | 'door';
 
 /** Cell codes in `World.cells()`, `Trial.partialMap()` and `Trial.trueMap()`. */
-export declare const CellCode: Readonly<{ unknown: 0; wall: 1; hallway: 2; room: 3; red: 4; blue: 5 }>;
+export declare const CellCode: Readonly<{ unknown: 0; wall: 1; hallway: 2; room: 3; red: 4; blue: 5; door: 6 }>;
 
 /** Every error this package throws; `message` names the problem. */
 export declare class LspGnnError extends Error {
@@ -35,6 +35,8 @@ export declare function init(input?: WasmSource): Promise<void>;
 
 /** Names of the map generators. */
 export declare function environments(): Environment[];
+/** The embedded University Building floors: the 21 amrl floors, then the paper's 49 MIT floors (`MIT-<building>-<floor>`). */
+export declare function universityFloors(): string[];
 /** Names of the planners. */
 export declare function planners(): Planner[];
 
@@ -97,7 +99,12 @@ export declare class World {
   static generate(env: Environment, seed: number): World;
   /** A world in the JSON map format (see the project README). */
   static fromJson(text: string, options?: JsonMapOptions): World;
-  /** A floor plan image (PNG bytes): dark pixels are walls, light pixels free. */
+  /** The world of `seed` on an embedded University Building floor (see `universityFloors`). */
+  static onFloor(name: string, seed: number): World;
+  /**
+   * A floor plan image (PNG bytes): a semantic floor plan (the MIT floors' palette) keeps its
+   * classes and 0.1 m pixels; otherwise dark pixels are walls, light pixels free.
+   */
   static fromPng(bytes: Uint8Array, options?: PngOptions): World;
   /** A ROS map_server map: the PGM image (P2 or P5) and its YAML text. */
   static fromRos(pgm: Uint8Array, yaml: string, options?: FloorOptions): World;
@@ -249,6 +256,7 @@ export interface BatchTrial {
   seed: number;
   planner: Planner;
   success: boolean;
+  /** Why the trial failed; `not run: …` when its world or trial could not be built. */
   failure: string | null;
   steps: number;
   costCells: number;
@@ -294,7 +302,8 @@ export interface BatchResult {
 
 /**
  * Runs each planner on the worlds of seeds `[from, to)`, one trial at a time, yielding to the
- * event loop between trials.
+ * event loop between trials. A seed whose world cannot be built is a failed trial of every
+ * planner (`failure: 'not run: …'`) and the batch carries on.
  */
 export declare function runBatch(options: BatchOptions): Promise<BatchResult>;
 

@@ -57,13 +57,18 @@ export function environments() {
   return wasm().environments();
 }
 
+/** The embedded University Building floors: the amrl floors, then the paper's MIT floors. */
+export function universityFloors() {
+  return wasm().universityFloors();
+}
+
 /** Names of the planners: `'known'`, `'optimistic'`, `'lsp-oracle'`, `'lsp-gnn'`, `'lsp-local'`. */
 export function planners() {
   return wasm().planners();
 }
 
 /** Cell codes of `World.cells()` and `Trial.partialMap()`. */
-export const CellCode = Object.freeze({ unknown: 0, wall: 1, hallway: 2, room: 3, red: 4, blue: 5 });
+export const CellCode = Object.freeze({ unknown: 0, wall: 1, hallway: 2, room: 3, red: 4, blue: 5, door: 6 });
 
 /** Robot of the university floors (the environment imported floor plans are like). */
 const FLOOR_ENV = 'university';
@@ -103,7 +108,18 @@ export class World {
     return new World(text, like, null);
   }
 
-  /** A floor plan image: dark pixels are walls. `pixelM` metres per pixel (default 0.05). */
+  /** The world of `seed` on the embedded University Building floor `name` (`universityFloors()`). */
+  static onFloor(name, seed) {
+    checkText(name, 'floor name');
+    checkSeed(seed);
+    const json = guard(() => wasm().floorWorldMap(name, seed));
+    return new World(json, FLOOR_ENV, null);
+  }
+
+  /**
+   * A floor plan image: a semantic floor plan (the MIT floors' palette) keeps its classes and
+   * 0.1 m pixels; any other PNG is dark = wall, `pixelM` metres per pixel (default 0.05).
+   */
   static fromPng(bytes, options = {}) {
     checkBytes(bytes, 'png');
     return World.#floor('png', bytes, undefined, options);
@@ -303,17 +319,35 @@ export async function runBatch(options) {
   const total = (to - from) * names.length;
   const trials = [];
   for (let seed = from; seed < to; seed++) {
-    const world = World.generate(env, seed);
+    // A seed whose world or trial cannot be built is that seed's failure; the batch carries on.
+    let world = null;
+    let notBuilt = null;
+    try {
+      world = World.generate(env, seed);
+    } catch (error) {
+      if (!(error instanceof LspGnnError)) throw error;
+      notBuilt = `not run: ${error.message}`;
+    }
     for (const planner of names) {
       if (signal?.aborted) throw new LspGnnError('the batch was cancelled', { cause: signal.reason });
-      const trial = new Trial(world, { planner, robot });
-      let stats;
-      try {
-        stats = trial.run();
-      } finally {
-        trial.free();
+      let stats = null;
+      let failure = notBuilt;
+      if (world) {
+        try {
+          const trial = new Trial(world, { planner, robot });
+          try {
+            stats = trial.run();
+          } finally {
+            trial.free();
+          }
+        } catch (error) {
+          if (!(error instanceof LspGnnError)) throw error;
+          failure = `not run: ${error.message}`;
+        }
       }
-      const record = { seed, planner, success: stats.success, failure: stats.failure, steps: stats.steps, costCells: stats.costCells, costM: stats.costM };
+      const record = stats
+        ? { seed, planner, success: stats.success, failure: stats.failure, steps: stats.steps, costCells: stats.costCells, costM: stats.costM }
+        : { seed, planner, success: false, failure, steps: 0, costCells: 0, costM: 0 };
       trials.push(record);
       if (onProgress) onProgress({ done: trials.length, total, trial: record });
       await new Promise((resolve) => setTimeout(resolve, 0));

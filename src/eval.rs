@@ -33,6 +33,20 @@ impl WorldSource {
         }
     }
 
+    /// The name of the floor `seed` is on: the embedded floor it draws (`procedural` for a
+    /// generated university seed on a procedural floor), `None` for the other sources.
+    pub fn floor_name(&self, seed: u64) -> Option<String> {
+        match self {
+            WorldSource::Generated(EnvKind::University) => Some(
+                university::floor_of(seed)
+                    .unwrap_or("procedural")
+                    .to_string(),
+            ),
+            WorldSource::Floors(names) => university::pick(names, seed).map(str::to_string),
+            _ => None,
+        }
+    }
+
     /// The environment, for generated worlds.
     pub fn env(&self) -> Option<EnvKind> {
         match self {
@@ -62,6 +76,9 @@ pub struct TrialRecord {
     pub failure: Option<String>,
     /// Plans whose predictions were unusable (NaN, a failed model) and explored without them.
     pub estimate_failures: u32,
+    /// The floor of the seed, for sources that draw one ([`WorldSource::floor_name`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor: Option<String>,
 }
 
 impl TrialRecord {
@@ -76,6 +93,23 @@ impl TrialRecord {
             steps: stats.steps,
             failure: stats.failure,
             estimate_failures: stats.estimate_failures,
+            floor: None,
+        }
+    }
+
+    /// The record of a trial that never ran (its world or trial could not be built, or it
+    /// panicked): a failure with `reason`.
+    pub fn not_run(seed: u64, planner: String, reason: String) -> TrialRecord {
+        TrialRecord {
+            seed,
+            planner,
+            success: false,
+            cost_cells: 0.0,
+            cost_m: 0.0,
+            steps: 0,
+            failure: Some(reason),
+            estimate_failures: 0,
+            floor: None,
         }
     }
 }
@@ -104,6 +138,24 @@ pub fn run_trial_with(
         planner.name().to_string(),
         trial.run(),
     ))
+}
+
+/// Runs one trial to the end like [`run_trial_with`], but never fails: a seed whose world or
+/// trial cannot be built is that seed's failed record, with the reason; the record names the
+/// seed's floor. Batches run on with the other seeds.
+pub fn run_seed(
+    source: &WorldSource,
+    seed: u64,
+    planner: PlannerKind,
+    config: SimConfig,
+    models: &Models,
+) -> TrialRecord {
+    let mut record = match run_trial_with(source, seed, planner, config, models) {
+        Ok(record) => record,
+        Err(e) => TrialRecord::not_run(seed, planner.name().to_string(), format!("not run: {e}")),
+    };
+    record.floor = source.floor_name(seed);
+    record
 }
 
 /// One planner's results over the seeds.
@@ -136,6 +188,24 @@ pub struct EvalReport {
     pub seeds: [u64; 2],
     /// Per planner, keyed by the name as given.
     pub planners: BTreeMap<String, PlannerSummary>,
+    /// Per floor (for sources that draw floors, when asked): the same summaries.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub floors: BTreeMap<String, BTreeMap<String, PlannerSummary>>,
+}
+
+/// Like [`summarise`], with the same summaries per floor ([`TrialRecord::floor`]).
+pub fn summarise_by_floor(env: &str, seeds: [u64; 2], records: &[TrialRecord]) -> EvalReport {
+    let mut by_floor: BTreeMap<String, Vec<TrialRecord>> = BTreeMap::new();
+    for r in records {
+        let floor = r.floor.clone().unwrap_or_else(|| env.to_string());
+        by_floor.entry(floor).or_default().push(r.clone());
+    }
+    let mut report = summarise(env, seeds, records);
+    report.floors = by_floor
+        .into_iter()
+        .map(|(floor, rs)| (floor, summarise(env, seeds, &rs).planners))
+        .collect();
+    report
 }
 
 /// Summarises `records` (any order) by planner, costs in seed order.
@@ -168,6 +238,7 @@ pub fn summarise(env: &str, seeds: [u64; 2], records: &[TrialRecord]) -> EvalRep
         env: env.to_string(),
         seeds,
         planners,
+        floors: BTreeMap::new(),
     }
 }
 
@@ -269,4 +340,46 @@ pub fn summarise_soak(
         s.failures.sort();
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_seed_whose_world_cannot_be_built_is_a_failed_record() {
+        let source = WorldSource::Floors(vec!["NO-SUCH-FLOOR"]);
+        let config = EnvKind::University.sim_config();
+        let record = run_seed(&source, 3, PlannerKind::Known, config, &Models::default());
+        assert_eq!((record.seed, record.success, record.steps), (3, false, 0));
+        let failure = record.failure.unwrap();
+        assert!(failure.starts_with("not run:") && failure.contains("unknown floor"), "{failure}");
+        assert_eq!(record.floor.as_deref(), Some("NO-SUCH-FLOOR"));
+        // The summary counts it as a trial that failed, with its reason.
+        let ok = run_seed(
+            &WorldSource::Generated(EnvKind::JIntersection),
+            3,
+            PlannerKind::Known,
+            crate::sim::SimConfig::default(),
+            &Models::default(),
+        );
+        assert!(ok.success && ok.floor.is_none());
+        let report = summarise("x", [3, 4], &[ok, record_of(&source)]);
+        assert_eq!(report.planners["known"].trials, 2);
+        assert_eq!(report.planners["known"].successes, 1);
+        assert_eq!(report.planners["known"].failures.len(), 1);
+    }
+
+    fn record_of(source: &WorldSource) -> TrialRecord {
+        run_seed(source, 3, PlannerKind::Known, EnvKind::University.sim_config(), &Models::default())
+    }
+
+    #[test]
+    fn generated_university_seeds_name_their_floor() {
+        let source = WorldSource::Generated(EnvKind::University);
+        let names: Vec<String> = (0..40).filter_map(|s| source.floor_name(s)).collect();
+        assert_eq!(names.len(), 40);
+        assert!(names.iter().any(|n| n == "procedural"));
+        assert!(names.iter().all(|n| n == "procedural" || university::training_floors().contains(&n.as_str())));
+    }
 }

@@ -14,6 +14,7 @@ pub fn cell_colour(cell: Cell) -> [u8; 3] {
         Cell::Free(SemanticClass::Room) => [214, 200, 160],
         Cell::Free(SemanticClass::Red) => [226, 92, 80],
         Cell::Free(SemanticClass::Blue) => [82, 128, 226],
+        Cell::Free(SemanticClass::Door) => [196, 120, 60],
     }
 }
 

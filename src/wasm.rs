@@ -362,7 +362,7 @@ impl Session {
     }
 
     /// The robot's partial map, one byte per cell row-major: 0 unknown, 1 wall, 2 hallway,
-    /// 3 room, 4 red, 5 blue.
+    /// 3 room, 4 red, 5 blue, 6 door.
     #[wasm_bindgen(js_name = partialMap)]
     pub fn partial_map(&self) -> Vec<u8> {
         self.trial
@@ -514,8 +514,34 @@ pub fn generate_map(
     Ok(map_json::to_json(&world, Encoding::Rle))
 }
 
-/// A floor plan file as a world in the JSON map format: `format` is `"png"` (`data` the image,
-/// dark = wall, `pixelM` metres per pixel, default 0.05), `"ros"` (`data` the PGM image, `yaml` its
+/// The embedded University Building floors, as `--floor` names them: the 21 amrl floors, then
+/// the 49 MIT floors of the paper (`MIT-<building>-<floor>`).
+#[wasm_bindgen(js_name = universityFloors)]
+pub fn university_floors() -> Vec<String> {
+    crate::env::university::floor_names()
+        .into_iter()
+        .map(str::to_string)
+        .collect()
+}
+
+/// The world of `seed` on the embedded floor `name` ([`university_floors`]) in the JSON map
+/// format: clutter, start and goal drawn as the University Building environment draws them.
+#[wasm_bindgen(js_name = floorWorldMap)]
+pub fn floor_world_map(
+    #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    seed: f64,
+) -> Result<String, JsError> {
+    use crate::env::university;
+    let name = text(&name, "floor name")?;
+    let error = |e: crate::env::WorldError| JsError::new(&format!("floor {name}: {e}"));
+    let plan = university::floor_plan(&name).map_err(error)?;
+    let world = university::world_on(plan, seed_from(seed)?).map_err(error)?;
+    Ok(map_json::to_json(&world, Encoding::Rle))
+}
+
+/// A floor plan file as a world in the JSON map format: `format` is `"png"` (`data` the image:
+/// a semantic floor plan such as the MIT floors, recognised by its palette, keeps its classes
+/// and 0.1 m pixels; any other PNG is dark = wall, `pixelM` metres per pixel, default 0.05), `"ros"` (`data` the PGM image, `yaml` its
 /// map_server YAML) or `"vectormap"` (`data` an amrl vector map's JSON text). The floor is
 /// rasterised at the university resolution, labelled hallway/room, and `seed` adds clutter and
 /// draws a start and goal far apart, as for the University Building environment.
@@ -546,12 +572,12 @@ pub fn floor_map(
     let error = |e: crate::env::WorldError| JsError::new(&format!("{format} floor: {e}"));
     let resolution = university::RESOLUTION_M;
     let mut plan = match format {
-        "png" => floor::from_png(
-            data,
-            pixel_m.unwrap_or(floor::DEFAULT_PNG_PIXEL_M),
-            resolution,
-        )
-        .map_err(error)?,
+        "png" => {
+            let pixel_m = pixel_m.unwrap_or(floor::DEFAULT_PNG_PIXEL_M);
+            let plan = floor::labelled_png(data, pixel_m, resolution).map_err(error)?;
+            let world = university::world_on(&plan, seed_from(seed)?).map_err(error)?;
+            return Ok(map_json::to_json(&world, Encoding::Rle));
+        }
         "ros" => {
             let yaml =
                 yaml.ok_or_else(|| JsError::new("ros floor: the map_server YAML text is missing"))?;

@@ -17,7 +17,7 @@ fn any_world() -> impl Strategy<Value = World> {
             (
                 Just(w),
                 Just(h),
-                proptest::collection::vec(0u8..6, w * h),
+                proptest::collection::vec(0u8..7, w * h),
                 0usize..w * h,
                 0usize..w * h,
                 0.05f32..2.0,

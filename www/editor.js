@@ -3,7 +3,7 @@
 // Pressing on the start or the goal marker drags it whatever the tool.
 import { CODES } from './map.js';
 
-export const PALETTE = [[24, 24, 30], [60, 60, 70], [236, 236, 228], [214, 200, 160], [226, 92, 80], [82, 128, 226]];
+export const PALETTE = [[24, 24, 30], [60, 60, 70], [236, 236, 228], [214, 200, 160], [226, 92, 80], [82, 128, 226], [196, 120, 60]];
 const BRUSHES = { wall: CODES.wall, hallway: CODES.hallway, room: CODES.room, red: CODES.red, blue: CODES.blue, erase: CODES.unknown };
 
 export class Editor {

@@ -24,7 +24,7 @@ for (const id of ['planner-toggles', 'batch-planners']) {
   }
 }
 const ui = {
-  env: $('env'), seed: $('seed'), generate: $('generate'), random: $('random'),
+  env: $('env'), floor: $('floor'), floorChoice: $('floor-choice'), seed: $('seed'), generate: $('generate'), random: $('random'),
   blankWidth: $('blank-width'), blankHeight: $('blank-height'), blankResolution: $('blank-resolution'), blank: $('blank'),
   brush: $('brush'), undo: $('undo'), redo: $('redo'), clear: $('clear'),
   import: $('import'), pixelM: $('pixel-m'), like: $('like'), drop: $('drop'), mapInfo: $('map-info'),
@@ -69,11 +69,16 @@ function describeMap() {
   }
 }
 
+for (const name of wasm.universityFloors()) ui.floor.append(new Option(name, name));
+
 function generate() {
   clearMessage();
   const seed = Number(ui.seed.value);
+  const university = ui.env.value === 'university';
+  ui.floorChoice.hidden = !university;
   try {
-    setMap(MapModel.fromJson(wasm.generateMap(ui.env.value, seed), wasm, ui.env.value));
+    const json = university && ui.floor.value ? wasm.floorWorldMap(ui.floor.value, seed) : wasm.generateMap(ui.env.value, seed);
+    setMap(MapModel.fromJson(json, wasm, ui.env.value));
     ui.batchEnv.value = ui.env.value;
     ui.batchFirst.value = String(seed);
   } catch (error) {
@@ -92,6 +97,7 @@ async function load(files) {
 
 ui.generate.addEventListener('click', generate);
 ui.env.addEventListener('change', generate);
+ui.floor.addEventListener('change', generate);
 ui.seed.addEventListener('change', generate);
 ui.random.addEventListener('click', () => { ui.seed.value = String(Math.floor(Math.random() * 1e6)); generate(); });
 ui.blank.addEventListener('click', () => {
@@ -223,6 +229,7 @@ document.addEventListener('keydown', (event) => {
 const params = new URLSearchParams(location.search);
 if (params.has('env')) ui.env.value = params.get('env');
 if (params.has('seed')) ui.seed.value = params.get('seed');
+if (params.has('floor')) ui.floor.value = params.get('floor');
 if (params.has('speed')) { ui.speed.value = params.get('speed'); ui.speedValue.textContent = ui.speed.value; watch.speed = Number(ui.speed.value); }
 if (params.has('planners')) {
   const wanted = params.get('planners').split(',');

@@ -5,7 +5,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use lsp_gnn::env::map_json::{self, Encoding};
 use lsp_gnn::env::EnvKind;
-use lsp_gnn::eval::{run_trial_with, summarise, TrialRecord, WorldSource};
+use lsp_gnn::eval::{run_seed, summarise, summarise_by_floor, TrialRecord, WorldSource};
 use lsp_gnn::plan::{Models, PlannerKind};
 use lsp_gnn::render::render_trial;
 use lsp_gnn::sim::SimConfig;
@@ -42,6 +42,10 @@ enum Command {
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Also summarise per floor (university seeds, `--floor`): a table, or `floors` in the
+        /// JSON.
+        #[arg(long)]
+        by_floor: bool,
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -75,9 +79,8 @@ enum Command {
     },
     /// Write training data: graphs and oracle labels of sampled steps (gzip JSON Lines).
     GenData {
-        /// Environment: jintersection, hallway, university or random.
-        #[arg(long, default_value = "jintersection")]
-        env: String,
+        #[command(flatten)]
+        world: WorldArgs,
         /// Half-open seed range A..B.
         #[arg(long, default_value = "0..10")]
         seeds: String,
@@ -133,7 +136,8 @@ enum Command {
         #[command(flatten)]
         models: ModelArgs,
     },
-    /// Pack amrl vector maps into the embedded floor file (src/env/floors.bin).
+    /// Pack amrl vector maps and MIT semantic floor plans into the embedded floor files
+    /// (src/env/floors.bin, src/env/mit_floors.bin).
     PackFloors {
         /// Directory of NAME.vectormap.json files.
         #[arg(long, default_value = "../shared/maps/amrl-vectormaps")]
@@ -141,6 +145,22 @@ enum Command {
         /// Output file.
         #[arg(long, default_value = "src/env/floors.bin")]
         out: PathBuf,
+        /// Directory of the MIT floors' semantic PNGs (B-F.png).
+        #[arg(long, default_value = "../shared/maps/mit-floorplans")]
+        mit_dir: PathBuf,
+        /// Output file for the MIT floors.
+        #[arg(long, default_value = "src/env/mit_floors.bin")]
+        mit_out: PathBuf,
+    },
+    /// Score the derived hallway / room labels (what floors without labels get) against the
+    /// true labels of embedded labelled floors, per cell and per region.
+    Segmentation {
+        /// Labelled floors: names, `mit`, `mit-training` or `mit-validation`.
+        #[arg(long, default_value = "mit-validation")]
+        floor: String,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Export a generated world in the JSON map format.
     Map {
@@ -170,8 +190,9 @@ struct WorldArgs {
     /// .pgm) or PNG — on which each seed draws clutter, start and goal as `--env university` does.
     #[arg(long)]
     map: Option<PathBuf>,
-    /// Embedded university floors to draw from instead of the training floors: names (GDC1,NSH1),
-    /// `held-out` (the floors kept out of training) or `training`.
+    /// Embedded university floors to draw from instead of the training floors: names (GDC1,
+    /// MIT-10-0), `held-out` (the amrl floors kept out of training), `training`, `mit` (the 49
+    /// MIT floors), `mit-training` or `mit-validation` (the MIT floors split by building).
     #[arg(long, conflicts_with = "map")]
     floor: Option<String>,
     /// Metres per pixel of a PNG floor plan.
@@ -184,29 +205,21 @@ impl WorldArgs {
     fn source(&self) -> Result<(String, WorldSource, SimConfig)> {
         use lsp_gnn::env::{floor, semantics, university};
         let kind = EnvKind::parse(&self.env)?;
-        let floor_source = |mut plan: floor::FloorPlan, name: String| {
-            semantics::label(&mut plan.grid, plan.resolution);
-            (
+        // A floor with nowhere to draw a start and a goal is one error before any trial.
+        let floor_source = |plan: floor::FloorPlan, name: String| -> Result<_> {
+            university::check_floor(&plan).with_context(|| format!("loading {name}"))?;
+            Ok((
                 name,
                 WorldSource::Floor(std::sync::Arc::new(plan)),
                 EnvKind::University.sim_config(),
-            )
+            ))
+        };
+        let labelled = |mut plan: floor::FloorPlan| {
+            semantics::label(&mut plan.grid, plan.resolution);
+            plan
         };
         if let Some(list) = &self.floor {
-            let all = university::floor_names();
-            let mut names = Vec::new();
-            for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-                match item {
-                    "held-out" => names.extend(university::HELD_OUT),
-                    "training" => names.extend(university::training_floors()),
-                    _ => names.push(*all.iter().find(|n| n.eq_ignore_ascii_case(item)).with_context(|| {
-                        format!("--floor {item:?}: no such floor (floors: {}, or held-out, training)", all.join(", "))
-                    })?),
-                }
-            }
-            if names.is_empty() {
-                bail!("--floor is empty: name floors, held-out or training");
-            }
+            let names = floor_list(list)?;
             return Ok((
                 format!("university floors {}", names.join(",")),
                 WorldSource::Floors(names),
@@ -242,12 +255,12 @@ impl WorldArgs {
                     .join(&info.image);
                 let plan = floor::from_ros(&read(&image)?, &yaml, res)
                     .with_context(|| format!("loading {name}"))?;
-                Ok(floor_source(plan, name))
+                floor_source(labelled(plan), name)
             }
             "png" => {
-                let plan = floor::from_png(&read(path)?, self.pixel_m, res)
+                let plan = floor::labelled_png(&read(path)?, self.pixel_m, res)
                     .with_context(|| format!("loading {name}"))?;
-                Ok(floor_source(plan, name))
+                floor_source(plan, name)
             }
             _ => {
                 let text = String::from_utf8(read(path)?)
@@ -255,7 +268,7 @@ impl WorldArgs {
                 if text.trim_start().starts_with('[') {
                     let plan = floor::from_vector_map(&text, res, university::WALL_THICKNESS_M)
                         .with_context(|| format!("loading {name}"))?;
-                    return Ok(floor_source(plan, name));
+                    return floor_source(labelled(plan), name);
                 }
                 let config = kind.sim_config();
                 let world = map_json::from_json(&text, config.inflation_m)
@@ -343,6 +356,7 @@ struct EvalArgs<'a> {
     seeds: &'a str,
     shard: Option<&'a str>,
     json: bool,
+    by_floor: bool,
     threads: Option<usize>,
     models: &'a ModelArgs,
 }
@@ -354,6 +368,7 @@ fn eval(args: EvalArgs) -> Result<()> {
         seeds,
         shard,
         json,
+        by_floor,
         threads,
         models,
     } = args;
@@ -377,20 +392,33 @@ fn eval(args: EvalArgs) -> Result<()> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}")
             .expect("valid template"),
     );
+    // A seed whose world cannot be built is that seed's failure; the batch carries on.
     let records: Vec<TrialRecord> = jobs
         .par_iter()
         .map(|&(seed, planner)| {
-            let r = run_trial_with(&source, seed, planner, config, &models)
-                .with_context(|| format!("seed {seed}, planner {}", planner.name()));
+            let r = run_seed(&source, seed, planner, config, &models);
             bar.inc(1);
             r
         })
-        .collect::<Result<_>>()?;
+        .collect();
     bar.finish_and_clear();
-    let report = summarise(&env_name, [a, b], &records);
+    let report = if by_floor {
+        summarise_by_floor(&env_name, [a, b], &records)
+    } else {
+        summarise(&env_name, [a, b], &records)
+    };
+    let failed = records.iter().filter(|r| !r.success).count();
+    let outcome = if failed == 0 {
+        Ok(())
+    } else {
+        Err(anyhow::anyhow!(
+            "{failed} of {} trials failed",
+            records.len()
+        ))
+    };
     if json {
         println!("{}", serde_json::to_string(&report)?);
-        return Ok(());
+        return outcome;
     }
     println!("{env_name}, seeds {a}..{b}");
     println!(
@@ -411,7 +439,37 @@ fn eval(args: EvalArgs) -> Result<()> {
             println!("  seed {seed} failed: {reason}");
         }
     }
-    Ok(())
+    if by_floor {
+        print_floor_table(&planners, &report);
+    }
+    outcome
+}
+
+/// The per-floor table of `eval --by-floor`: trials, each planner's average cost (m) and, with
+/// both planners, LSP-GNN against Optimistic.
+fn print_floor_table(planners: &[PlannerKind], report: &lsp_gnn::eval::EvalReport) {
+    println!();
+    print!("{:<16} {:>6}", "floor", "seeds");
+    for p in planners {
+        print!(" {:>12}", p.name());
+    }
+    println!(" {:>16}", "gnn vs optimistic");
+    for (floor, summaries) in &report.floors {
+        let seeds = summaries.values().map(|s| s.trials).max().unwrap_or(0);
+        print!("{floor:<16} {seeds:>6}");
+        for p in planners {
+            match summaries.get(p.name()) {
+                Some(s) => print!(" {:>12.2}", s.avg_cost_m),
+                None => print!(" {:>12}", "-"),
+            }
+        }
+        match (summaries.get("lsp-gnn"), summaries.get("optimistic")) {
+            (Some(g), Some(o)) if o.avg_cost_m > 0.0 => {
+                println!(" {:>+15.1}%", 100.0 * (g.avg_cost_m / o.avg_cost_m - 1.0))
+            }
+            _ => println!(" {:>16}", "-"),
+        }
+    }
 }
 
 fn soak(
@@ -469,28 +527,18 @@ fn soak(
                     Ok(p) => p.name().to_string(),
                     Err(e) => format!("lsp:{e}"),
                 };
+                // A seed whose world cannot be built is that seed's failure, as in eval.
                 let run = std::panic::catch_unwind(|| match item {
-                    Ok(p) => run_trial_with(&source, seed, *p, config, &models)
-                        .map_err(|e| e.to_string()),
-                    Err(e) => lsp_gnn::eval::run_stress_trial(&source, seed, e, config),
+                    Ok(p) => run_seed(&source, seed, *p, config, &models),
+                    Err(e) => lsp_gnn::eval::run_stress_trial(&source, seed, e, config)
+                        .unwrap_or_else(|e| {
+                            TrialRecord::not_run(seed, name.clone(), format!("not run: {e}"))
+                        }),
                 });
                 bar.inc(1);
-                match run {
-                    Ok(Ok(r)) => Ok(r),
-                    Ok(Err(e)) => Err(anyhow::anyhow!("seed {seed}, {name}: {e}")),
-                    Err(_) => Ok(TrialRecord {
-                        seed,
-                        planner: name,
-                        success: false,
-                        cost_cells: 0.0,
-                        cost_m: 0.0,
-                        steps: 0,
-                        failure: Some("panicked".into()),
-                        estimate_failures: 0,
-                    }),
-                }
+                run.unwrap_or_else(|_| TrialRecord::not_run(seed, name, "panicked".into()))
             })
-            .collect::<Result<_>>()?;
+            .collect();
     bar.finish_and_clear();
     let known: Vec<TrialRecord> = records
         .iter()
@@ -533,7 +581,7 @@ fn soak(
 }
 
 fn gen_data(
-    env: &str,
+    world: &WorldArgs,
     seeds: &str,
     sample: f64,
     shard: Option<&str>,
@@ -541,7 +589,11 @@ fn gen_data(
     threads: Option<usize>,
 ) -> Result<()> {
     use std::io::Write;
-    let kind = EnvKind::parse(env)?;
+    let (env_name, source, config) = world.source()?;
+    // Samples name the environment whose model reads them.
+    let data_env = source
+        .env()
+        .map_or_else(|| env_name.clone(), |k| k.name().to_string());
     let [a, b] = parse_seeds(seeds)?;
     if !(0.0..=1.0).contains(&sample) || sample.is_nan() {
         bail!("--sample {sample}: expected a fraction between 0 and 1");
@@ -553,43 +605,127 @@ fn gen_data(
             .build_global()
             .ok();
     }
-    let config = kind.sim_config();
     let chosen: Vec<u64> = (a..b).filter(|s| (s - a) % count == index).collect();
     let bar = ProgressBar::new(chosen.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {elapsed} elapsed, eta {eta}")
             .expect("valid template"),
     );
-    let per_seed: Vec<Vec<String>> = chosen
+    // A seed whose world or trial cannot be built is reported and skipped; the rest carry on.
+    let per_seed: Vec<Result<Vec<String>, String>> = chosen
         .par_iter()
         .map(|&seed| {
-            let samples =
-                lsp_gnn::dataset::samples(kind.name(), seed, kind.generate(seed)?, sample, config)
-                    .with_context(|| format!("seed {seed}"))?;
+            let samples = source
+                .world(seed)
+                .map_err(|e| e.to_string())
+                .and_then(|world| {
+                    lsp_gnn::dataset::samples(&data_env, seed, world, sample, config)
+                        .map_err(|e| e.to_string())
+                })
+                .map_err(|e| format!("seed {seed} not run: {e}"));
             bar.inc(1);
-            samples
-                .iter()
-                .map(|s| serde_json::to_string(s).map_err(anyhow::Error::from))
-                .collect::<Result<Vec<_>>>()
+            samples.map(|samples| {
+                samples
+                    .iter()
+                    .map(|s| serde_json::to_string(s).expect("samples serialise"))
+                    .collect()
+            })
         })
-        .collect::<Result<_>>()?;
+        .collect();
     bar.finish_and_clear();
+    let failures: Vec<&String> = per_seed.iter().filter_map(|r| r.as_ref().err()).collect();
+    for f in &failures {
+        eprintln!("{f}");
+    }
     let file = std::fs::File::create(out).with_context(|| format!("creating {}", out.display()))?;
     let mut writer = flate2::write::GzEncoder::new(
         std::io::BufWriter::new(file),
         flate2::Compression::default(),
     );
     let mut lines = 0usize;
-    for line in per_seed.iter().flatten() {
+    for line in per_seed.iter().filter_map(|r| r.as_ref().ok()).flatten() {
         writeln!(writer, "{line}")?;
         lines += 1;
     }
     writer.finish()?.flush()?;
     eprintln!(
         "{lines} samples from {} trials -> {}",
-        chosen.len(),
+        chosen.len() - failures.len(),
         out.display()
     );
+    if !failures.is_empty() {
+        bail!(
+            "{} of {} seeds could not be run",
+            failures.len(),
+            chosen.len()
+        );
+    }
+    Ok(())
+}
+
+/// The names `--floor` gives: floor names and the sets of [`WorldArgs::floor`].
+fn floor_list(list: &str) -> Result<Vec<&'static str>> {
+    use lsp_gnn::env::university;
+    let all = university::floor_names();
+    let mut names = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        match item {
+            "held-out" => names.extend(university::HELD_OUT),
+            "training" => names.extend(university::training_floors()),
+            "mit" => names.extend(university::mit_floor_names()),
+            "mit-training" => names.extend(university::mit_training_floors()),
+            "mit-validation" => names.extend(university::mit_validation_floors()),
+            _ => names.push(*all.iter().find(|n| n.eq_ignore_ascii_case(item)).with_context(|| {
+                format!(
+                    "--floor {item:?}: no such floor (floors: {}, or held-out, training, mit, \
+                     mit-training, mit-validation)",
+                    all.join(", ")
+                )
+            })?),
+        }
+    }
+    if names.is_empty() {
+        bail!("--floor is empty: name floors, held-out, training, mit, mit-training or mit-validation");
+    }
+    Ok(names)
+}
+
+fn segmentation(list: &str, json: bool) -> Result<()> {
+    use lsp_gnn::env::{semantics, university};
+    let names = floor_list(list)?;
+    let per_floor: Vec<(&str, semantics::Agreement)> = names
+        .par_iter()
+        .map(|&name| {
+            let plan = university::floor_plan(name)?;
+            Ok((name, semantics::agreement(&plan.grid, plan.resolution)))
+        })
+        .collect::<Result<_>>()?;
+    let mut total = semantics::Agreement::default();
+    for (_, a) in &per_floor {
+        total.add(a);
+    }
+    let share = |k: usize, n: usize| 100.0 * k as f64 / n.max(1) as f64;
+    if json {
+        let floors: std::collections::BTreeMap<&str, &semantics::Agreement> =
+            per_floor.iter().map(|(n, a)| (*n, a)).collect();
+        println!("{}", serde_json::json!({"floors": floors, "total": total}));
+        return Ok(());
+    }
+    println!(
+        "{:<14} {:>9} {:>8} {:>8} {:>8} {:>12} {:>12}",
+        "floor", "cells", "agree %", "regions", "agree %", "room→hall %", "hall→room %"
+    );
+    for (name, a) in per_floor.iter().map(|(n, a)| (*n, a)).chain([("all", &total)]) {
+        println!(
+            "{name:<14} {:>9} {:>8.1} {:>8} {:>8.1} {:>12.1} {:>12.1}",
+            a.cells,
+            share(a.cells_agreeing, a.cells),
+            a.regions,
+            share(a.regions_agreeing, a.regions),
+            share(a.rooms_called_hallway, a.cells),
+            share(a.hallways_called_room, a.cells)
+        );
+    }
     Ok(())
 }
 
@@ -601,6 +737,7 @@ fn main() -> Result<()> {
             seeds,
             shard,
             json,
+            by_floor,
             threads,
             models,
         } => eval(EvalArgs {
@@ -609,6 +746,7 @@ fn main() -> Result<()> {
             seeds: &seeds,
             shard: shard.as_deref(),
             json,
+            by_floor,
             threads,
             models: &models,
         }),
@@ -670,13 +808,13 @@ fn main() -> Result<()> {
             Ok(())
         }
         Command::GenData {
-            env,
+            world,
             seeds,
             sample,
             shard,
             out,
             threads,
-        } => gen_data(&env, &seeds, sample, shard.as_deref(), &out, threads),
+        } => gen_data(&world, &seeds, sample, shard.as_deref(), &out, threads),
         Command::Bench {
             world,
             planner,
@@ -728,7 +866,23 @@ fn main() -> Result<()> {
             threads,
             &models,
         ),
-        Command::PackFloors { dir, out } => {
+        Command::PackFloors {
+            dir,
+            out,
+            mit_dir,
+            mit_out,
+        } => {
+            let pngs = lsp_gnn::env::university::read_semantic_pngs(&mit_dir)
+                .map_err(anyhow::Error::msg)?;
+            let bytes = lsp_gnn::env::university::pack_pngs(&pngs);
+            std::fs::write(&mit_out, &bytes)
+                .with_context(|| format!("writing {}", mit_out.display()))?;
+            eprintln!(
+                "{} MIT floors -> {} ({} bytes)",
+                pngs.len(),
+                mit_out.display(),
+                bytes.len()
+            );
             let floors =
                 lsp_gnn::env::university::read_vector_maps(&dir).map_err(anyhow::Error::msg)?;
             let bytes = lsp_gnn::env::university::pack(&floors);
@@ -742,6 +896,7 @@ fn main() -> Result<()> {
             );
             Ok(())
         }
+        Command::Segmentation { floor, json } => segmentation(&floor, json),
         Command::Map {
             env,
             seed,

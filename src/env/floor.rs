@@ -3,7 +3,7 @@
 //! building becomes [`Cell::Unknown`]; every other non-wall cell is free (hallway until
 //! [`super::semantics`] labels it).
 
-use super::{Cell, WorldError, MAX_CELLS};
+use super::{Cell, SemanticClass, WorldError, MAX_CELLS};
 use crate::grid::inflate::{disc_offsets, Inflation};
 use crate::grid::Grid;
 use serde::Deserialize;
@@ -15,6 +15,8 @@ pub const MAX_FILE_BYTES: usize = 64 << 20;
 pub const DOOR_WIDTH_M: f32 = 2.0;
 /// Metres per pixel assumed for a PNG floor plan unless told.
 pub const DEFAULT_PNG_PIXEL_M: f32 = 0.05;
+/// Default [`FloorPlan::min_path_m`], metres.
+pub const MIN_PATH_M: f32 = 40.0;
 /// Empty margin kept around a vector map, metres.
 const MARGIN_M: f32 = 3.0;
 
@@ -25,6 +27,10 @@ pub struct FloorPlan {
     pub grid: Grid<Cell>,
     /// Metres per cell.
     pub resolution: f32,
+    /// A drawn start and goal are at least this far apart along the known shortest path, metres.
+    pub min_path_m: f32,
+    /// ... and at most this far, where such a pair turns up, metres.
+    pub max_path_m: f32,
 }
 
 fn format_error(message: impl Into<String>) -> WorldError {
@@ -163,7 +169,12 @@ pub fn from_segments(
         }
     }
     mark_outside(&mut grid, DOOR_WIDTH_M / resolution);
-    Ok(FloorPlan { grid, resolution })
+    Ok(FloorPlan {
+        grid,
+        resolution,
+        min_path_m: MIN_PATH_M,
+        max_path_m: f32::INFINITY,
+    })
 }
 
 fn distance_to_segment(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
@@ -322,7 +333,12 @@ fn resample(
         }
     }
     mark_outside(&mut grid, DOOR_WIDTH_M / resolution);
-    Ok(FloorPlan { grid, resolution })
+    Ok(FloorPlan {
+        grid,
+        resolution,
+        min_path_m: MIN_PATH_M,
+        max_path_m: f32::INFINITY,
+    })
 }
 
 /// The settings of a ROS map_server YAML file that the import uses.
@@ -338,9 +354,22 @@ pub struct RosMapInfo {
     pub occupied_thresh: f32,
     /// Occupancy below this probability is free.
     pub free_thresh: f32,
+    /// `mode`: how grey levels between the thresholds, or raw values, are read.
+    pub mode: RosMode,
 }
 
-/// Parses a map_server YAML file (flat `key: value` lines; `origin` and `mode` are read past).
+/// map_server's `mode`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RosMode {
+    /// Between the thresholds is unknown (the default).
+    Trinary,
+    /// Between the thresholds is a graded occupancy: a wall from the middle of the two up.
+    Scale,
+    /// The grey level is the occupancy in percent (0–100); larger values are unknown.
+    Raw,
+}
+
+/// Parses a map_server YAML file (flat `key: value` lines; `origin` is read past).
 pub fn parse_ros_yaml(text: &str) -> Result<RosMapInfo, WorldError> {
     check_bytes("the YAML file", text.len())?;
     let mut get = std::collections::BTreeMap::new();
@@ -381,6 +410,16 @@ pub fn parse_ros_yaml(text: &str) -> Result<RosMapInfo, WorldError> {
         negate: get.get("negate").is_some_and(|v| v == "1" || v == "true"),
         occupied_thresh: number("occupied_thresh")?,
         free_thresh: number("free_thresh")?,
+        mode: match get.get("mode").map(String::as_str) {
+            None | Some("trinary") => RosMode::Trinary,
+            Some("scale") => RosMode::Scale,
+            Some("raw") => RosMode::Raw,
+            Some(other) => {
+                return Err(format_error(format!(
+                    "YAML: `mode: {other}` is not trinary, scale or raw"
+                )))
+            }
+        },
     };
     check_resolution(info.resolution)?;
     if !(0.0..=1.0).contains(&info.free_thresh)
@@ -489,26 +528,138 @@ pub fn parse_pgm(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), WorldError> {
     Ok((width, height, levels))
 }
 
-/// Imports a ROS map_server map (PGM bytes and its YAML text) at `resolution` m per cell,
-/// with map_server's trinary interpretation: occupancy `(1 - grey)` (or `grey` with `negate`)
-/// above `occupied_thresh` is wall, below `free_thresh` free, else unknown.
+/// Imports a ROS map_server map (PGM bytes and its YAML text) at `resolution` m per cell, reading
+/// grey levels as map_server does: occupancy `(1 - grey)` (or `grey` with `negate`) above
+/// `occupied_thresh` is wall, below `free_thresh` free, between them unknown (`mode: trinary`,
+/// the default) or, with `mode: scale`, wall from halfway between the thresholds up; with
+/// `mode: raw` the 8-bit value is the occupancy in percent and values above 100 are unknown.
+/// The map is then cleaned of SLAM artefacts ([`clean_occupancy`]).
 pub fn from_ros(pgm: &[u8], yaml: &str, resolution: f32) -> Result<FloorPlan, WorldError> {
     let info = parse_ros_yaml(yaml)?;
     let (width, height, levels) = parse_pgm(pgm)?;
     let pixels: Vec<Pixel> = levels
         .iter()
-        .map(|&g| {
-            let occupancy = if info.negate { g } else { 1.0 - g };
-            if occupancy > info.occupied_thresh {
-                Pixel::Wall
-            } else if occupancy < info.free_thresh {
-                Pixel::Free
-            } else {
-                Pixel::Unknown
-            }
+        .map(|&g| match ros_cell(&info, g) {
+            Cell::Wall => Pixel::Wall,
+            Cell::Unknown => Pixel::Unknown,
+            Cell::Free(_) => Pixel::Free,
         })
         .collect();
-    resample(&pixels, width, height, info.resolution, resolution)
+    let mut plan = resample(&pixels, width, height, info.resolution, resolution)?;
+    clean_occupancy(&mut plan.grid, resolution);
+    Ok(plan)
+}
+
+/// What map_server makes of grey level `grey` (0 black … 1 white) under `info` (see
+/// [`from_ros`]): a wall, free (hallway) or unknown.
+pub fn ros_cell(info: &RosMapInfo, grey: f32) -> Cell {
+    let (free, occupied) = (info.free_thresh, info.occupied_thresh);
+    let occupancy = match info.mode {
+        RosMode::Raw => {
+            let percent = (grey * 255.0).round();
+            if percent > 100.0 {
+                return Cell::Unknown;
+            }
+            percent / 100.0
+        }
+        _ if info.negate => grey,
+        _ => 1.0 - grey,
+    };
+    if occupancy > occupied {
+        Cell::Wall
+    } else if occupancy < free {
+        Cell::HALLWAY
+    } else if info.mode == RosMode::Scale && occupancy >= 0.5 * (free + occupied) {
+        Cell::Wall
+    } else if info.mode == RosMode::Scale {
+        Cell::HALLWAY
+    } else {
+        Cell::Unknown
+    }
+}
+
+/// Unknown pockets inside the building up to this area become free, m².
+pub const SPECK_M2: f32 = 0.5;
+
+/// Cleans an occupancy map of SLAM artefacts, for a robot of the university radius:
+/// - unknown pockets of at most [`SPECK_M2`] that touch free space and not the outside (cells
+///   the scan missed) become free;
+/// - free cells the robot cannot reach — not within its radius of a centre it can take in the
+///   largest drivable part — become unknown, i.e. outside the building: laser streaks through
+///   windows, specks and rooms behind openings narrower than the robot. They can then be neither
+///   start nor goal, and the robot sees them as the building's edge instead of chasing frontiers
+///   it can never reach.
+pub fn clean_occupancy(grid: &mut Grid<Cell>, resolution: f32) {
+    let (w, h) = (grid.width(), grid.height());
+    let speck_cells = (SPECK_M2 / (resolution * resolution)).max(1.0) as usize;
+    let mut seen = vec![false; w * h];
+    for seed in 0..w * h {
+        if seen[seed] || grid[seed] != Cell::Unknown {
+            continue;
+        }
+        let pocket = component(grid, seed, &mut seen, |c| c == Cell::Unknown);
+        let on_border = pocket.iter().any(|&i| {
+            let (x, y) = (i % w, i / w);
+            x == 0 || y == 0 || x == w - 1 || y == h - 1
+        });
+        if on_border || pocket.len() > speck_cells {
+            continue;
+        }
+        let touches_free = pocket
+            .iter()
+            .any(|&i| neighbours4(i, w, h).any(|j| grid[j].is_free()));
+        if touches_free {
+            for i in pocket {
+                grid[i] = Cell::HALLWAY;
+            }
+        }
+    }
+    let radius = super::university::INFLATION_M / resolution;
+    let drivable = super::drivable(grid, radius);
+    let main = super::largest_component(w, h, |i| !drivable.is_blocked(i));
+    let mut reach = Inflation::of(w, h, radius, |_| false);
+    for &i in &main {
+        reach.add_obstacle(i);
+    }
+    for i in 0..w * h {
+        if grid[i].is_free() && !reach.is_blocked(i) {
+            grid[i] = Cell::Unknown;
+        }
+    }
+}
+
+fn neighbours4(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
+    let (x, y) = (i % w, i / w);
+    [
+        (x > 0).then(|| i - 1),
+        (x + 1 < w).then(|| i + 1),
+        (y > 0).then(|| i - w),
+        (y + 1 < h).then(|| i + w),
+    ]
+    .into_iter()
+    .flatten()
+}
+
+/// The 4-connected cells around `seed` where `keep` holds, marking them `seen`.
+fn component(
+    grid: &Grid<Cell>,
+    seed: usize,
+    seen: &mut [bool],
+    keep: impl Fn(Cell) -> bool,
+) -> Vec<usize> {
+    let (w, h) = (grid.width(), grid.height());
+    seen[seed] = true;
+    let (mut cells, mut stack) = (Vec::new(), vec![seed]);
+    while let Some(i) = stack.pop() {
+        cells.push(i);
+        for j in neighbours4(i, w, h) {
+            if !seen[j] && keep(grid[j]) {
+                seen[j] = true;
+                stack.push(j);
+            }
+        }
+    }
+    cells
 }
 
 /// Imports a PNG floor plan whose pixels are `pixel_m` metres: dark pixels (luminance below
@@ -565,6 +716,175 @@ pub fn from_png(bytes: &[u8], pixel_m: f32, resolution: f32) -> Result<FloorPlan
         return Err(format_error("PNG: fewer pixels than its header says"));
     }
     resample(&pixels, width, height, pixel_m, resolution)
+}
+
+/// The palette of semantic floor-plan PNGs (the MIT floors of the paper), by class value: wall or
+/// outside, clutter, door, hallway, room.
+pub const SEMANTIC_PALETTE: [[u8; 3]; 5] = [
+    [0, 0, 0],
+    [90, 90, 90],
+    [220, 40, 40],
+    [130, 200, 250],
+    [250, 235, 180],
+];
+/// Metres per pixel of semantic floor-plan PNGs.
+pub const SEMANTIC_PIXEL_M: f32 = 0.1;
+/// The known start→goal shortest path of a semantic floor is at least this long, metres (the
+/// paper's Known planner averages 31.77 m on its MIT floors; 40 m, the other floors' minimum, is
+/// more than the longest path on several of them, and without an upper bound the draw averages
+/// about 38 m even from 15 m up).
+pub const SEMANTIC_MIN_PATH_M: f32 = 20.0;
+/// ... and at most this far (where such a pair turns up), metres.
+pub const SEMANTIC_MAX_PATH_M: f32 = 45.0;
+
+/// Whether `bytes` is a semantic floor-plan PNG: an indexed-colour PNG whose palette starts with
+/// [`SEMANTIC_PALETTE`]. (Its pixel values are checked by [`from_semantic_png`].)
+pub fn is_semantic_png(bytes: &[u8]) -> bool {
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let Ok(reader) = decoder.read_info() else {
+        return false;
+    };
+    let info = reader.info();
+    info.color_type == png::ColorType::Indexed
+        && info.palette.as_ref().is_some_and(|p| {
+            p.len() >= 15
+                && p.chunks_exact(3)
+                    .zip(&SEMANTIC_PALETTE)
+                    .all(|(a, b)| a == b)
+        })
+}
+
+/// The class values of a semantic floor-plan PNG, row-major, with its width and height.
+fn semantic_pixels(bytes: &[u8]) -> Result<(usize, usize, Vec<u8>), WorldError> {
+    check_bytes("the PNG file", bytes.len())?;
+    if !is_semantic_png(bytes) {
+        return Err(format_error(
+            "semantic PNG: not an indexed-colour PNG with the floor-plan palette",
+        ));
+    }
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    decoder.set_transformations(png::Transformations::IDENTITY);
+    let mut reader = decoder
+        .read_info()
+        .map_err(|e| format_error(format!("PNG: {e}")))?;
+    let (width, height) = (reader.info().width as usize, reader.info().height as usize);
+    let depth = reader.info().bit_depth as usize;
+    if width.saturating_mul(height) > 64 * MAX_CELLS {
+        return Err(format_error(format!(
+            "PNG: {width}×{height} pixels is more than the limit of {} pixels",
+            64 * MAX_CELLS
+        )));
+    }
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| format_error("PNG: the image is too large"))?;
+    let mut buffer = vec![0u8; size];
+    let frame = reader
+        .next_frame(&mut buffer)
+        .map_err(|e| format_error(format!("PNG: {e}")))?;
+    let stride = frame.line_size;
+    let mut values = Vec::with_capacity(width * height);
+    for y in 0..height {
+        let row = &buffer[y * stride..(y + 1) * stride];
+        for x in 0..width {
+            let bit = x * depth;
+            let value = (row[bit / 8] >> (8 - depth - bit % 8)) & ((1u16 << depth) - 1) as u8;
+            if value as usize >= SEMANTIC_PALETTE.len() {
+                return Err(format_error(format!(
+                    "semantic PNG: pixel ({x}, {y}) has value {value}, not a class \
+                     (0 wall, 1 clutter, 2 door, 3 hallway, 4 room)"
+                )));
+            }
+            values.push(value);
+        }
+    }
+    Ok((width, height, values))
+}
+
+/// Imports a semantic floor-plan PNG (the MIT floors' format: [`SEMANTIC_PALETTE`], pixel value
+/// = class, [`SEMANTIC_PIXEL_M`] per pixel) at `resolution` m per cell, keeping its classes:
+/// wall and clutter become walls, door, hallway and room free cells of those classes. Each pixel
+/// falls in the cell under its centre; a cell is a wall if any of its pixels is, else it takes
+/// the class most of its pixels have (doors win ties, then hallways). Walls are then made
+/// 4-connected ([`seal_diagonal_gaps`]), so a one-pixel diagonal wall stays a wall for every
+/// stage. The outside is part of the walls, as the format gives it.
+pub fn from_semantic_png(bytes: &[u8], resolution: f32) -> Result<FloorPlan, WorldError> {
+    check_resolution(resolution)?;
+    let (width, height, values) = semantic_pixels(bytes)?;
+    let scale = resolution as f64 / SEMANTIC_PIXEL_M as f64;
+    let cell_of = |p: usize| ((p as f64 + 0.5) / scale) as usize;
+    let (cw, ch) = (cell_of(width - 1) + 1, cell_of(height - 1) + 1);
+    check_size(cw, ch)?;
+    // Per cell: pixel counts of wall, door, hallway, room.
+    let mut counts = vec![[0u32; 4]; cw * ch];
+    for y in 0..height {
+        let row = cell_of(y) * cw;
+        for x in 0..width {
+            let slot = match values[y * width + x] {
+                0 | 1 => 0,
+                2 => 1,
+                3 => 2,
+                _ => 3,
+            };
+            counts[row + cell_of(x)][slot] += 1;
+        }
+    }
+    let cells = counts
+        .iter()
+        .map(|&[wall, door, hallway, room]| {
+            if wall > 0 || door + hallway + room == 0 {
+                Cell::Wall
+            } else if door >= hallway && door >= room {
+                Cell::Free(SemanticClass::Door)
+            } else if hallway >= room {
+                Cell::HALLWAY
+            } else {
+                Cell::Free(SemanticClass::Room)
+            }
+        })
+        .collect();
+    let mut grid = Grid::from_cells(cw, ch, cells).expect("one cell per count");
+    seal_diagonal_gaps(&mut grid);
+    Ok(FloorPlan {
+        grid,
+        resolution,
+        min_path_m: SEMANTIC_MIN_PATH_M,
+        max_path_m: SEMANTIC_MAX_PATH_M,
+    })
+}
+
+/// A PNG floor plan with its hallway / room labels: a semantic floor plan
+/// ([`is_semantic_png`]) keeps its own classes and pixel size, any other PNG is read by
+/// [`from_png`] at `pixel_m` and labelled by [`super::semantics::label`].
+pub fn labelled_png(bytes: &[u8], pixel_m: f32, resolution: f32) -> Result<FloorPlan, WorldError> {
+    if is_semantic_png(bytes) {
+        return from_semantic_png(bytes, resolution);
+    }
+    let mut plan = from_png(bytes, pixel_m, resolution)?;
+    super::semantics::label(&mut plan.grid, plan.resolution);
+    Ok(plan)
+}
+
+/// Closes every diagonal gap between walls: where two walls touch only at a corner and both cells
+/// beside the corner are not walls, the lower of those two becomes a wall. Afterwards the
+/// walls of each wall piece are 4-connected, so no 8-connected free path, skeleton or beam
+/// passes between them.
+pub fn seal_diagonal_gaps(grid: &mut Grid<Cell>) {
+    let (w, h) = (grid.width(), grid.height());
+    for y in 0..h.saturating_sub(1) {
+        for x in 0..w.saturating_sub(1) {
+            let i = y * w + x;
+            let wall = |j: usize, g: &Grid<Cell>| g[j] == Cell::Wall;
+            let (a, b, c, d) = (i, i + 1, i + w, i + w + 1);
+            // The lower cell beside the corner: it lies only in this window and in ones not
+            // visited yet, where the wall it adds can open no gap, so one pass closes them all.
+            if wall(a, grid) && wall(d, grid) && !wall(b, grid) && !wall(c, grid) {
+                grid[c] = Cell::Wall;
+            } else if wall(b, grid) && wall(c, grid) && !wall(a, grid) && !wall(d, grid) {
+                grid[d] = Cell::Wall;
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -718,6 +1038,124 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("PNG:"));
+    }
+
+    /// An indexed PNG with the semantic palette (`palette` entries beyond it black) and `depth`
+    /// bits per pixel.
+    fn semantic_png(width: u32, height: u32, values: &[u8], palette: &[[u8; 3]]) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut encoder = png::Encoder::new(&mut out, width, height);
+        encoder.set_color(png::ColorType::Indexed);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut entries: Vec<u8> = palette.iter().flatten().copied().collect();
+        entries.resize(256 * 3, 0);
+        encoder.set_palette(entries);
+        encoder
+            .write_header()
+            .unwrap()
+            .write_image_data(values)
+            .unwrap();
+        out
+    }
+
+    #[test]
+    fn semantic_pngs_keep_their_classes_and_walls() {
+        // 6 × 3 pixels of 0.1 m → 0.15 m cells: pixel x falls in cell floor((x + 0.5) / 1.5),
+        // so columns {0}, {1, 2}, {3}, {4, 5} → 4 cells; rows {0}, {1, 2} → 2 cells.
+        #[rustfmt::skip]
+        let values = [
+            3, 3, 0, 4, 2, 4,
+            3, 3, 3, 4, 4, 2,
+            3, 1, 3, 4, 4, 4,
+        ];
+        let bytes = semantic_png(6, 3, &values, &SEMANTIC_PALETTE);
+        assert!(is_semantic_png(&bytes));
+        let plan = from_semantic_png(&bytes, 0.15).unwrap();
+        assert_eq!((plan.grid.width(), plan.grid.height()), (4, 2));
+        let door = Cell::Free(SemanticClass::Door);
+        let room = Cell::Free(SemanticClass::Room);
+        // Row 0: hallway; a wall pixel; room; a door and a room pixel (a tie: door).
+        // Row 1: hallway; clutter is a wall; room; door 1 of 4 pixels: room.
+        assert_eq!(
+            plan.grid.cells(),
+            &[
+                Cell::HALLWAY,
+                Cell::Wall,
+                room,
+                door,
+                Cell::HALLWAY,
+                Cell::Wall,
+                room,
+                room,
+            ]
+        );
+        assert_eq!(plan.min_path_m, SEMANTIC_MIN_PATH_M);
+        // labelled_png keeps the classes instead of deriving them.
+        assert_eq!(labelled_png(&bytes, 0.05, 0.15).unwrap(), plan);
+    }
+
+    #[test]
+    fn semantic_png_recognition_and_errors() {
+        let values = [0u8, 3, 4, 2];
+        // Another palette, and a grey PNG, are not semantic floor plans.
+        let mut other = SEMANTIC_PALETTE;
+        other[3] = [1, 2, 3];
+        assert!(!is_semantic_png(&semantic_png(2, 2, &values, &other)));
+        assert!(!is_semantic_png(&encode_png(2, 2, &[0, 255, 255, 0])));
+        assert!(!is_semantic_png(b"not a png"));
+        let err = from_semantic_png(&encode_png(2, 2, &[0, 255, 255, 0]), 0.15).unwrap_err();
+        assert!(err.to_string().contains("floor-plan palette"), "{err}");
+        // A value that is not a class is named with its pixel.
+        let bad = semantic_png(2, 2, &[0, 3, 7, 2], &SEMANTIC_PALETTE);
+        let err = from_semantic_png(&bad, 0.15).unwrap_err().to_string();
+        assert!(err.contains("pixel (0, 1) has value 7"), "{err}");
+        let truncated = semantic_png(2, 2, &values, &SEMANTIC_PALETTE);
+        assert!(from_semantic_png(&truncated[..truncated.len() - 20], 0.15).is_err());
+    }
+
+    fn has_diagonal_gap(grid: &Grid<Cell>) -> bool {
+        let w = grid.width();
+        (0..grid.height() - 1).any(|y| {
+            (0..w - 1).any(|x| {
+                let i = y * w + x;
+                let wall = |j: usize| grid[j] == Cell::Wall;
+                (wall(i) && wall(i + w + 1) && !wall(i + 1) && !wall(i + w))
+                    || (wall(i + 1) && wall(i + w) && !wall(i) && !wall(i + w + 1))
+            })
+        })
+    }
+
+    #[test]
+    fn sealing_leaves_no_diagonal_gap_and_only_adds_walls() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..300 {
+            let (w, h) = (rng.random_range(2..14), rng.random_range(2..14));
+            let density = rng.random_range(0.1..0.6);
+            let cells = (0..w * h)
+                .map(|_| {
+                    if rng.random_bool(density) {
+                        Cell::Wall
+                    } else {
+                        Cell::HALLWAY
+                    }
+                })
+                .collect();
+            let before = Grid::from_cells(w, h, cells).unwrap();
+            let mut after = before.clone();
+            seal_diagonal_gaps(&mut after);
+            assert!(!has_diagonal_gap(&after), "{w}×{h}: {after:?}");
+            for (a, b) in before.cells().iter().zip(after.cells()) {
+                assert!(a == b || *b == Cell::Wall, "sealing only adds walls");
+            }
+        }
+        // A one-pixel diagonal wall: one added cell per step of the staircase.
+        let mut grid = Grid::new(4, 4, Cell::HALLWAY);
+        for k in 0..4 {
+            grid[k * 4 + k] = Cell::Wall;
+        }
+        seal_diagonal_gaps(&mut grid);
+        assert_eq!(grid.cells().iter().filter(|&&c| c == Cell::Wall).count(), 7);
     }
 
     #[test]

@@ -16,7 +16,7 @@
 //! }
 //! ```
 //! - `rows`: one string per grid row, top to bottom; one character per cell:
-//!   `#` wall, `?` unknown (outside the building), `.` hallway, `r` room, `R` red, `B` blue.
+//!   `#` wall, `?` unknown (outside the building), `.` hallway, `r` room, `R` red, `B` blue, `D` door.
 //! - `encoding`: `"rows"` (default) or `"rle"`, where a row is a run-length string: each
 //!   character may be preceded by a decimal count (`"12#3.r"` = 12 walls, 3 hallway, 1 room).
 //! - `start`, `goal`: cell units (x = column, y = row; cell (i, j) spans [i, i+1) × [j, j+1));
@@ -85,6 +85,7 @@ pub fn cell_char(cell: Cell) -> char {
         Cell::Free(SemanticClass::Room) => 'r',
         Cell::Free(SemanticClass::Red) => 'R',
         Cell::Free(SemanticClass::Blue) => 'B',
+        Cell::Free(SemanticClass::Door) => 'D',
     }
 }
 
@@ -97,6 +98,7 @@ pub fn char_cell(c: char) -> Option<Cell> {
         'r' => Cell::Free(SemanticClass::Room),
         'R' => Cell::Free(SemanticClass::Red),
         'B' => Cell::Free(SemanticClass::Blue),
+        'D' => Cell::Free(SemanticClass::Door),
         _ => return None,
     })
 }

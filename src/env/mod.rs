@@ -36,11 +36,14 @@ pub enum SemanticClass {
     Red,
     /// Painted blue (J-Intersection, Parallel Hallway).
     Blue,
+    /// A doorway between regions (labelled floors such as the MIT floor plans).
+    Door,
 }
 
 impl SemanticClass {
     /// Every class, in code order.
-    pub const ALL: [SemanticClass; 4] = [Self::Hallway, Self::Room, Self::Red, Self::Blue];
+    pub const ALL: [SemanticClass; 5] =
+        [Self::Hallway, Self::Room, Self::Red, Self::Blue, Self::Door];
 
     /// Lower-case name used in files and the CLI.
     pub fn name(self) -> &'static str {
@@ -49,6 +52,7 @@ impl SemanticClass {
             Self::Room => "room",
             Self::Red => "red",
             Self::Blue => "blue",
+            Self::Door => "door",
         }
     }
 }
@@ -70,7 +74,7 @@ impl Cell {
     pub const HALLWAY: Cell = Cell::Free(SemanticClass::Hallway);
 
     /// The byte code of the cell, as the canvas and the wasm API see it:
-    /// 0 unknown, 1 wall, 2 hallway, 3 room, 4 red, 5 blue.
+    /// 0 unknown, 1 wall, 2 hallway, 3 room, 4 red, 5 blue, 6 door.
     pub fn code(self) -> u8 {
         match self {
             Cell::Unknown => 0,
@@ -79,6 +83,7 @@ impl Cell {
             Cell::Free(SemanticClass::Room) => 3,
             Cell::Free(SemanticClass::Red) => 4,
             Cell::Free(SemanticClass::Blue) => 5,
+            Cell::Free(SemanticClass::Door) => 6,
         }
     }
 
@@ -91,6 +96,7 @@ impl Cell {
             3 => Cell::Free(SemanticClass::Room),
             4 => Cell::Free(SemanticClass::Red),
             5 => Cell::Free(SemanticClass::Blue),
+            6 => Cell::Free(SemanticClass::Door),
             _ => return None,
         })
     }
@@ -285,6 +291,54 @@ pub struct World {
     pub goal: Vec2,
 }
 
+/// Where a robot of radius `radius_cells` cannot stand on the true map `grid`: within that
+/// radius of a wall or of the outside (unknown). The one notion of drivable: the start and goal
+/// draw, [`World::validate`], the trial's budget and the Known planner all use it, with the
+/// distance fields' connectivity (4-connected; a diagonal move needs both side cells open).
+pub fn drivable(grid: &Grid<Cell>, radius_cells: f32) -> Inflation {
+    // Unknown space in a true map is outside the building: an obstacle.
+    Inflation::of(grid.width(), grid.height(), radius_cells, |i| {
+        !grid[i].is_free()
+    })
+}
+
+/// The cells of the largest 4-connected set of cells where `open` holds (4-connected is the
+/// connectivity of the distance fields, whose diagonal moves need both side cells open).
+pub(crate) fn largest_component(w: usize, h: usize, open: impl Fn(usize) -> bool) -> Vec<usize> {
+    let mut seen = vec![false; w * h];
+    let mut best = Vec::new();
+    for seed in 0..w * h {
+        if seen[seed] || !open(seed) {
+            continue;
+        }
+        seen[seed] = true;
+        let (mut component, mut stack) = (Vec::new(), vec![seed]);
+        while let Some(i) = stack.pop() {
+            component.push(i);
+            let (x, y) = (i % w, i / w);
+            for j in [
+                (x > 0).then(|| i - 1),
+                (x + 1 < w).then(|| i + 1),
+                (y > 0).then(|| i - w),
+                (y + 1 < h).then(|| i + w),
+            ]
+            .into_iter()
+            .flatten()
+            {
+                if !seen[j] && open(j) {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        if component.len() > best.len() {
+            best = component;
+        }
+    }
+    best.sort_unstable();
+    best
+}
+
 impl World {
     /// Checks the world can host a trial for a robot of radius `inflation_m`: a sane size and
     /// resolution, start and goal inside, in free space and connected once walls are inflated.
@@ -321,14 +375,7 @@ impl World {
 
     /// The walls of the true map inflated by `inflation_m` metres.
     pub fn inflation(&self, inflation_m: f32) -> Inflation {
-        let grid = &self.grid;
-        // Unknown space in a true map is outside the building: an obstacle.
-        Inflation::of(
-            grid.width(),
-            grid.height(),
-            inflation_m / self.resolution,
-            |i| !grid[i].is_free(),
-        )
+        drivable(&self.grid, inflation_m / self.resolution)
     }
 
     fn checked_cell(&self, which: &'static str, p: Vec2) -> Result<usize, WorldError> {

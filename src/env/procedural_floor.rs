@@ -188,6 +188,8 @@ pub fn generate(seed: u64) -> FloorPlan {
     FloorPlan {
         grid,
         resolution: RESOLUTION_M,
+        min_path_m: super::floor::MIN_PATH_M,
+        max_path_m: f32::INFINITY,
     }
 }
 

@@ -170,8 +170,8 @@ pub fn generate(seed: u64) -> Result<World, WorldError> {
     fill_rect(&mut grid, w - 1, 0, w, h, Cell::Wall);
 
     let radius = DEFAULT_INFLATION_M / DEFAULT_RESOLUTION_M;
-    let (start, goal) =
-        far_apart(&grid, radius, MIN_SHORTEST_PATH, &mut rng).ok_or(WorldError::NotConnected {
+    let (start, goal) = far_apart(&grid, radius, (MIN_SHORTEST_PATH, f64::INFINITY), &mut rng)
+        .ok_or(WorldError::NotConnected {
             inflation_m: DEFAULT_INFLATION_M,
         })?;
     let heading = rng.random_range(-std::f32::consts::PI..std::f32::consts::PI);

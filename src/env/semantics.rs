@@ -112,6 +112,80 @@ pub fn label(grid: &mut Grid<Cell>, resolution: f32) -> Segmentation {
     segmentation
 }
 
+/// How derived labels agree with true ones (rooms against hallways; doors are not scored).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Agreement {
+    /// Free cells scored (true class hallway or room).
+    pub cells: usize,
+    /// Of those, cells whose derived class is the true one.
+    pub cells_agreeing: usize,
+    /// True regions scored: 4-connected sets of cells of one true class.
+    pub regions: usize,
+    /// Of those, regions most of whose cells got the true class.
+    pub regions_agreeing: usize,
+    /// True room cells labelled hallway.
+    pub rooms_called_hallway: usize,
+    /// True hallway cells labelled room.
+    pub hallways_called_room: usize,
+}
+
+impl Agreement {
+    /// Adds the counts of `other`.
+    pub fn add(&mut self, other: &Agreement) {
+        self.cells += other.cells;
+        self.cells_agreeing += other.cells_agreeing;
+        self.regions += other.regions;
+        self.regions_agreeing += other.regions_agreeing;
+        self.rooms_called_hallway += other.rooms_called_hallway;
+        self.hallways_called_room += other.hallways_called_room;
+    }
+}
+
+/// Labels `truth` afresh as a floor without labels would be ([`label`] on its free space, doors
+/// included) and scores the result against its own classes, per cell and per region.
+pub fn agreement(truth: &Grid<Cell>, resolution: f32) -> Agreement {
+    let mut derived = truth.map(|&c| if c.is_free() { Cell::HALLWAY } else { c });
+    label(&mut derived, resolution);
+    let scored = |c: Cell| {
+        matches!(
+            c,
+            Cell::Free(SemanticClass::Hallway) | Cell::Free(SemanticClass::Room)
+        )
+    };
+    let (w, h) = (truth.width(), truth.height());
+    let mut a = Agreement::default();
+    let mut seen = vec![false; w * h];
+    for seed in 0..w * h {
+        let class = truth[seed];
+        if seen[seed] || !scored(class) {
+            continue;
+        }
+        seen[seed] = true;
+        let (mut stack, mut size, mut agreeing) = (vec![seed], 0, 0);
+        while let Some(i) = stack.pop() {
+            size += 1;
+            if derived[i] == class {
+                agreeing += 1;
+            } else if class == Cell::Free(SemanticClass::Room) {
+                a.rooms_called_hallway += 1;
+            } else {
+                a.hallways_called_room += 1;
+            }
+            for j in neighbours(i, w, h) {
+                if !seen[j] && truth[j] == class {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        a.cells += size;
+        a.cells_agreeing += agreeing;
+        a.regions += 1;
+        a.regions_agreeing += usize::from(2 * agreeing > size);
+    }
+    a
+}
+
 fn neighbours(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
     let (x, y) = (i % w, i / w);
     [
@@ -167,6 +241,38 @@ mod tests {
             g.cells().iter().filter(|c| c.is_free()).count(),
             floor().cells().iter().filter(|c| c.is_free()).count()
         );
+    }
+
+    #[test]
+    fn agreement_counts_cells_and_regions() {
+        // The test floor with true labels: rooms above the corridor, doors (not scored), the
+        // rest hallway: 4 regions. Derived labels get all of it right; relabelling the lobby as
+        // a room costs its 3,600 cells (plus its 30 × 2 opening) and makes it a region of its
+        // own that disagrees.
+        let mut truth = floor();
+        let door = Cell::Free(SemanticClass::Door);
+        for k in 0..3 {
+            let x0 = 30 + 100 * k;
+            fill_rect(&mut truth, x0, 0, x0 + 40, 38, ROOM);
+            fill_rect(&mut truth, x0 + 15, 38, x0 + 24, 40, door);
+        }
+        let a = agreement(&truth, 0.1);
+        let doors = 3 * 9 * 2;
+        assert_eq!(
+            a.cells,
+            truth.cells().iter().filter(|c| c.is_free()).count() - doors
+        );
+        assert_eq!(
+            (a.cells_agreeing, a.regions, a.regions_agreeing),
+            (a.cells, 4, 4)
+        );
+        fill_rect(&mut truth, 130, 60, 190, 122, ROOM);
+        fill_rect(&mut truth, 130, 60, 145, 62, Cell::Wall);
+        fill_rect(&mut truth, 175, 60, 190, 62, Cell::Wall);
+        let b = agreement(&truth, 0.1);
+        assert_eq!(b.cells - b.cells_agreeing, 60 * 60 + 30 * 2);
+        assert_eq!(b.rooms_called_hallway, 60 * 60 + 30 * 2);
+        assert_eq!((b.regions, b.regions_agreeing), (5, 4));
     }
 
     #[test]

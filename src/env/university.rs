@@ -23,10 +23,16 @@ pub const RESOLUTION_M: f32 = 0.15;
 pub const INFLATION_M: f32 = 0.3;
 /// Wall thickness when rasterising vector maps, metres.
 pub const WALL_THICKNESS_M: f32 = 0.15;
-/// The known start→goal shortest path is at least this long, metres.
-pub const MIN_SHORTEST_PATH_M: f32 = 40.0;
+/// The known start→goal shortest path is at least this long, metres (amrl, procedural and
+/// imported floors; each floor plan carries its own, [`FloorPlan::min_path_m`]).
+pub const MIN_SHORTEST_PATH_M: f32 = floor::MIN_PATH_M;
 /// Floors kept out of training (evaluation on floors the models never saw).
 pub const HELD_OUT: [&str; 5] = ["AHG1", "GDC1", "GHC7", "NSH1", "ASE1"];
+/// Prefix of the embedded MIT floors' names (`MIT-<building>-<floor>`).
+pub const MIT_PREFIX: &str = "MIT-";
+/// MIT buildings kept out of training, whole (validation): chosen before any evaluation on them,
+/// 12 of the 49 floors, small and large buildings among them.
+pub const MIT_VALIDATION_BUILDINGS: [&str; 4] = ["9", "37", "56", "W51"];
 
 /// The embedded floors: `LSPF`, u32 count, then per floor a u8 name length, the name, a u32
 /// segment count and `x0 y0 x1 y1` f32 quads (metres), all little-endian, deflate-compressed.
@@ -94,6 +100,105 @@ pub fn unpack(bytes: &[u8]) -> Result<Vec<FloorData>, WorldError> {
     Ok(floors)
 }
 
+/// The embedded MIT floors: `LSPM`, u32 count, then per floor a u8 name length, the name, a u32
+/// byte count and the floor's semantic PNG ([`floor::from_semantic_png`]), little-endian.
+static MIT_FLOORS_BIN: &[u8] = include_bytes!("mit_floors.bin");
+
+/// Packs named semantic PNGs into the `mit_floors.bin` format.
+pub fn pack_pngs(floors: &[(String, Vec<u8>)]) -> Vec<u8> {
+    let mut raw = b"LSPM".to_vec();
+    raw.extend((floors.len() as u32).to_le_bytes());
+    for (name, png) in floors {
+        raw.push(name.len() as u8);
+        raw.extend(name.as_bytes());
+        raw.extend((png.len() as u32).to_le_bytes());
+        raw.extend(png);
+    }
+    raw
+}
+
+/// Unpacks the `mit_floors.bin` format into names and PNG bytes.
+pub fn unpack_pngs(raw: &[u8]) -> Result<Vec<(String, &[u8])>, WorldError> {
+    let bad = |what: &str| WorldError::Format(format!("MIT floor pack: {what}"));
+    let mut pos = 0usize;
+    let mut take = |n: usize| -> Result<&[u8], WorldError> {
+        let slice = raw.get(pos..pos + n).ok_or_else(|| bad("truncated"))?;
+        pos += n;
+        Ok(slice)
+    };
+    if take(4)? != b"LSPM" {
+        return Err(bad("wrong magic"));
+    }
+    let u32_of = |b: &[u8]| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize;
+    let count = u32_of(take(4)?);
+    let mut floors = Vec::new();
+    for _ in 0..count {
+        let len = take(1)?[0] as usize;
+        let name =
+            String::from_utf8(take(len)?.to_vec()).map_err(|_| bad("a name is not UTF-8"))?;
+        let n = u32_of(take(4)?);
+        floors.push((name, take(n)?));
+    }
+    Ok(floors)
+}
+
+/// Reads the MIT semantic floor plans (`B-F.png`) of `dir`, named `MIT-B-F`, sorted by name.
+pub fn read_semantic_pngs(dir: &std::path::Path) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|e| format!("reading {}: {e}", dir.display()))?
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|f| f.strip_suffix(".png").map(str::to_string))
+        .collect();
+    names.sort();
+    names
+        .into_iter()
+        .map(|stem| {
+            let path = dir.join(format!("{stem}.png"));
+            let bytes =
+                std::fs::read(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+            if !floor::is_semantic_png(&bytes) {
+                return Err(format!(
+                    "{} is not a semantic floor-plan PNG",
+                    path.display()
+                ));
+            }
+            Ok((format!("{MIT_PREFIX}{stem}"), bytes))
+        })
+        .collect()
+}
+
+/// The building of an MIT floor name (`MIT-E52-1` → `E52`).
+pub fn mit_building(name: &str) -> Option<&str> {
+    name.strip_prefix(MIT_PREFIX)?
+        .rsplit_once('-')
+        .map(|(b, _)| b)
+}
+
+/// The embedded MIT floors' names, sorted.
+pub fn mit_floor_names() -> Vec<&'static str> {
+    floors()
+        .iter()
+        .filter(|f| f.name.starts_with(MIT_PREFIX))
+        .map(|f| f.name.as_str())
+        .collect()
+}
+
+/// The MIT floors a model may be trained on: all but [`MIT_VALIDATION_BUILDINGS`].
+pub fn mit_training_floors() -> Vec<&'static str> {
+    mit_floor_names()
+        .into_iter()
+        .filter(|n| !mit_building(n).is_some_and(|b| MIT_VALIDATION_BUILDINGS.contains(&b)))
+        .collect()
+}
+
+/// The MIT floors of [`MIT_VALIDATION_BUILDINGS`].
+pub fn mit_validation_floors() -> Vec<&'static str> {
+    mit_floor_names()
+        .into_iter()
+        .filter(|n| mit_building(n).is_some_and(|b| MIT_VALIDATION_BUILDINGS.contains(&b)))
+        .collect()
+}
+
 /// Reads amrl vector maps (`NAME.vectormap.json`) from `dir`, sorted by name.
 pub fn read_vector_maps(dir: &std::path::Path) -> Result<Vec<FloorData>, String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
@@ -117,38 +222,60 @@ pub fn read_vector_maps(dir: &std::path::Path) -> Result<Vec<FloorData>, String>
         .collect()
 }
 
-/// The embedded floors' names, sorted.
+/// The embedded floors' names: the amrl floors, then the MIT floors, each sorted.
 pub fn floor_names() -> Vec<&'static str> {
     floors().iter().map(|f| f.name.as_str()).collect()
 }
 
-/// The floors a generated seed draws from (all embedded floors but [`HELD_OUT`]).
+/// The embedded amrl floors' names, sorted.
+pub fn amrl_floor_names() -> Vec<&'static str> {
+    floors()
+        .iter()
+        .filter(|f| matches!(f.source, FloorSource::Segments(_)))
+        .map(|f| f.name.as_str())
+        .collect()
+}
+
+/// The floors a generated seed draws from (the amrl floors but [`HELD_OUT`]).
 pub fn training_floors() -> Vec<&'static str> {
-    floor_names()
+    amrl_floor_names()
         .into_iter()
         .filter(|n| !HELD_OUT.contains(n))
         .collect()
 }
 
+enum FloorSource {
+    Segments(Vec<[f32; 4]>),
+    SemanticPng(&'static [u8]),
+}
+
 struct LoadedFloor {
     name: String,
-    segments: Vec<[f32; 4]>,
+    source: FloorSource,
     plan: OnceLock<Result<FloorPlan, WorldError>>,
 }
 
 fn floors() -> &'static [LoadedFloor] {
     static FLOORS: OnceLock<Vec<LoadedFloor>> = OnceLock::new();
     FLOORS.get_or_init(|| {
-        // The pack is built into the binary and checked by the tests.
-        unpack(FLOORS_BIN)
+        // The packs are built into the binary and checked by the tests.
+        let amrl = unpack(FLOORS_BIN)
             .unwrap_or_default()
             .into_iter()
             .map(|f| LoadedFloor {
                 name: f.name,
-                segments: f.segments,
+                source: FloorSource::Segments(f.segments),
                 plan: OnceLock::new(),
-            })
-            .collect()
+            });
+        let mit = unpack_pngs(MIT_FLOORS_BIN)
+            .unwrap_or_default()
+            .into_iter()
+            .map(|(name, png)| LoadedFloor {
+                name,
+                source: FloorSource::SemanticPng(png),
+                plan: OnceLock::new(),
+            });
+        amrl.chain(mit).collect()
     })
 }
 
@@ -164,10 +291,13 @@ pub fn floor_plan(name: &str) -> Result<&'static FloorPlan, WorldError> {
             ))
         })?;
     f.plan
-        .get_or_init(|| {
-            let mut plan = floor::from_segments(&f.segments, RESOLUTION_M, WALL_THICKNESS_M)?;
-            semantics::label(&mut plan.grid, plan.resolution);
-            Ok(plan)
+        .get_or_init(|| match &f.source {
+            FloorSource::Segments(segments) => {
+                let mut plan = floor::from_segments(segments, RESOLUTION_M, WALL_THICKNESS_M)?;
+                semantics::label(&mut plan.grid, plan.resolution);
+                Ok(plan)
+            }
+            FloorSource::SemanticPng(png) => floor::from_semantic_png(png, RESOLUTION_M),
         })
         .as_ref()
         .map_err(Clone::clone)
@@ -179,27 +309,58 @@ pub const PROCEDURAL_SHARE: f64 = 0.25;
 /// The world of `seed`: a training floor or (a quarter of seeds) a procedural floor, picked by
 /// the seed, cluttered, start and goal drawn.
 pub fn generate(seed: u64) -> Result<World, WorldError> {
-    if ChaCha8Rng::seed_from_u64(seed ^ 0x5052_4f43_4544).random_bool(PROCEDURAL_SHARE) {
+    match floor_of(seed) {
         // Procedural floors come labelled: nothing to derive.
-        return world_on(&super::procedural_floor::generate(seed), seed);
+        None => world_on(&super::procedural_floor::generate(seed), seed),
+        Some(name) => world_on(floor_plan(name)?, seed),
     }
-    generate_on(&training_floors(), seed)
+}
+
+/// The embedded floor [`generate`] puts `seed` on, `None` for a procedural floor.
+pub fn floor_of(seed: u64) -> Option<&'static str> {
+    if ChaCha8Rng::seed_from_u64(seed ^ 0x5052_4f43_4544).random_bool(PROCEDURAL_SHARE) {
+        return None;
+    }
+    pick(&training_floors(), seed)
+}
+
+/// The floor of `names` that [`generate_on`] puts `seed` on (`None` for no names).
+pub fn pick<'a>(names: &[&'a str], seed: u64) -> Option<&'a str> {
+    if names.is_empty() {
+        return None;
+    }
+    Some(names[ChaCha8Rng::seed_from_u64(seed ^ 0x554e_4956).random_range(0..names.len())])
 }
 
 /// The world of `seed` on one of the embedded floors `names`, picked by the seed.
 pub fn generate_on(names: &[&str], seed: u64) -> Result<World, WorldError> {
-    if names.is_empty() {
-        return Err(WorldError::Format(
-            "no university floors to draw from".into(),
-        ));
-    }
-    let name = names[ChaCha8Rng::seed_from_u64(seed ^ 0x554e_4956).random_range(0..names.len())];
+    let name = pick(names, seed)
+        .ok_or_else(|| WorldError::Format("no university floors to draw from".into()))?;
     world_on(floor_plan(name)?, seed)
 }
 
+/// Checks that `plan` has somewhere to draw a start and a goal: two cells a robot of radius
+/// [`INFLATION_M`] can drive between. Seeds are drawn only on floors that pass.
+pub fn check_floor(plan: &FloorPlan) -> Result<(), WorldError> {
+    let grid = &plan.grid;
+    let drivable = super::drivable(grid, INFLATION_M / plan.resolution);
+    let open = super::largest_component(grid.width(), grid.height(), |i| {
+        !drivable.is_blocked(i)
+    });
+    if open.len() < 2 {
+        return Err(WorldError::Format(format!(
+            "no two places on this floor are connected for a robot of radius {INFLATION_M} m \
+             ({} free cells of {}): nowhere to draw a start and a goal",
+            grid.cells().iter().filter(|c| c.is_free()).count(),
+            grid.len()
+        )));
+    }
+    Ok(())
+}
+
 /// A world on `plan` (labelled) for `seed`: clutter in rooms, then a start and a goal whose known
-/// shortest path is at least [`MIN_SHORTEST_PATH_M`] (or the longest found, if the floor has none
-/// that long).
+/// shortest path is at least [`FloorPlan::min_path_m`] (or the longest found, if the floor has
+/// none that long).
 pub fn world_on(plan: &FloorPlan, seed: u64) -> Result<World, WorldError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x464c_4f4f);
     let mut grid = plan.grid.clone();
@@ -208,7 +369,10 @@ pub fn world_on(plan: &FloorPlan, seed: u64) -> Result<World, WorldError> {
     let (start, goal) = far_apart(
         &grid,
         INFLATION_M / resolution,
-        (MIN_SHORTEST_PATH_M / resolution) as f64,
+        (
+            (plan.min_path_m / resolution) as f64,
+            (plan.max_path_m / resolution) as f64,
+        ),
         &mut rng,
     )
     .ok_or(WorldError::NotConnected {
@@ -225,17 +389,17 @@ pub fn world_on(plan: &FloorPlan, seed: u64) -> Result<World, WorldError> {
 }
 
 /// A start and a goal cell in the largest part of `grid` a robot of radius `radius_cells` can
-/// drive through, the goal at least `min_cells` away along the known shortest path where such a
+/// drive through, the goal `min_cells` to `max_cells` away along the known shortest path where such a
 /// pair turns up in 16 random starts, else the farthest pair found; `None` if nothing is drivable.
 pub(super) fn far_apart(
     grid: &Grid<Cell>,
     radius_cells: f32,
-    min_cells: f64,
+    (min_cells, max_cells): (f64, f64),
     rng: &mut ChaCha8Rng,
 ) -> Option<(usize, usize)> {
     let (w, h) = (grid.width(), grid.height());
-    let inflation = Inflation::of(w, h, radius_cells, |i| !grid[i].is_free());
-    let open = largest_component(w, h, |i| !inflation.is_blocked(i));
+    let inflation = super::drivable(grid, radius_cells);
+    let open = super::largest_component(w, h, |i| !inflation.is_blocked(i));
     if open.is_empty() {
         return None;
     }
@@ -247,7 +411,7 @@ pub(super) fn far_apart(
         let far: Vec<usize> = open
             .iter()
             .copied()
-            .filter(|&i| to_cells(field[i]) >= min_cells)
+            .filter(|&i| (min_cells..=max_cells).contains(&to_cells(field[i])))
             .collect();
         if !far.is_empty() {
             let goal = far[rng.random_range(0..far.len())];
@@ -265,43 +429,6 @@ pub(super) fn far_apart(
     best.map(|(_, start, goal)| (start, goal))
 }
 
-/// The cells of the largest 4-connected set of cells where `open` holds (4-connected is the
-/// connectivity of the distance fields, whose diagonal moves need both side cells open).
-fn largest_component(w: usize, h: usize, open: impl Fn(usize) -> bool) -> Vec<usize> {
-    let mut seen = vec![false; w * h];
-    let mut best = Vec::new();
-    for seed in 0..w * h {
-        if seen[seed] || !open(seed) {
-            continue;
-        }
-        seen[seed] = true;
-        let (mut component, mut stack) = (Vec::new(), vec![seed]);
-        while let Some(i) = stack.pop() {
-            component.push(i);
-            let (x, y) = (i % w, i / w);
-            for j in [
-                (x > 0).then(|| i - 1),
-                (x + 1 < w).then(|| i + 1),
-                (y > 0).then(|| i - w),
-                (y + 1 < h).then(|| i + w),
-            ]
-            .into_iter()
-            .flatten()
-            {
-                if !seen[j] && open(j) {
-                    seen[j] = true;
-                    stack.push(j);
-                }
-            }
-        }
-        if component.len() > best.len() {
-            best = component;
-        }
-    }
-    best.sort_unstable();
-    best
-}
-
 /// Furniture: small rectangles inside rooms, each at least a robot diameter (plus a cell) from
 /// walls, doors and other furniture, so no passage is ever closed.
 fn add_clutter(grid: &mut Grid<Cell>, resolution: f32, rng: &mut ChaCha8Rng) {
@@ -309,7 +436,9 @@ fn add_clutter(grid: &mut Grid<Cell>, resolution: f32, rng: &mut ChaCha8Rng) {
     let room = Cell::Free(SemanticClass::Room);
     let room_cells: Vec<usize> = (0..w * h).filter(|&i| grid[i] == room).collect();
     let clearance = 2.0 * INFLATION_M / resolution + 1.5;
-    let mut reserved = Inflation::of(w, h, clearance, |i| !grid[i].is_free());
+    // Labelled doors (MIT floors) are kept clear like walls: furniture never blocks one.
+    let door = Cell::Free(SemanticClass::Door);
+    let mut reserved = Inflation::of(w, h, clearance, |i| !grid[i].is_free() || grid[i] == door);
     // About one piece per 8 m² of room.
     let pieces = (room_cells.len() as f32 * resolution * resolution / 8.0) as usize;
     for _ in 0..pieces * 3 {

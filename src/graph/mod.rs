@@ -167,6 +167,8 @@ impl Graph {
 /// `[red or room, blue, other]` of a class. No environment has both paint and rooms, so the
 /// first channel carries red where cells are painted and room on university floors (where
 /// hallways are `other`): the paper's semantic feature, in the same 6 inputs for every model.
+/// Doors (labelled floors only) are `other` too: floors with derived labels have no doors, and
+/// a model must read both alike.
 pub fn class_one_hot(class: Option<SemanticClass>) -> [f32; 3] {
     match class {
         Some(SemanticClass::Red | SemanticClass::Room) => [1.0, 0.0, 0.0],

@@ -5,7 +5,7 @@
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { init, environments, planners, World, Trial, runBatch, CellCode, LspGnnError } from 'lsp-gnn';
+import { init, environments, planners, universityFloors, World, Trial, runBatch, CellCode, LspGnnError } from 'lsp-gnn';
 
 const SHARED_MAPS = process.env.LSP_GNN_SHARED_MAPS;
 
@@ -194,6 +194,25 @@ test('real floors: the ROS GDC2 map and an amrl vector map give walkable worlds'
     trial.free();
   }
   assert.notEqual(World.fromVectorMap(vectorMap, { seed: 1 }).toJson(), World.fromVectorMap(vectorMap, { seed: 2 }).toJson());
+});
+
+test('the MIT floors: embedded, and a semantic PNG keeps its classes (doors included)', () => {
+  const floors = universityFloors();
+  assert.equal(floors.length, 21 + 49);
+  assert.ok(floors.includes('GDC1') && floors.includes('MIT-10-0') && floors.includes('MIT-W51-4'));
+  const world = World.onFloor('MIT-10-0', 4);
+  assert.equal(world.resolution, 0.15);
+  const metres = world.shortestPathCells * world.resolution;
+  assert.ok(metres >= 20 && metres <= 45, `start-goal ${metres} m on a semantic floor (20 to 45 m)`);
+  assert.ok(world.cells().includes(CellCode.door), 'doors labelled');
+  assert.throws(() => World.onFloor('MIT-99-9', 0), (e) => e instanceof LspGnnError && /unknown floor "MIT-99-9"/.test(e.message));
+  assert.ok(SHARED_MAPS, 'LSP_GNN_SHARED_MAPS names the directory of ../shared/maps');
+  const png = new Uint8Array(readFileSync(`${SHARED_MAPS}/mit-floorplans/10-0.png`));
+  const imported = World.fromPng(png, { seed: 4, pixelM: 0.05 });
+  assert.equal(imported.toJson(), world.toJson(), 'the file reads as the embedded floor, whatever pixelM says');
+  const trial = new Trial(imported, { planner: 'lsp-gnn' });
+  assert.equal(trial.run().success, true);
+  trial.free();
 });
 
 test('bad input is an LspGnnError naming the problem', () => {
