@@ -353,7 +353,10 @@ mod tests {
         let record = run_seed(&source, 3, PlannerKind::Known, config, &Models::default());
         assert_eq!((record.seed, record.success, record.steps), (3, false, 0));
         let failure = record.failure.unwrap();
-        assert!(failure.starts_with("not run:") && failure.contains("unknown floor"), "{failure}");
+        assert!(
+            failure.starts_with("not run:") && failure.contains("unknown floor"),
+            "{failure}"
+        );
         assert_eq!(record.floor.as_deref(), Some("NO-SUCH-FLOOR"));
         // The summary counts it as a trial that failed, with its reason.
         let ok = run_seed(
@@ -371,7 +374,13 @@ mod tests {
     }
 
     fn record_of(source: &WorldSource) -> TrialRecord {
-        run_seed(source, 3, PlannerKind::Known, EnvKind::University.sim_config(), &Models::default())
+        run_seed(
+            source,
+            3,
+            PlannerKind::Known,
+            EnvKind::University.sim_config(),
+            &Models::default(),
+        )
     }
 
     #[test]
@@ -380,6 +389,8 @@ mod tests {
         let names: Vec<String> = (0..40).filter_map(|s| source.floor_name(s)).collect();
         assert_eq!(names.len(), 40);
         assert!(names.iter().any(|n| n == "procedural"));
-        assert!(names.iter().all(|n| n == "procedural" || university::training_floors().contains(&n.as_str())));
+        assert!(names
+            .iter()
+            .all(|n| n == "procedural" || university::training_floors().contains(&n.as_str())));
     }
 }

@@ -258,7 +258,7 @@ impl Session {
     }
 
     /// Like the constructor, with a learned planner (`"lsp-gnn"` or `"lsp-local"`) running the
-    /// ONNX model in `model` (bytes; the contract is in the README) instead of the embedded one.
+    /// ONNX model in `model` (bytes; the contract is in docs/architecture.md) instead of the embedded one.
     #[wasm_bindgen(js_name = withModel)]
     pub fn with_model(
         #[wasm_bindgen(unchecked_param_type = "string")] env: JsValue,

@@ -479,26 +479,53 @@ fn a_seed_that_cannot_be_built_is_its_failure_and_the_batch_carries_on() {
     let narrow = write_map("narrow", 9..12);
     let eval = |map: &str| {
         cli(&[
-            "eval", "--env", "university", "--map", map, "--planners", "known", "--seeds", "0..3",
+            "eval",
+            "--env",
+            "university",
+            "--map",
+            map,
+            "--planners",
+            "known",
+            "--seeds",
+            "0..3",
             "--json",
         ])
     };
     let out = eval(&wide);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let out = eval(&narrow);
     assert!(!out.status.success());
     assert!(out.stdout.is_empty(), "no trial ran");
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("nowhere to draw a start and a goal"), "{stderr}");
+    assert!(
+        stderr.contains("nowhere to draw a start and a goal"),
+        "{stderr}"
+    );
 
     // A JSON map (the same world for every seed) whose goal is in a wall: one clear error.
     let map = dir.join("goal-in-wall.json");
     std::fs::write(
         &map,
-        r#"{"format":"lsp-gnn-map","version":1,"resolution":0.4,"start":{"x":1.5,"y":1.5,"heading":0},"goal":{"x":0.5,"y":0.5},"rows":["#####","#...#","#####"]}"#,
+        serde_json::json!({
+            "format": "lsp-gnn-map", "version": 1, "resolution": 0.4,
+            "start": {"x": 1.5, "y": 1.5, "heading": 0}, "goal": {"x": 0.5, "y": 0.5},
+            "rows": ["#####", "#...#", "#####"]
+        })
+        .to_string(),
     )
     .unwrap();
-    let out = cli(&["eval", "--map", map.to_str().unwrap(), "--seeds", "0..4", "--json"]);
+    let out = cli(&[
+        "eval",
+        "--map",
+        map.to_str().unwrap(),
+        "--seeds",
+        "0..4",
+        "--json",
+    ]);
     assert!(!out.status.success() && out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).contains("goal"));
     std::fs::remove_dir_all(&dir).ok();
@@ -507,21 +534,42 @@ fn a_seed_that_cannot_be_built_is_its_failure_and_the_batch_carries_on() {
 #[test]
 fn eval_by_floor_splits_the_summary_by_floor() {
     let out = cli(&[
-        "eval", "--env", "university", "--floor", "MIT-8-0,MIT-W4-1", "--planners",
-        "known,optimistic", "--seeds", "0..6", "--json", "--by-floor",
+        "eval",
+        "--env",
+        "university",
+        "--floor",
+        "MIT-8-0,MIT-W4-1",
+        "--planners",
+        "known,optimistic",
+        "--seeds",
+        "0..6",
+        "--json",
+        "--by-floor",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let floors = report["floors"].as_object().unwrap();
-    assert!(floors.keys().all(|k| k == "MIT-8-0" || k == "MIT-W4-1"), "{floors:?}");
+    assert!(
+        floors.keys().all(|k| k == "MIT-8-0" || k == "MIT-W4-1"),
+        "{floors:?}"
+    );
     // The per-floor trials add up to the whole, and so do the costs.
     for planner in ["known", "optimistic"] {
         let whole = &report["planners"][planner];
-        let trials: u64 = floors.values().map(|f| f[planner]["trials"].as_u64().unwrap()).sum();
+        let trials: u64 = floors
+            .values()
+            .map(|f| f[planner]["trials"].as_u64().unwrap())
+            .sum();
         assert_eq!(trials, 6);
         let total: f64 = floors
             .values()
-            .map(|f| f[planner]["avg_cost_m"].as_f64().unwrap() * f[planner]["trials"].as_f64().unwrap())
+            .map(|f| {
+                f[planner]["avg_cost_m"].as_f64().unwrap() * f[planner]["trials"].as_f64().unwrap()
+            })
             .sum();
         assert!((total / 6.0 - whole["avg_cost_m"].as_f64().unwrap()).abs() < 1e-6);
     }

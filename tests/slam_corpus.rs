@@ -211,9 +211,9 @@ fn every_seed_of_every_damaged_copy_builds_and_every_planner_arrives() {
 }
 
 #[test]
-fn cleaning_leaves_no_unreachable_free_cell_and_fills_specks() {
-    // After the import, every free cell is within the robot's radius of the drivable part where
-    // start and goal are drawn: streaks and pockets are outside.
+fn cleaning_leaves_no_free_cell_the_robot_cannot_touch_and_fills_specks() {
+    // After the import every free cell is within the robot's radius (a room corner's radius·√2)
+    // of a place it can stand: what is left of the streaks is a stub at most that long.
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut pgm = Pgm::shared();
     pgm.streaks(&mut rng);
@@ -225,10 +225,19 @@ fn cleaning_leaves_no_unreachable_free_cell_and_fills_specks() {
     let drivable = lsp_gnn::env::drivable(grid, radius);
     let centres: Vec<usize> = (0..w * h).filter(|&i| !drivable.is_blocked(i)).collect();
     let field = lsp_gnn::grid::distance::DistanceMapper::new()
-        .distance_field(w, h, |i| !drivable.is_blocked(i), &centres[..1])
+        .distance_field(w, h, |_| true, &centres)
         .to_vec();
-    let reached = centres.iter().filter(|&&i| field[i] != u32::MAX).count();
-    assert_eq!(reached, centres.len(), "one drivable part only");
+    let reach = radius * std::f32::consts::SQRT_2 + 1.0;
+    let far: Vec<usize> = (0..w * h)
+        .filter(|&i| {
+            grid[i].is_free() && lsp_gnn::grid::distance::to_cells(field[i]) as f32 > reach + 0.5
+        })
+        .collect();
+    assert!(
+        far.is_empty(),
+        "{} free cells out of the robot's reach",
+        far.len()
+    );
     // Islands of 2 to 9 pixels (at most 0.2 m² at 5 cm) became free: no unknown cell is
     // surrounded by free cells on all four sides.
     let enclosed = (0..w * h).filter(|&i| {
@@ -247,7 +256,8 @@ fn cleaning_leaves_no_unreachable_free_cell_and_fills_specks() {
 
 #[test]
 fn grey_levels_read_as_map_server_reads_them() {
-    use lsp_gnn::env::Cell::{Unknown, Wall, HALLWAY as Free};
+    use lsp_gnn::env::Cell::{Unknown, Wall};
+    const FREE: lsp_gnn::env::Cell = lsp_gnn::env::Cell::HALLWAY;
     let info = |extra: &str| {
         floor::parse_ros_yaml(&format!(
             "image: m.pgm\nresolution: 0.05\noccupied_thresh: 0.65\nfree_thresh: 0.196\n{extra}"
@@ -266,20 +276,20 @@ fn grey_levels_read_as_map_server_reads_them() {
     let levels = [0, 89, 90, 205, 206, 254];
     assert_eq!(
         read("", &levels),
-        [Wall, Wall, Unknown, Unknown, Free, Free]
+        [Wall, Wall, Unknown, Unknown, FREE, FREE]
     );
     assert_eq!(read("mode: trinary\n", &levels), read("", &levels));
     // Negate: occupancy v/255.
     assert_eq!(
         read("negate: 1\n", &levels),
-        [Free, Unknown, Unknown, Wall, Wall, Wall]
+        [FREE, Unknown, Unknown, Wall, Wall, Wall]
     );
     // Scale: between the thresholds, wall from the midpoint 0.423 up (v <= 147).
-    assert_eq!(read("mode: scale\n", &[147, 148, 205]), [Wall, Free, Free]);
+    assert_eq!(read("mode: scale\n", &[147, 148, 205]), [Wall, FREE, FREE]);
     // Raw: v is the occupancy in percent, above 100 unknown.
     assert_eq!(
         read("mode: raw\n", &[0, 19, 20, 65, 66, 100, 101, 255]),
-        [Free, Free, Unknown, Unknown, Wall, Wall, Unknown, Unknown]
+        [FREE, FREE, Unknown, Unknown, Wall, Wall, Unknown, Unknown]
     );
     let err = floor::parse_ros_yaml(
         "image: m.pgm\nresolution: 0.05\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: fuzzy\n",

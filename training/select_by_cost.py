@@ -19,11 +19,14 @@ from models import LspGnn, LspLocal, saved_width
 from train import export, weights_path
 
 
-def planning_cost(cli, kind, onnx, env, seeds, threads):
+def planning_cost(cli, kind, onnx, env, seeds, threads, floor=None):
     """Average cost (cells) of LSP with this model over the seeds; every trial must succeed."""
     planner, flag = ("lsp-gnn", "--gnn-model") if kind == "gnn" else ("lsp-local", "--local-model")
-    out = subprocess.run([cli, "eval", "--env", env, "--planners", planner, flag, onnx, "--seeds", seeds,
-                          "--json", "--threads", str(threads)], check=True, capture_output=True, text=True)
+    where = ["--env", env] + (["--floor", floor] if floor else [])
+    out = subprocess.run([cli, "eval", *where, "--planners", planner, flag, onnx, "--seeds", seeds,
+                          "--json", "--threads", str(threads)], capture_output=True, text=True)
+    if out.returncode not in (0, 1) or not out.stdout.strip():
+        raise SystemExit(f"{onnx}: lsp-gnn eval failed: {out.stderr.strip()}")
     result = json.loads(out.stdout)["planners"][planner]
     if result["successes"] != result["trials"]:
         raise SystemExit(f"{onnx}: {result['trials'] - result['successes']} trials failed: {result['failures']}")
@@ -36,6 +39,7 @@ def main():
     p.add_argument("--checkpoints", required=True, nargs="+",
                    help="directories of train.py --checkpoints (e.g. one per training seed)")
     p.add_argument("--env", default="university")
+    p.add_argument("--floor", help="`lsp-gnn eval --floor` (e.g. mit-validation): embedded floors to evaluate on")
     p.add_argument("--seeds", required=True, help="validation seeds A..B of `lsp-gnn eval`")
     p.add_argument("--last", type=int, default=0, help="only the last K checkpoints of each directory (0: all)")
     p.add_argument("--cli", default="./target/release/lsp-gnn")
@@ -56,13 +60,13 @@ def main():
             model = (LspGnn if a.model == "gnn" else LspLocal)(width=saved_width(state))
             model.load_state_dict(state)
             export(model, a.model, example_graph(), onnx)
-        cells, metres = planning_cost(a.cli, a.model, onnx, a.env, a.seeds, a.threads)
+        cells, metres = planning_cost(a.cli, a.model, onnx, a.env, a.seeds, a.threads, a.floor)
         results.append({"checkpoint": path, "avg_cost_cells": cells, "avg_cost_m": metres})
         print(json.dumps(results[-1]), flush=True)
     best = min(results, key=lambda r: r["avg_cost_cells"])
     shutil.copyfile(best["checkpoint"][:-3] + ".onnx", a.out)
     shutil.copyfile(best["checkpoint"], weights_path(a.out))
-    print(json.dumps({"chosen": best, "env": a.env, "seeds": a.seeds, "out": a.out}))
+    print(json.dumps({"chosen": best, "env": a.env, "floor": a.floor, "seeds": a.seeds, "out": a.out}))
 
 
 if __name__ == "__main__":

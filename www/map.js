@@ -47,7 +47,7 @@ export class MapModel {
       throw new Error(`the map file is not JSON: ${error.message}`);
     }
     if (doc === null || typeof doc !== 'object' || !Array.isArray(doc.rows)) {
-      throw new Error('the file is not an lsp-gnn map: it has no "rows" list (see the JSON map format in the README)');
+      throw new Error('the file is not an lsp-gnn map: it has no "rows" list (see docs/formats.md)');
     }
     const cells = wasm.mapCells(text);
     const height = doc.rows.length;

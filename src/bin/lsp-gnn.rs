@@ -158,6 +158,12 @@ enum Command {
         /// Labelled floors: names, `mit`, `mit-training` or `mit-validation`.
         #[arg(long, default_value = "mit-validation")]
         floor: String,
+        /// Openings up to this wide split regions, metres (default: the library's).
+        #[arg(long)]
+        door_cut_m: Option<f32>,
+        /// A region is a hallway when its area is at least this times its width squared.
+        #[arg(long)]
+        elongation: Option<f32>,
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -675,13 +681,17 @@ fn floor_list(list: &str) -> Result<Vec<&'static str>> {
             "mit" => names.extend(university::mit_floor_names()),
             "mit-training" => names.extend(university::mit_training_floors()),
             "mit-validation" => names.extend(university::mit_validation_floors()),
-            _ => names.push(*all.iter().find(|n| n.eq_ignore_ascii_case(item)).with_context(|| {
-                format!(
+            _ => names.push(
+                *all.iter()
+                    .find(|n| n.eq_ignore_ascii_case(item))
+                    .with_context(|| {
+                        format!(
                     "--floor {item:?}: no such floor (floors: {}, or held-out, training, mit, \
                      mit-training, mit-validation)",
                     all.join(", ")
                 )
-            })?),
+                    })?,
+            ),
         }
     }
     if names.is_empty() {
@@ -690,14 +700,17 @@ fn floor_list(list: &str) -> Result<Vec<&'static str>> {
     Ok(names)
 }
 
-fn segmentation(list: &str, json: bool) -> Result<()> {
+fn segmentation(list: &str, settings: lsp_gnn::env::semantics::Settings, json: bool) -> Result<()> {
     use lsp_gnn::env::{semantics, university};
     let names = floor_list(list)?;
     let per_floor: Vec<(&str, semantics::Agreement)> = names
         .par_iter()
         .map(|&name| {
             let plan = university::floor_plan(name)?;
-            Ok((name, semantics::agreement(&plan.grid, plan.resolution)))
+            Ok((
+                name,
+                semantics::agreement(&plan.grid, plan.resolution, settings),
+            ))
         })
         .collect::<Result<_>>()?;
     let mut total = semantics::Agreement::default();
@@ -715,7 +728,11 @@ fn segmentation(list: &str, json: bool) -> Result<()> {
         "{:<14} {:>9} {:>8} {:>8} {:>8} {:>12} {:>12}",
         "floor", "cells", "agree %", "regions", "agree %", "room→hall %", "hall→room %"
     );
-    for (name, a) in per_floor.iter().map(|(n, a)| (*n, a)).chain([("all", &total)]) {
+    for (name, a) in per_floor
+        .iter()
+        .map(|(n, a)| (*n, a))
+        .chain([("all", &total)])
+    {
         println!(
             "{name:<14} {:>9} {:>8.1} {:>8} {:>8.1} {:>12.1} {:>12.1}",
             a.cells,
@@ -896,7 +913,19 @@ fn main() -> Result<()> {
             );
             Ok(())
         }
-        Command::Segmentation { floor, json } => segmentation(&floor, json),
+        Command::Segmentation {
+            floor,
+            door_cut_m,
+            elongation,
+            json,
+        } => {
+            let defaults = lsp_gnn::env::semantics::Settings::default();
+            let settings = lsp_gnn::env::semantics::Settings {
+                door_cut_m: door_cut_m.unwrap_or(defaults.door_cut_m),
+                elongation: elongation.unwrap_or(defaults.elongation),
+            };
+            segmentation(&floor, settings, json)
+        }
         Command::Map {
             env,
             seed,

@@ -584,11 +584,11 @@ pub const SPECK_M2: f32 = 0.5;
 /// Cleans an occupancy map of SLAM artefacts, for a robot of the university radius:
 /// - unknown pockets of at most [`SPECK_M2`] that touch free space and not the outside (cells
 ///   the scan missed) become free;
-/// - free cells the robot cannot reach — not within its radius of a centre it can take in the
-///   largest drivable part — become unknown, i.e. outside the building: laser streaks through
-///   windows, specks and rooms behind openings narrower than the robot. They can then be neither
-///   start nor goal, and the robot sees them as the building's edge instead of chasing frontiers
-///   it can never reach.
+/// - free cells the robot's body cannot touch from any place it can stand (not within its radius,
+///   or a room corner's radius·√2, of one) become unknown, i.e. outside: laser streaks running
+///   out through glass, specks, slivers. The robot then sees them as the building's edge instead
+///   of chasing frontiers it can never reach. (Start and goal are drawn in the largest drivable
+///   part only, [`super::university::world_on`].)
 pub fn clean_occupancy(grid: &mut Grid<Cell>, resolution: f32) {
     let (w, h) = (grid.width(), grid.height());
     let speck_cells = (SPECK_M2 / (resolution * resolution)).max(1.0) as usize;
@@ -616,9 +616,10 @@ pub fn clean_occupancy(grid: &mut Grid<Cell>, resolution: f32) {
     }
     let radius = super::university::INFLATION_M / resolution;
     let drivable = super::drivable(grid, radius);
-    let main = super::largest_component(w, h, |i| !drivable.is_blocked(i));
-    let mut reach = Inflation::of(w, h, radius, |_| false);
-    for &i in &main {
+    // What the robot's body can touch from a place it can stand, corners of rooms included (a
+    // corner cell is radius·√2 from the nearest centre).
+    let mut reach = Inflation::of(w, h, radius * std::f32::consts::SQRT_2 + 1.0, |_| false);
+    for i in (0..w * h).filter(|&i| !drivable.is_blocked(i)) {
         reach.add_obstacle(i);
     }
     for i in 0..w * h {
@@ -812,7 +813,9 @@ pub fn from_semantic_png(bytes: &[u8], resolution: f32) -> Result<FloorPlan, Wor
     check_resolution(resolution)?;
     let (width, height, values) = semantic_pixels(bytes)?;
     let scale = resolution as f64 / SEMANTIC_PIXEL_M as f64;
-    let cell_of = |p: usize| ((p as f64 + 0.5) / scale) as usize;
+    // A centre exactly on a cell boundary (every third pixel at 0.1 → 0.15 m) goes to the later
+    // cell, whatever rounding the ratio of the two sizes carries.
+    let cell_of = |p: usize| ((p as f64 + 0.5) / scale + 1e-6) as usize;
     let (cw, ch) = (cell_of(width - 1) + 1, cell_of(height - 1) + 1);
     check_size(cw, ch)?;
     // Per cell: pixel counts of wall, door, hallway, room.
@@ -955,24 +958,33 @@ mod tests {
     fn ros_maps_follow_map_server_thresholds_and_resample() {
         // 40 × 40 pixels of 0.05 m: a black frame 2 px thick, free (254) inside, one unknown (205)
         // block. At 0.1 m per cell: 20 × 20 cells.
-        let mut px = vec![254u8; 40 * 40];
-        for y in 0..40 {
-            for x in 0..40 {
-                if x < 2 || y < 2 || x >= 38 || y >= 38 {
-                    px[y * 40 + x] = 0;
-                }
-                if (10..20).contains(&x) && (10..20).contains(&y) {
-                    px[y * 40 + x] = 205;
+        let frame = |block: std::ops::Range<usize>| {
+            let mut px = vec![254u8; 40 * 40];
+            for y in 0..40 {
+                for x in 0..40 {
+                    if x < 2 || y < 2 || x >= 38 || y >= 38 {
+                        px[y * 40 + x] = 0;
+                    }
+                    if block.contains(&x) && block.contains(&y) {
+                        px[y * 40 + x] = 205;
+                    }
                 }
             }
-        }
-        let plan = from_ros(&pgm(40, 40, &px), YAML, 0.1).unwrap();
+            from_ros(&pgm(40, 40, &px), YAML, 0.1).unwrap()
+        };
+        // A 0.5 m × 0.5 m block (25 cells, 0.25 m²): a speck the scans missed, made free.
+        let plan = frame(10..20);
         assert_eq!((plan.grid.width(), plan.grid.height()), (20, 20));
         assert_eq!(plan.grid[0], Cell::Wall);
         assert_eq!(plan.grid[15 * 20 + 15], Cell::HALLWAY);
+        assert_eq!(plan.grid[7 * 20 + 7], Cell::HALLWAY);
+        assert_eq!(count(&plan, Cell::Wall), 20 * 4 - 4);
+        assert_eq!(count(&plan, Cell::Unknown), 0);
+        // A 1 m × 1 m block (100 cells) stays unknown.
+        let plan = frame(8..28);
         assert_eq!(plan.grid[7 * 20 + 7], Cell::Unknown);
         assert_eq!(count(&plan, Cell::Wall), 20 * 4 - 4);
-        assert_eq!(count(&plan, Cell::Unknown), 25);
+        assert!(count(&plan, Cell::Unknown) >= 100);
     }
 
     #[test]
@@ -1173,6 +1185,7 @@ mod tests {
         let pgm = std::fs::read(dir.join("ros-gdc2/2.pgm")).unwrap();
         let yaml = std::fs::read_to_string(dir.join("ros-gdc2/2.yaml")).unwrap();
         let plan = from_ros(&pgm, &yaml, 0.15).unwrap();
-        assert!(count(&plan, Cell::HALLWAY) as f32 * 0.15 * 0.15 > 1_000.0);
+        let free = count(&plan, Cell::HALLWAY) as f32 * 0.15 * 0.15;
+        assert!(free > 1_000.0, "{free} m² free");
     }
 }

@@ -463,7 +463,8 @@ mod tests {
                 assert_eq!(cell.code(), code);
             }
         }
-        assert_eq!(Cell::from_code(6), None);
+        assert_eq!(Cell::from_code(6), Some(Cell::Free(SemanticClass::Door)));
+        assert_eq!(Cell::from_code(7), None);
     }
 
     #[test]

@@ -36,6 +36,29 @@ pub struct Segmentation {
 
 /// Splits the free space of `grid` (`resolution` m per cell) into regions and labels them.
 pub fn segment(grid: &Grid<Cell>, resolution: f32) -> Segmentation {
+    segment_with(grid, resolution, Settings::default())
+}
+
+/// The segmentation's two settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Openings up to this wide split regions, metres ([`DOOR_CUT_M`]).
+    pub door_cut_m: f32,
+    /// Hallway when area ≥ this × width² ([`HALLWAY_ELONGATION`]).
+    pub elongation: f32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            door_cut_m: DOOR_CUT_M,
+            elongation: HALLWAY_ELONGATION,
+        }
+    }
+}
+
+/// [`segment`] with other settings (to measure them against true labels).
+pub fn segment_with(grid: &Grid<Cell>, resolution: f32, settings: Settings) -> Segmentation {
     let (w, h) = (grid.width(), grid.height());
     let n = w * h;
     // Distance of every free cell from the nearest non-free cell, in cells.
@@ -46,7 +69,7 @@ pub fn segment(grid: &Grid<Cell>, resolution: f32) -> Segmentation {
         .iter()
         .map(|&d| d as f32 / STRAIGHT as f32)
         .collect();
-    let cut = 0.5 * DOOR_CUT_M / resolution;
+    let cut = 0.5 * settings.door_cut_m / resolution;
     let is_core = |i: usize| grid[i].is_free() && clearance[i] > cut;
 
     // Regions: 4-connected components of the core.
@@ -91,14 +114,19 @@ pub fn segment(grid: &Grid<Cell>, resolution: f32) -> Segmentation {
     }
     let largest = (0..regions.len()).max_by_key(|&k| regions[k].cells);
     for (k, r) in regions.iter_mut().enumerate() {
-        r.hallway = Some(k) == largest || r.cells as f32 >= HALLWAY_ELONGATION * r.width * r.width;
+        r.hallway = Some(k) == largest || r.cells as f32 >= settings.elongation * r.width * r.width;
     }
     Segmentation { region, regions }
 }
 
 /// Labels every free cell of `grid` hallway or room (see [`segment`]); returns the segmentation.
 pub fn label(grid: &mut Grid<Cell>, resolution: f32) -> Segmentation {
-    let segmentation = segment(grid, resolution);
+    label_with(grid, resolution, Settings::default())
+}
+
+/// [`label`] with other settings.
+pub fn label_with(grid: &mut Grid<Cell>, resolution: f32, settings: Settings) -> Segmentation {
+    let segmentation = segment_with(grid, resolution, settings);
     for (cell, r) in grid.cells_mut().iter_mut().zip(&segmentation.region) {
         if cell.is_free() {
             let hallway = r.is_none_or(|r| segmentation.regions[r as usize].hallway);
@@ -143,9 +171,9 @@ impl Agreement {
 
 /// Labels `truth` afresh as a floor without labels would be ([`label`] on its free space, doors
 /// included) and scores the result against its own classes, per cell and per region.
-pub fn agreement(truth: &Grid<Cell>, resolution: f32) -> Agreement {
+pub fn agreement(truth: &Grid<Cell>, resolution: f32, settings: Settings) -> Agreement {
     let mut derived = truth.map(|&c| if c.is_free() { Cell::HALLWAY } else { c });
-    label(&mut derived, resolution);
+    label_with(&mut derived, resolution, settings);
     let scored = |c: Cell| {
         matches!(
             c,
@@ -256,7 +284,7 @@ mod tests {
             fill_rect(&mut truth, x0, 0, x0 + 40, 38, ROOM);
             fill_rect(&mut truth, x0 + 15, 38, x0 + 24, 40, door);
         }
-        let a = agreement(&truth, 0.1);
+        let a = agreement(&truth, 0.1, Settings::default());
         let doors = 3 * 9 * 2;
         assert_eq!(
             a.cells,
@@ -269,7 +297,7 @@ mod tests {
         fill_rect(&mut truth, 130, 60, 190, 122, ROOM);
         fill_rect(&mut truth, 130, 60, 145, 62, Cell::Wall);
         fill_rect(&mut truth, 175, 60, 190, 62, Cell::Wall);
-        let b = agreement(&truth, 0.1);
+        let b = agreement(&truth, 0.1, Settings::default());
         assert_eq!(b.cells - b.cells_agreeing, 60 * 60 + 30 * 2);
         assert_eq!(b.rooms_called_hallway, 60 * 60 + 30 * 2);
         assert_eq!((b.regions, b.regions_agreeing), (5, 4));

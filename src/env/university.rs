@@ -344,9 +344,7 @@ pub fn generate_on(names: &[&str], seed: u64) -> Result<World, WorldError> {
 pub fn check_floor(plan: &FloorPlan) -> Result<(), WorldError> {
     let grid = &plan.grid;
     let drivable = super::drivable(grid, INFLATION_M / plan.resolution);
-    let open = super::largest_component(grid.width(), grid.height(), |i| {
-        !drivable.is_blocked(i)
-    });
+    let open = super::largest_component(grid.width(), grid.height(), |i| !drivable.is_blocked(i));
     if open.len() < 2 {
         return Err(WorldError::Format(format!(
             "no two places on this floor are connected for a robot of radius {INFLATION_M} m \
