@@ -12,28 +12,15 @@ cli=./target/release/lsp-gnn
 # "choose by": "loss" exports each run's checkpoint of lowest validation loss; a seed range A..B
 # keeps every checkpoint of `runs` training seeds and exports the one of lowest average planning
 # cost on those `lsp-gnn eval` seeds (the last 6 checkpoints of each run; select_by_cost.py).
-# University: the MIT training buildings (seeds 0..2000) plus the amrl training floors and
-# procedural floors (`--env university`, seeds 0..1000), validated and chosen on the MIT validation
-# buildings (`--floor mit-validation`), which no training sample comes from.
 plan=(
   "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  1 loss"
   "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  1 loss"
-  "university    0..2000  20000..20100 0.2  12000 48 16000 32 32 1 20000..20100"
+  "university    0..2000  20000..20080 0.2  12000 48 16000 32 32 2 20000..20100"
 )
 for row in "${plan[@]}"; do
   read -r env train val sample gnn_steps batch local_steps gnn_width local_width runs choose <<<"$row"
-  where=(); choose_where=()
-  if [ "$env" = university ]; then
-    where=(--floor mit-training); choose_where=(--floor mit-validation)
-    $cli gen-data --env university --seeds 0..1000 --sample "$sample" --out "$data/$env-train-amrl.jsonl.gz"
-  fi
-  $cli gen-data --env "$env" "${where[@]}" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
-  if [ "$env" = university ]; then
-    # gzip members concatenate into one valid file.
-    cat "$data/$env-train-amrl.jsonl.gz" >>"$data/$env-train.jsonl.gz"
-    where=(--floor mit-validation)
-  fi
-  $cli gen-data --env "$env" "${where[@]}" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
+  $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
+  $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
   for model in gnn local; do
     if [ "$model" = gnn ]; then args=(--steps "$gnn_steps" --batch "$batch" --width "$gnn_width"); \
     else args=(--steps "$local_steps" --width "$local_width"); fi
@@ -49,7 +36,7 @@ for row in "${plan[@]}"; do
         "${args[@]}" --threads 1 --seed $seed --checkpoints "$data/$env-$model-s$seed" \
         --out "$data/$env-$model-s$seed.onnx" | tee "$data/$env-$model-s$seed.log"
     done
-    python3 training/select_by_cost.py --model $model --checkpoints "${dirs[@]}" --env "$env" "${choose_where[@]}" --seeds "$choose" \
+    python3 training/select_by_cost.py --model $model --checkpoints "${dirs[@]}" --env "$env" --seeds "$choose" \
       --last 6 --cli "$cli" --out "models/$env-$model.onnx" | tee "$data/$env-$model-choice.log"
   done
   python3 training/make_fixture.py "$env" "$data/$env-val.jsonl.gz"

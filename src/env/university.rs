@@ -512,6 +512,40 @@ mod tests {
     }
 
     #[test]
+    fn embedded_mit_floors_are_the_shared_pngs_split_by_building() {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps/mit-floorplans");
+        let shared = read_semantic_pngs(&dir)
+            .expect("../shared/maps is needed by this test (see the README)");
+        let embedded: Vec<(String, Vec<u8>)> = unpack_pngs(MIT_FLOORS_BIN)
+            .unwrap()
+            .into_iter()
+            .map(|(n, b)| (n, b.to_vec()))
+            .collect();
+        assert_eq!(shared.len(), 49);
+        assert!(
+            embedded == shared,
+            "src/env/mit_floors.bin is stale: run `lsp-gnn pack-floors`"
+        );
+        assert!(unpack_pngs(&MIT_FLOORS_BIN[..1000]).is_err());
+        let (training, validation) = (mit_training_floors(), mit_validation_floors());
+        assert_eq!((training.len(), validation.len()), (37, 12));
+        let buildings = |names: &[&str]| -> std::collections::BTreeSet<String> {
+            names.iter().map(|n| mit_building(n).unwrap().to_string()).collect()
+        };
+        assert!(buildings(&training).is_disjoint(&buildings(&validation)));
+        assert_eq!(buildings(&validation).len(), MIT_VALIDATION_BUILDINGS.len());
+        assert_eq!(mit_building("MIT-E52-1"), Some("E52"));
+        assert_eq!(mit_building("GDC1"), None);
+        // Every MIT floor draws a world 20 to 45 m from start to goal, or its longest path.
+        for name in mit_floor_names() {
+            let world = world_on(floor_plan(name).unwrap(), 7).unwrap();
+            let metres = world.validate(INFLATION_M).unwrap() * RESOLUTION_M as f64;
+            assert!(metres <= floor::SEMANTIC_MAX_PATH_M as f64 + 0.5, "{name}: {metres} m");
+        }
+    }
+
+    #[test]
     fn worlds_are_deterministic_far_apart_and_cluttered() {
         let a = generate(3).unwrap();
         assert_eq!(a, generate(3).unwrap());

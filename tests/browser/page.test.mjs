@@ -134,6 +134,30 @@ test('a generated map loads into the editor; drawing a wall with the mouse chang
   await page.close();
 });
 
+test('the University Building lists the embedded floors; an MIT floor loads with its labels', async () => {
+  const { page, problems } = await openPage();
+  await page.selectOption('#env', 'hallway');
+  assert.equal(await page.locator('#floor-choice').isHidden(), true, 'the floor choice is for the University Building only');
+  await page.selectOption('#env', 'university');
+  assert.equal(await page.locator('#floor-choice').isVisible(), true);
+  const options = await page.locator('#floor option').allTextContents();
+  assert.equal(options.length, 1 + 21 + 49, 'any training floor, the amrl floors, the MIT floors');
+  assert.ok(options.includes('GDC1') && options.includes('MIT-W51-4'));
+  await page.fill('#seed', '4');
+  await page.selectOption('#floor', 'MIT-10-0');
+  const map = await mapOf(page);
+  const expected = await page.evaluate(async () => {
+    const wasm = await import('./pkg/lsp_gnn.js');
+    return Array.from(wasm.mapCells(wasm.floorWorldMap('MIT-10-0', 4)));
+  });
+  assert.deepEqual(map.cells, expected, 'the editor holds that floor, cell for cell');
+  assert.ok(map.cells.includes(6), 'doors keep their class (6)');
+  assert.equal(map.like, 'university');
+  assert.match(await page.locator('#map-info').textContent(), /cells at 0\.15 m; shortest path start → goal \d+\.\d m/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a map with no way to the goal is refused with a message, not a stuck robot', async () => {
   const { page, problems } = await openPage();
   await page.fill('#blank-width', '30');

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The MIT-floor experiment of docs/results.md ("Retraining on the MIT training buildings"): data
+# from the MIT training buildings plus the amrl and procedural floors, validation and choice by
+# planning cost on the MIT validation buildings. Writes to DATA_DIR only; the committed
+# university models come from train_all.sh. Run from the repository root:
+#   bash training/train_mit.sh [DATA_DIR]
+set -euo pipefail
+data=${1:-/tmp/lsp-gnn-mit}
+mkdir -p "$data"
+cargo build --release
+cli=${LSP_GNN_CLI:-./target/release/lsp-gnn}
+
+$cli gen-data --env university --floor mit-training --seeds 0..2000 --sample 0.2 --out "$data/mit-train.jsonl.gz"
+$cli gen-data --env university --seeds 0..1000 --sample 0.2 --out "$data/amrl-train.jsonl.gz"
+$cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sample 0.2 --out "$data/mit-val.jsonl.gz"
+# gzip members concatenate into one valid file.
+cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.gz"
+
+python3 training/train.py --model gnn --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
+  --steps 12000 --batch 48 --width 32 --threads 1 --seed 0 --checkpoints "$data/gnn-s0" --out "$data/gnn-s0.onnx"
+python3 training/train.py --model local --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
+  --steps 16000 --width 32 --threads 1 --seed 0 --checkpoints "$data/local-s0" --out "$data/local-s0.onnx"
+for model in gnn local; do
+  python3 training/select_by_cost.py --model $model --checkpoints "$data/$model-s0" --env university \
+    --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/university-$model.onnx"
+done
+# Then, on seeds no choice looked at:
+#   $cli eval --env university --floor mit-validation --planners known,optimistic,lsp-local,lsp-gnn \
+#     --gnn-model "$data/university-gnn.onnx" --local-model "$data/university-local.onnx" --seeds 30000..30250 --by-floor
