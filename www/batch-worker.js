@@ -1,6 +1,6 @@
 // Runs batch trials off the main thread: { module, env, planners, first, count } in (`module`: the
-// page's compiled wasm), one message per finished trial out, then { type: 'done' }. Cancelling
-// terminates the worker.
+// page's compiled wasm), one message per finished trial out (a seed whose world cannot be built is
+// a failed trial, `not run: …`), then { type: 'done' }. Cancelling terminates the worker.
 import init, { Session } from './pkg/lsp_gnn.js';
 
 self.onmessage = async ({ data }) => {
@@ -11,7 +11,16 @@ self.onmessage = async ({ data }) => {
     let finished = 0;
     for (let seed = first; seed < first + count; seed++) {
       for (const planner of planners) {
-        const session = new Session(env, seed, planner, undefined);
+        // A seed whose world cannot be built is that trial's failure; the batch carries on.
+        let session;
+        try {
+          session = new Session(env, seed, planner, undefined);
+        } catch (error) {
+          finished++;
+          self.postMessage({ type: 'trial', finished, total, trial: { seed, planner, success: false,
+            failure: `not run: ${error instanceof Error ? error.message : String(error)}`, steps: 0, costCells: 0, costM: 0, shortestPathCells: null } });
+          continue;
+        }
         try {
           const s = session.run(undefined);
           finished++;

@@ -137,7 +137,7 @@ export class Batch {
     const header = 'seed,planner,success,steps,cost_cells,cost_m,shortest_path_cells,failure';
     const quote = (s) => (s === null ? '' : `"${String(s).replaceAll('"', '""')}"`);
     return [header, ...this.trials.map((t) => [t.seed, t.planner, t.success, t.steps, t.costCells.toFixed(3),
-      t.costM.toFixed(3), t.shortestPathCells.toFixed(3), quote(t.failure)].join(','))].join('\n') + '\n';
+      t.costM.toFixed(3), t.shortestPathCells === null ? '' : t.shortestPathCells.toFixed(3), quote(t.failure)].join(','))].join('\n') + '\n';
   }
 
   downloadCsv() {

@@ -531,7 +531,10 @@ mod tests {
         let (training, validation) = (mit_training_floors(), mit_validation_floors());
         assert_eq!((training.len(), validation.len()), (37, 12));
         let buildings = |names: &[&str]| -> std::collections::BTreeSet<String> {
-            names.iter().map(|n| mit_building(n).unwrap().to_string()).collect()
+            names
+                .iter()
+                .map(|n| mit_building(n).unwrap().to_string())
+                .collect()
         };
         assert!(buildings(&training).is_disjoint(&buildings(&validation)));
         assert_eq!(buildings(&validation).len(), MIT_VALIDATION_BUILDINGS.len());
@@ -541,7 +544,10 @@ mod tests {
         for name in mit_floor_names() {
             let world = world_on(floor_plan(name).unwrap(), 7).unwrap();
             let metres = world.validate(INFLATION_M).unwrap() * RESOLUTION_M as f64;
-            assert!(metres <= floor::SEMANTIC_MAX_PATH_M as f64 + 0.5, "{name}: {metres} m");
+            assert!(
+                metres <= floor::SEMANTIC_MAX_PATH_M as f64 + 0.5,
+                "{name}: {metres} m"
+            );
         }
     }
 
