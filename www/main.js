@@ -69,8 +69,6 @@ function describeMap() {
   }
 }
 
-for (const name of wasm.universityFloors()) ui.floor.append(new Option(name, name));
-
 function generate() {
   clearMessage();
   const seed = Number(ui.seed.value);
@@ -135,6 +133,7 @@ $('export-ros').addEventListener('click', () => {
 // One compile of the wasm module, shared with the workers (instantiating a compiled module is quick).
 const module = await WebAssembly.compile(await (await fetch(new URL('./pkg/lsp_gnn_bg.wasm', import.meta.url))).arrayBuffer());
 await init({ module_or_path: module });
+for (const name of wasm.universityFloors()) ui.floor.append(new Option(name, name));
 
 const watch = new Watch(module, { panels: $('panels'), summary: $('summary'), tooltip: $('tooltip'), frameTime: $('frame-time') }, (state) => {
   document.body.dataset.state = state;

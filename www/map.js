@@ -3,7 +3,7 @@
 
 /** Cell codes (as `CellCode` of the npm package) and their characters in the JSON map format. */
 export const CODES = { unknown: 0, wall: 1, hallway: 2, room: 3, red: 4, blue: 5 };
-const CHARS = ['?', '#', '.', 'r', 'R', 'B'];
+const CHARS = ['?', '#', '.', 'r', 'R', 'B', 'D'];
 const HISTORY = 100;
 /** Largest grid the editor creates (the page stays smooth up to about this many cells). */
 export const MAX_EDIT_CELLS = 400 * 400;

@@ -166,7 +166,7 @@ fn decode_row(
 ) -> Result<(), WorldError> {
     let bad_char = |x: usize, c: char| {
         format_error(format!(
-            "row {y}, column {x}: unknown cell character {c:?} (expected one of # ? . r R B)"
+            "row {y}, column {x}: unknown cell character {c:?} (expected one of # ? . r R B D)"
         ))
     };
     match encoding {
