@@ -109,3 +109,18 @@ fn every_embedded_floor_draws_valid_worlds() {
     }
     assert!(problems.is_empty(), "{problems:#?}");
 }
+
+#[test]
+fn the_shared_slam_maps_draw_valid_worlds() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps");
+    let mut problems = Vec::new();
+    for n in [1, 2, 4] {
+        let folder = dir.join(format!("ros-gdc{n}"));
+        let pgm = std::fs::read(folder.join(format!("{n}.pgm")))
+            .expect("../shared/maps is needed by this test (see the README)");
+        let yaml = std::fs::read_to_string(folder.join(format!("{n}.yaml"))).unwrap();
+        let plan = floor::from_ros(&pgm, &yaml, university::RESOLUTION_M).unwrap();
+        problems.extend(check_seeds(&format!("ros-gdc{n}"), plan, 0..3));
+    }
+    assert!(problems.is_empty(), "{problems:#?}");
+}
