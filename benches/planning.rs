@@ -62,7 +62,7 @@ fn kernels(c: &mut Criterion) {
     c.bench_function("goal field afresh, hallway mid-trial", |b| {
         b.iter(|| black_box(mapper.distance_field(w, h, not_wall(&partial), &[goal])[0]))
     });
-    let mut trial = Trial::new(world.clone(), PlannerKind::Optimistic, config.clone()).unwrap();
+    let mut trial = Trial::new(world.clone(), PlannerKind::Optimistic, config).unwrap();
     for _ in 0..150 {
         trial.step();
     }

@@ -53,7 +53,7 @@ pub struct Sample {
 
 /// The planner that drives the data trial of `seed`: Known for even seeds, Optimistic for odd.
 pub fn driver(seed: u64) -> PlannerKind {
-    if seed % 2 == 0 {
+    if seed.is_multiple_of(2) {
         PlannerKind::Known
     } else {
         PlannerKind::Optimistic
@@ -168,7 +168,7 @@ mod tests {
             assert_eq!(s.x[n - 1][5], 1.0, "the goal node is last");
             assert_eq!(s.edge_index[0].len(), s.edge_attr.len());
             assert!(s.edge_index.iter().flatten().all(|&i| i < n));
-            assert!(s.is_subgoal.iter().any(|&m| m == 1));
+            assert!(s.is_subgoal.contains(&1));
             for i in 0..n {
                 assert_eq!(s.is_subgoal[i] == 1, s.x[i][4] == 1.0);
                 if s.is_subgoal[i] == 0 {
@@ -184,7 +184,7 @@ mod tests {
         // While the goal is unseen some subgoal leads to it (it is reachable).
         let bad: Vec<(u32, usize)> = a
             .iter()
-            .filter(|s| !s.ps.iter().any(|&p| p == 1.0))
+            .filter(|s| !s.ps.contains(&1.0))
             .map(|s| (s.step, s.x.len()))
             .collect();
         assert!(bad.is_empty(), "{bad:?} of {}", a.len());

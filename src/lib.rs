@@ -1,7 +1,7 @@
 //! lsp-gnn: navigation under uncertainty with Learning over Subgoals and graph neural networks
 //! (the paper in `paper/lsp-gnn-paper.tex`), one core for native code and WebAssembly.
 //!
-//! Stages, each depending only on those above it: [`grid`] → [`env`] → [`sim`] → [`plan`] →
+//! Stages, each depending only on those above it: [`grid`] → [`env`](mod@env) → [`sim`] → [`plan`] →
 //! [`trial`] → [`eval`]; [`estimate`] holds the learned-model runtime; [`render`] draws trials.
 #![warn(missing_docs)]
 

@@ -571,9 +571,7 @@ mod tests {
         assert!(plan_walls(&x) > bare + 100, "clutter adds walls");
         assert!(x
             .grid
-            .cells()
-            .iter()
-            .any(|&c| c == Cell::Free(SemanticClass::Room)));
+            .cells().contains(&Cell::Free(SemanticClass::Room)));
     }
 
     /// Doors of `grid`: pairs of regions whose cells touch, with the clearance (distance to the

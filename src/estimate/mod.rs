@@ -208,6 +208,43 @@ impl SubgoalEstimator for NanEstimator {
     }
 }
 
+/// The stress estimators of the reliability tests and `lsp-gnn soak`, by name.
+pub const STRESS_ESTIMATORS: [&str; 6] = ["ps=0.5", "ps=0", "ps=1", "random", "nan", "dead-ends"];
+
+/// A stress estimator for `world` (`seed` seeds the random one): constant `ps` 0.5, 0 or 1
+/// (`rs = re = 50`), random (fixed per subgoal id), NaN, or `ps = 1` exactly on dead ends.
+pub fn stress_estimator(
+    name: &str,
+    world: &crate::env::World,
+    seed: u64,
+    inflation_m: f32,
+) -> Result<Box<dyn SubgoalEstimator>, String> {
+    let constant = |ps| {
+        Box::new(ConstantEstimator(SubgoalProperties {
+            ps,
+            rs: 50.0,
+            re: 50.0,
+        }))
+    };
+    Ok(match name {
+        "ps=0.5" => constant(0.5),
+        "ps=0" => constant(0.0),
+        "ps=1" => constant(1.0),
+        "random" => Box::new(RandomEstimator {
+            seed,
+            max_cost: 300.0,
+        }),
+        "nan" => Box::new(NanEstimator),
+        "dead-ends" => Box::new(oracle::OracleEstimator::inverted(world, inflation_m)),
+        other => {
+            return Err(format!(
+                "unknown stress estimator {other:?} (expected one of: {})",
+                STRESS_ESTIMATORS.join(", ")
+            ))
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,41 +347,4 @@ mod tests {
             .iter()
             .all(|p| (0.0..=1.0).contains(&p.ps) && p.rs >= 0.0 && p.re <= 100.0));
     }
-}
-
-/// The stress estimators of the reliability tests and `lsp-gnn soak`, by name.
-pub const STRESS_ESTIMATORS: [&str; 6] = ["ps=0.5", "ps=0", "ps=1", "random", "nan", "dead-ends"];
-
-/// A stress estimator for `world` (`seed` seeds the random one): constant `ps` 0.5, 0 or 1
-/// (`rs = re = 50`), random (fixed per subgoal id), NaN, or `ps = 1` exactly on dead ends.
-pub fn stress_estimator(
-    name: &str,
-    world: &crate::env::World,
-    seed: u64,
-    inflation_m: f32,
-) -> Result<Box<dyn SubgoalEstimator>, String> {
-    let constant = |ps| {
-        Box::new(ConstantEstimator(SubgoalProperties {
-            ps,
-            rs: 50.0,
-            re: 50.0,
-        }))
-    };
-    Ok(match name {
-        "ps=0.5" => constant(0.5),
-        "ps=0" => constant(0.0),
-        "ps=1" => constant(1.0),
-        "random" => Box::new(RandomEstimator {
-            seed,
-            max_cost: 300.0,
-        }),
-        "nan" => Box::new(NanEstimator),
-        "dead-ends" => Box::new(oracle::OracleEstimator::inverted(world, inflation_m)),
-        other => {
-            return Err(format!(
-                "unknown stress estimator {other:?} (expected one of: {})",
-                STRESS_ESTIMATORS.join(", ")
-            ))
-        }
-    })
 }

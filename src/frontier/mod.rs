@@ -331,12 +331,12 @@ pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
         }
         k
     }
-    for k in 0..components.len() {
-        if components[k].len() >= SMALL_FRONTIER {
+    for (k, component) in components.iter().enumerate() {
+        if component.len() >= SMALL_FRONTIER {
             continue;
         }
         let mut best: Option<(i64, usize)> = None;
-        for &c in &components[k] {
+        for &c in component {
             let (x, y) = ((c % width) as i64, (c / width) as i64);
             for n in within(c, GROUPING_GAP) {
                 let other = label[n];
@@ -356,10 +356,8 @@ pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
         }
     }
     let mut merged: Vec<Vec<usize>> = vec![Vec::new(); components.len()];
-    for k in 0..components.len() {
-        let r = root(&mut parent, k);
-        let part = std::mem::take(&mut components[k]);
-        merged[r].extend(part);
+    for (k, part) in components.into_iter().enumerate() {
+        merged[root(&mut parent, k)].extend(part);
     }
     let mut groups: Vec<Vec<usize>> = merged.into_iter().filter(|g| !g.is_empty()).collect();
     for g in &mut groups {

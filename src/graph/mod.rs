@@ -593,6 +593,7 @@ impl Builder<'_> {
     }
 
     /// Step 4's pruning: dead-end stubs and pass-through nodes right next to subgoals.
+    #[allow(clippy::needless_range_loop)] // `i` names a node in `nodes`, `edges` and `removed`
     fn prune(&mut self) {
         let near_subgoal = |nodes: &[Node], i: usize| {
             nodes.iter().any(|n| {

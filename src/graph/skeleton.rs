@@ -1,4 +1,4 @@
-//! Skeletonization by Zhang–Suen thinning (Zhang & Suen 1984, the paper's ref. [zhang1984]):
+//! Skeletonization by Zhang–Suen thinning (Zhang & Suen 1984, the paper's ref. `zhang1984`):
 //! repeatedly peel boundary pixels of the foreground that are not needed to keep it connected,
 //! in two alternating sub-iterations, until nothing changes; what remains is one pixel wide.
 //! Pixels on the grid border are treated as background.
@@ -123,6 +123,8 @@ const DELETABLE: [[bool; 256]; 2] = {
 };
 
 /// The published test on a neighbourhood code (bit k = P(k+2), clockwise from north).
+// The side conditions are written as published (P2·P4·P6 = 0 and P4·P6·P8 = 0).
+#[allow(clippy::nonminimal_bool)]
 const fn deletable_by_rule(code: u8, pass: usize) -> bool {
     const fn p_of(code: u8, k: u32) -> bool {
         code >> (k % 8) & 1 == 1
@@ -209,6 +211,7 @@ mod tests {
         let b = p.iter().filter(|&&v| v).count();
         let a = (0..8).filter(|&k| !p[k] && p[(k + 1) % 8]).count();
         let (p2, p4, p6, p8) = (p[0], p[2], p[4], p[6]);
+        #[allow(clippy::nonminimal_bool)]
         let side = if pass == 0 {
             !(p2 && p4 && p6) && !(p4 && p6 && p8)
         } else {
@@ -219,9 +222,9 @@ mod tests {
 
     /// Zhang–Suen as published: every foreground pixel tested in every sub-iteration.
     fn thin_reference(mask: &mut [bool], w: usize, h: usize) {
-        for i in 0..w * h {
+        for (i, m) in mask.iter_mut().enumerate() {
             if i % w == 0 || i % w == w - 1 || i / w == 0 || i / w == h - 1 {
-                mask[i] = false;
+                *m = false;
             }
         }
         loop {

@@ -11,6 +11,7 @@ use crate::grid::distance::{descend, DistanceMapper, STRAIGHT, UNREACHABLE};
 ///   the field.
 ///
 /// Returns `None` when no escape reaches the field.
+#[allow(clippy::too_many_arguments)] // the grid's shape, two masks and the scratch space, as `descend`
 pub fn route(
     field: &[u32],
     width: usize,

@@ -194,8 +194,8 @@ mod tests {
             Vec2::new(2.0, 5.9),
         ] {
             let s = seen(&g, origin, 100.0);
-            for cell in 0..g.len() {
-                if s[cell] {
+            for (cell, &was_seen) in s.iter().enumerate() {
+                if was_seen {
                     assert!(
                         visible_brute_force(&g, origin, cell),
                         "origin {origin:?} saw hidden cell {:?}",
