@@ -3,13 +3,14 @@ training: for changes of the exported graph's form that keep its function.
 
 python3 training/export.py --model gnn --weights models/hallway-gnn.pt --out models/hallway-gnn.onnx
 """
+
 import argparse
 
 import torch
 from torch_geometric.data import Data
+from train import export
 
 from models import LspGnn, LspLocal, saved_width
-from train import export
 
 
 def example_graph():
@@ -18,8 +19,13 @@ def example_graph():
     src = [0, 1, 2, 3, 4, 0]
     dst = [1, 2, 3, 4, 0, 2]
     edge_index = torch.tensor([src + dst, dst + src], dtype=torch.long)
-    return Data(x=torch.rand(5, 6), local_x=torch.rand(5, 7), edge_index=edge_index,
-                edge_attr=torch.rand(edge_index.shape[1], 1), num_nodes=5)
+    return Data(
+        x=torch.rand(5, 6),
+        local_x=torch.rand(5, 7),
+        edge_index=edge_index,
+        edge_attr=torch.rand(edge_index.shape[1], 1),
+        num_nodes=5,
+    )
 
 
 def main():

@@ -1,16 +1,20 @@
 """Writes tests/fixtures/model_parity-ENV.json: a few graphs with the outputs PyTorch (PyG's
 GATv2Conv) gives for the committed models of ENV, so Rust (tract, native and wasm) can be checked
 against them. python3 training/make_fixture.py ENV VAL.jsonl.gz"""
+
 import json
 import sys
 
 import torch
-
 from load_data import load
+
 from models import LspGnn, LspLocal, saved_width
 
 env, val = sys.argv[1], sys.argv[2]
-gnn_weights, local_weights = torch.load(f"models/{env}-gnn.pt"), torch.load(f"models/{env}-local.pt")
+gnn_weights, local_weights = (
+    torch.load(f"models/{env}-gnn.pt"),
+    torch.load(f"models/{env}-local.pt"),
+)
 gnn, local = LspGnn(width=saved_width(gnn_weights)), LspLocal(width=saved_width(local_weights))
 gnn.load_state_dict(gnn_weights)
 local.load_state_dict(local_weights)
@@ -21,14 +25,16 @@ chosen = [graphs[i] for i in range(0, len(graphs), max(1, len(graphs) // 6))][:6
 out = []
 with torch.no_grad():
     for g in chosen:
-        out.append({
-            "x": g.x.tolist(),
-            "local_x": g.local_x.tolist(),
-            "edge_index": g.edge_index.tolist(),
-            "edge_attr": g.edge_attr.reshape(-1).tolist(),
-            "gnn_out": gnn(g.x, g.edge_index, g.edge_attr).tolist(),
-            "local_out": local(g.local_x).tolist(),
-        })
+        out.append(
+            {
+                "x": g.x.tolist(),
+                "local_x": g.local_x.tolist(),
+                "edge_index": g.edge_index.tolist(),
+                "edge_attr": g.edge_attr.reshape(-1).tolist(),
+                "gnn_out": gnn(g.x, g.edge_index, g.edge_attr).tolist(),
+                "local_out": local(g.local_x).tolist(),
+            }
+        )
 with open(f"tests/fixtures/model_parity-{env}.json", "w") as f:
     json.dump({"model": env, "graphs": out}, f)
 print(f"{len(out)} graphs, nodes {[len(g['x']) for g in out]}")

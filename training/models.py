@@ -2,6 +2,7 @@
 
 Outputs per node: [ps logit, rs / 100, re / 100] (costs in units of 100 cells).
 """
+
 import torch
 from torch import nn
 from torch_geometric.nn import GATv2Conv
@@ -20,13 +21,15 @@ class LspGnn(nn.Module):
     def __init__(self, n_in=6, width=WIDTH):
         super().__init__()
         self.local = nn.Sequential(block(n_in, width), block(width, width), block(width, width))
-        self.convs = nn.ModuleList([GATv2Conv(width, width, edge_dim=1, fill_value="mean") for _ in range(4)])
+        self.convs = nn.ModuleList(
+            [GATv2Conv(width, width, edge_dim=1, fill_value="mean") for _ in range(4)]
+        )
         self.norms = nn.ModuleList([nn.BatchNorm1d(width) for _ in range(4)])
         self.out = nn.Linear(width, 3)
 
     def forward(self, x, edge_index, edge_attr):
         h = self.local(x)
-        for conv, norm in zip(self.convs, self.norms):
+        for conv, norm in zip(self.convs, self.norms, strict=True):
             h = nn.functional.leaky_relu(norm(conv(h, edge_index, edge_attr)), 0.1)
         return self.out(h)
 
@@ -103,14 +106,16 @@ class ExportLspGnn(nn.Module):
     def __init__(self, model: LspGnn, edges=True):
         super().__init__()
         self.local = model.local
-        self.convs = nn.ModuleList([(ExportGatv2Edges if edges else ExportGatv2)(c) for c in model.convs])
+        self.convs = nn.ModuleList(
+            [(ExportGatv2Edges if edges else ExportGatv2)(c) for c in model.convs]
+        )
         self.norms = model.norms
         self.out = model.out
 
     def forward(self, x, g1, g2, g3):
         # (nbr, eattr, mask) or (src, dst, eattr)
         h = self.local(x)
-        for conv, norm in zip(self.convs, self.norms):
+        for conv, norm in zip(self.convs, self.norms, strict=True):
             h = nn.functional.leaky_relu(norm(conv(h, g1, g2, g3)), 0.1)
         return self.out(h)
 
@@ -133,7 +138,7 @@ def neighbour_table(num_nodes, edge_index, edge_attr):
     """nbr, eattr, mask for ExportGatv2 from a PyG edge list (edges j -> i), self loop first."""
     src, dst = edge_index
     incoming = [[] for _ in range(num_nodes)]
-    for j, i, a in zip(src.tolist(), dst.tolist(), edge_attr.reshape(-1).tolist()):
+    for j, i, a in zip(src.tolist(), dst.tolist(), edge_attr.reshape(-1).tolist(), strict=True):
         if i != j:
             incoming[i].append((j, a))
     k = 1 + max((len(v) for v in incoming), default=0)

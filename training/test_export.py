@@ -1,13 +1,16 @@
 """The export forms of LSP-GNN (plain-torch GATv2 over an edge list, what train.py exports and
-tract runs, and over a padded neighbour table, the form of older models) equal the training form (PyG's GATv2Conv) on random graphs with random weights.
+tract runs, and over a padded neighbour table, the form of older models) equal the training form
+(PyG's GATv2Conv) on random graphs with random weights.
 
 python3 training/test_export.py — prints SKIPPED (and exits 0) when torch or torch-geometric is
 not installed, so the README test command can run it everywhere without installing torch."""
+
 import sys
 import unittest
 
 try:
     import torch
+
     from models import ExportLspGnn, LspGnn, edge_list, neighbour_table
 except ImportError as missing:  # torch is a 2.8 GB install: the tests do not require it
     print(f"SKIPPED training/test_export.py: {missing}")

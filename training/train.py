@@ -1,22 +1,26 @@
 """Trains LSP-GNN or LSP-Local on data from `lsp-gnn gen-data` and exports ONNX for tract.
 
-python3 training/train.py --model gnn --train TRAIN.jsonl.gz --val VAL.jsonl.gz --steps 3000 --out models/jintersection-gnn.onnx
+python3 training/train.py --model gnn --train TRAIN.jsonl.gz --val VAL.jsonl.gz --steps 3000 \
+    --out models/jintersection-gnn.onnx
 """
+
 import argparse
 import json
 import os
 import time
 
 import torch
+from load_data import load
 from torch import nn
 from torch_geometric.loader import DataLoader
 
-from load_data import load
 from models import COST_SCALE, ExportLspGnn, LspGnn, LspLocal, edge_list
 
 
 def losses(model, kind, batch):
-    out = model(batch.x, batch.edge_index, batch.edge_attr) if kind == "gnn" else model(batch.local_x)
+    out = (
+        model(batch.x, batch.edge_index, batch.edge_attr) if kind == "gnn" else model(batch.local_x)
+    )
     m = batch.is_subgoal
     logit, rs, re = out[m, 0], out[m, 1], out[m, 2]
     ps, w = batch.ps[m], batch.weight[m]
@@ -25,7 +29,9 @@ def losses(model, kind, batch):
     l_rs = (rs[pos] - batch.rs[m][pos] / COST_SCALE).abs().mean() if pos.any() else logit.sum() * 0
     l_re = (re[neg] - batch.re[m][neg] / COST_SCALE).abs().mean() if neg.any() else logit.sum() * 0
     # Counts of [true positives, positives, true negatives, negatives].
-    hits = torch.stack([((logit > 0) & pos).sum(), pos.sum(), ((logit <= 0) & neg).sum(), neg.sum()])
+    hits = torch.stack(
+        [((logit > 0) & pos).sum(), pos.sum(), ((logit <= 0) & neg).sum(), neg.sum()]
+    )
     return bce + l_rs + l_re, hits
 
 
@@ -45,7 +51,7 @@ def evaluate(model, kind, loader):
 
 def weights_path(onnx_path):
     """models/x.onnx -> models/x.pt, the name make_fixture.py and export.py read."""
-    return (onnx_path[:-5] if onnx_path.endswith(".onnx") else onnx_path) + ".pt"
+    return (onnx_path.removesuffix(".onnx")) + ".pt"
 
 
 def export(model, kind, example, path):
@@ -62,8 +68,17 @@ def export(model, kind, example, path):
         args = (example.local_x,)
         names = ["x"]
         shapes = ({0: torch.export.Dim("N")},)
-    torch.onnx.export(wrapped, args, path, input_names=names, output_names=["out"], dynamic_shapes=shapes,
-                      dynamo=True, opset_version=18, external_data=False)
+    torch.onnx.export(
+        wrapped,
+        args,
+        path,
+        input_names=names,
+        output_names=["out"],
+        dynamic_shapes=shapes,
+        dynamo=True,
+        opset_version=18,
+        external_data=False,
+    )
 
 
 def main():
@@ -74,11 +89,16 @@ def main():
     p.add_argument("--steps", type=int, default=3000)
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (0: torch's default)")
     p.add_argument("--batch", type=int, default=32)
-    p.add_argument("--width", type=int, default=8, help="hidden width of every layer (the paper: 8)")
+    p.add_argument(
+        "--width", type=int, default=8, help="hidden width of every layer (the paper: 8)"
+    )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--checkpoints", help="directory to keep the weights of every validation point in "
-                   "(step-NNNNNN.pt), for select_by_cost.py")
+    p.add_argument(
+        "--checkpoints",
+        help="directory to keep the weights of every validation point in "
+        "(step-NNNNNN.pt), for select_by_cost.py",
+    )
     a = p.parse_args()
     torch.manual_seed(a.seed)
     if a.threads:
@@ -93,7 +113,11 @@ def main():
     # The paper: ×0.6 every 10k of 50k steps; scaled to the run's length.
     sched = torch.optim.lr_scheduler.StepLR(opt, step_size=max(1, a.steps // 5), gamma=0.6)
     step, start, log = 0, time.time(), []
-    best = (float("inf"), 0, None)  # (val loss, step, weights): the exported model is the best on validation
+    best = (
+        float("inf"),
+        0,
+        None,
+    )  # (val loss, step, weights): the exported model is the best on validation
     while step < a.steps:
         for batch in loader:
             loss, _ = losses(model, a.model, batch)
@@ -104,10 +128,20 @@ def main():
             step += 1
             if step % max(1, a.steps // 20) == 0 or step == a.steps:
                 vl, va, vb = evaluate(model, a.model, val_loader)
-                log.append({"step": step, "train_loss": loss.item(), "val_loss": vl, "val_ps_accuracy": va, "val_ps_balanced_accuracy": vb})
+                log.append(
+                    {
+                        "step": step,
+                        "train_loss": loss.item(),
+                        "val_loss": vl,
+                        "val_ps_accuracy": va,
+                        "val_ps_balanced_accuracy": vb,
+                    }
+                )
                 print(json.dumps(log[-1]), flush=True)
                 if a.checkpoints:
-                    torch.save(model.state_dict(), os.path.join(a.checkpoints, f"step-{step:06d}.pt"))
+                    torch.save(
+                        model.state_dict(), os.path.join(a.checkpoints, f"step-{step:06d}.pt")
+                    )
                 if vl < best[0]:
                     best = (vl, step, {k: v.clone() for k, v in model.state_dict().items()})
             if step >= a.steps:
@@ -115,8 +149,18 @@ def main():
     model.load_state_dict(best[2])
     torch.save(model.state_dict(), weights_path(a.out))
     export(model, a.model, val[0], a.out)
-    print(json.dumps({"trained_s": round(time.time() - start, 1), "train_graphs": len(train), "val_graphs": len(val),
-                      "best_step": best[1], "best_val_loss": best[0], "out": a.out}))
+    print(
+        json.dumps(
+            {
+                "trained_s": round(time.time() - start, 1),
+                "train_graphs": len(train),
+                "val_graphs": len(val),
+                "best_step": best[1],
+                "best_val_loss": best[0],
+                "out": a.out,
+            }
+        )
+    )
 
 
 if __name__ == "__main__":
