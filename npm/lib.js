@@ -33,22 +33,26 @@ function guard(fn) {
 }
 
 function checkSeed(seed, what = 'seed') {
-  if (!Number.isSafeInteger(seed) || seed < 0) throw new LspGnnError(`${what} ${seed} is not an integer between 0 and 2^53`);
+  if (!Number.isSafeInteger(seed) || seed < 0)
+    throw new LspGnnError(`${what} ${seed} is not an integer between 0 and 2^53`);
   return seed;
 }
 
 function checkOneOf(value, allowed, what) {
-  if (!allowed.includes(value)) throw new LspGnnError(`${what} ${JSON.stringify(value)} is not one of ${allowed.join(', ')}`);
+  if (!allowed.includes(value))
+    throw new LspGnnError(`${what} ${JSON.stringify(value)} is not one of ${allowed.join(', ')}`);
   return value;
 }
 
 function checkBytes(value, what) {
-  if (!(value instanceof Uint8Array)) throw new LspGnnError(`${what} must be a Uint8Array (got ${value === null ? 'null' : typeof value})`);
+  if (!(value instanceof Uint8Array))
+    throw new LspGnnError(`${what} must be a Uint8Array (got ${value === null ? 'null' : typeof value})`);
   return value;
 }
 
 function checkText(value, what) {
-  if (typeof value !== 'string') throw new LspGnnError(`${what} must be a string (got ${value === null ? 'null' : typeof value})`);
+  if (typeof value !== 'string')
+    throw new LspGnnError(`${what} must be a string (got ${value === null ? 'null' : typeof value})`);
   return value;
 }
 
@@ -148,24 +152,42 @@ export class World {
     return new World(json, FLOOR_ENV, null);
   }
 
-  get width() { return this.#info.width; }
-  get height() { return this.#info.height; }
+  get width() {
+    return this.#info.width;
+  }
+  get height() {
+    return this.#info.height;
+  }
   /** Metres per cell. */
-  get resolution() { return this.#info.resolution; }
+  get resolution() {
+    return this.#info.resolution;
+  }
   /** `{ x, y, heading }`, cell units. */
-  get start() { return { ...this.#info.start }; }
+  get start() {
+    return { ...this.#info.start };
+  }
   /** `{ x, y }`, cell units. */
-  get goal() { return { x: this.#info.goal.x, y: this.#info.goal.y }; }
+  get goal() {
+    return { x: this.#info.goal.x, y: this.#info.goal.y };
+  }
   /** Length of the shortest start→goal path in the true map, cells. */
-  get shortestPathCells() { return this.#info.shortestPathCells; }
+  get shortestPathCells() {
+    return this.#info.shortestPathCells;
+  }
   /** The seed and generator, for generated worlds. */
-  get generated() { return this.#generated ? { ...this.#generated } : null; }
+  get generated() {
+    return this.#generated ? { ...this.#generated } : null;
+  }
 
   /** One code per cell, row-major (see `CellCode`). */
-  cells() { return guard(() => wasm().mapCells(this.#json)); }
+  cells() {
+    return guard(() => wasm().mapCells(this.#json));
+  }
 
   /** The world in the JSON map format. */
-  toJson() { return this.#json; }
+  toJson() {
+    return this.#json;
+  }
 }
 
 function flatPoints(values) {
@@ -176,10 +198,18 @@ function flatPoints(values) {
 
 function configOf(robot) {
   if (robot === undefined) return undefined;
-  if (robot === null || typeof robot !== 'object') throw new LspGnnError('robot must be an object like { rangeM, stepM }');
-  const keys = { beams: 'beams', rangeM: 'range_m', stepM: 'step_m', inflationM: 'inflation_m', budgetFactor: 'budget_factor' };
+  if (robot === null || typeof robot !== 'object')
+    throw new LspGnnError('robot must be an object like { rangeM, stepM }');
+  const keys = {
+    beams: 'beams',
+    rangeM: 'range_m',
+    stepM: 'step_m',
+    inflationM: 'inflation_m',
+    budgetFactor: 'budget_factor',
+  };
   for (const key of Object.keys(robot)) {
-    if (!(key in keys)) throw new LspGnnError(`robot option ${JSON.stringify(key)} is not one of ${Object.keys(keys).join(', ')}`);
+    if (!(key in keys))
+      throw new LspGnnError(`robot option ${JSON.stringify(key)} is not one of ${Object.keys(keys).join(', ')}`);
   }
   const config = {};
   for (const [key, name] of Object.entries(keys)) if (robot[key] !== undefined) config[name] = robot[key];
@@ -200,7 +230,8 @@ export class Trial {
    *   optional; the defaults are the environment's).
    */
   constructor(world, options = {}) {
-    if (!(world instanceof World)) throw new LspGnnError('the first argument must be a World (World.generate, World.fromJson, …)');
+    if (!(world instanceof World))
+      throw new LspGnnError('the first argument must be a World (World.generate, World.fromJson, …)');
     const { planner = 'lsp-gnn', model, robot } = options;
     checkOneOf(planner, planners(), 'planner');
     if (model !== undefined) checkBytes(model, 'model');
@@ -242,7 +273,8 @@ export class Trial {
   /** Steps until the trial ends (or `maxSteps` more steps); `onStep(stats)` after each step. */
   run(options = {}) {
     const { maxSteps = Infinity, onStep } = options;
-    if (!(typeof maxSteps === 'number' && maxSteps >= 0)) throw new LspGnnError(`maxSteps ${maxSteps} is not a number ≥ 0`);
+    if (!(typeof maxSteps === 'number' && maxSteps >= 0))
+      throw new LspGnnError(`maxSteps ${maxSteps} is not a number ≥ 0`);
     if (onStep !== undefined && typeof onStep !== 'function') throw new LspGnnError('onStep must be a function');
     const s = this.#live();
     if (!onStep && maxSteps === Infinity) return guard(() => s.run(undefined));
@@ -260,27 +292,58 @@ export class Trial {
   }
 
   /** `{ planner, steps, costCells, costM, done, success, failure, shortestPathCells, budgetCells, estimateFailures, estimateError }`. */
-  stats() { const s = this.#live(); return guard(() => s.stats()); }
+  stats() {
+    const s = this.#live();
+    return guard(() => s.stats());
+  }
   /** Grid columns. */
-  get width() { return this.#live().width; }
+  get width() {
+    return this.#live().width;
+  }
   /** Grid rows. */
-  get height() { return this.#live().height; }
+  get height() {
+    return this.#live().height;
+  }
   /** Metres per cell. */
-  get resolution() { return this.#live().resolution; }
+  get resolution() {
+    return this.#live().resolution;
+  }
   /** What the robot has seen, one code per cell (see `CellCode`). */
-  partialMap() { const s = this.#live(); return guard(() => s.partialMap()); }
+  partialMap() {
+    const s = this.#live();
+    return guard(() => s.partialMap());
+  }
   /** The true map, one code per cell. */
-  trueMap() { const s = this.#live(); return guard(() => s.trueMap()); }
+  trueMap() {
+    const s = this.#live();
+    return guard(() => s.trueMap());
+  }
   /** `{ x, y, heading }` (cell units, radians). */
-  robot() { const s = this.#live(); return guard(() => s.robot()); }
+  robot() {
+    const s = this.#live();
+    return guard(() => s.robot());
+  }
   /** `{ x, y }`. */
-  goal() { const s = this.#live(); const g = guard(() => s.goal()); return { x: g.x, y: g.y }; }
+  goal() {
+    const s = this.#live();
+    const g = guard(() => s.goal());
+    return { x: g.x, y: g.y };
+  }
   /** The positions passed so far, start first. */
-  trajectory() { const s = this.#live(); return flatPoints(guard(() => s.trajectory())); }
+  trajectory() {
+    const s = this.#live();
+    return flatPoints(guard(() => s.trajectory()));
+  }
   /** The cells of the last plan's route, from the robot. */
-  plannedPath() { const s = this.#live(); return flatPoints(guard(() => s.plannedPath())); }
+  plannedPath() {
+    const s = this.#live();
+    return flatPoints(guard(() => s.plannedPath()));
+  }
   /** The frontier subgoals of the last plan with their predicted properties. */
-  subgoals() { const s = this.#live(); return guard(() => s.subgoals()); }
+  subgoals() {
+    const s = this.#live();
+    return guard(() => s.subgoals());
+  }
   /** The skeleton graph of the current observation (what LSP-GNN reads). */
   graph() {
     const s = this.#live();
@@ -307,15 +370,24 @@ export class Trial {
  * @returns `{ env, seeds, trials: [{ seed, planner, success, steps, costCells, costM }], summary }`
  */
 export async function runBatch(options) {
-  if (options === null || typeof options !== 'object') throw new LspGnnError('runBatch needs an options object { env, seeds, planners }');
-  const { env, seeds, planners: names = ['known', 'optimistic', 'lsp-local', 'lsp-gnn'], robot, onProgress, signal } = options;
+  if (options === null || typeof options !== 'object')
+    throw new LspGnnError('runBatch needs an options object { env, seeds, planners }');
+  const {
+    env,
+    seeds,
+    planners: names = ['known', 'optimistic', 'lsp-local', 'lsp-gnn'],
+    robot,
+    onProgress,
+    signal,
+  } = options;
   checkOneOf(env, environments(), 'environment');
   if (!Array.isArray(seeds) || seeds.length !== 2) throw new LspGnnError('seeds must be [from, to)');
   const [from, to] = [checkSeed(seeds[0], 'seeds[0]'), checkSeed(seeds[1], 'seeds[1]')];
   if (to <= from) throw new LspGnnError(`the seed range [${from}, ${to}) is empty`);
   if (!Array.isArray(names) || names.length === 0) throw new LspGnnError('planners must be a non-empty array');
   for (const name of names) checkOneOf(name, planners(), 'planner');
-  if (onProgress !== undefined && typeof onProgress !== 'function') throw new LspGnnError('onProgress must be a function');
+  if (onProgress !== undefined && typeof onProgress !== 'function')
+    throw new LspGnnError('onProgress must be a function');
   const total = (to - from) * names.length;
   const trials = [];
   for (let seed = from; seed < to; seed++) {
@@ -346,7 +418,15 @@ export async function runBatch(options) {
         }
       }
       const record = stats
-        ? { seed, planner, success: stats.success, failure: stats.failure, steps: stats.steps, costCells: stats.costCells, costM: stats.costM }
+        ? {
+            seed,
+            planner,
+            success: stats.success,
+            failure: stats.failure,
+            steps: stats.steps,
+            costCells: stats.costCells,
+            costM: stats.costM,
+          }
         : { seed, planner, success: false, failure, steps: 0, costCells: 0, costM: 0 };
       trials.push(record);
       if (onProgress) onProgress({ done: trials.length, total, trial: record });

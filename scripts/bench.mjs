@@ -1,16 +1,16 @@
 // Native vs wasm on the same seeds: `npm run bench -- [--env E] [--planner P] [--seeds A..B]`.
 // Runs `lsp-gnn bench --json` (release build) and the wasm `bench` under Node (pkg-node), then
 // prints both per-stage medians / p90s and the wasm / native ratio.
-import { execFileSync } from "node:child_process";
-import { createRequire } from "node:module";
-import { parseArgs } from "node:util";
+import { execFileSync } from 'node:child_process';
+import { createRequire } from 'node:module';
+import { parseArgs } from 'node:util';
 
 const { values } = parseArgs({
   options: {
-    env: { type: "string", default: "hallway" },
-    planner: { type: "string", default: "lsp-gnn" },
-    seeds: { type: "string", default: "0..5" },
-    json: { type: "boolean", default: false },
+    env: { type: 'string', default: 'hallway' },
+    planner: { type: 'string', default: 'lsp-gnn' },
+    seeds: { type: 'string', default: '0..5' },
+    json: { type: 'boolean', default: false },
   },
 });
 const match = /^(\d+)\.\.(\d+)$/.exec(values.seeds);
@@ -18,26 +18,45 @@ if (!match) throw new Error(`--seeds ${values.seeds}: expected A..B`);
 const [a, b] = [Number(match[1]), Number(match[2])];
 
 const nativeOut = execFileSync(
-  "cargo",
-  ["run", "--release", "--quiet", "--", "bench", "--env", values.env, "--planner", values.planner, "--seeds", values.seeds, "--json"],
-  { encoding: "utf8", stdio: ["ignore", "pipe", "inherit"] },
+  'cargo',
+  [
+    'run',
+    '--release',
+    '--quiet',
+    '--',
+    'bench',
+    '--env',
+    values.env,
+    '--planner',
+    values.planner,
+    '--seeds',
+    values.seeds,
+    '--json',
+  ],
+  { encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] },
 );
 const native = JSON.parse(nativeOut);
-const lsp = createRequire(import.meta.url)("../pkg-node/lsp_gnn.js");
+const lsp = createRequire(import.meta.url)('../pkg-node/lsp_gnn.js');
 const wasm = lsp.bench(values.env, values.planner, a, b);
 wasm.memory_bytes = lsp.memoryBytes();
 
 if (values.json) {
   console.log(JSON.stringify({ native, wasm }));
 } else {
-  console.log(`${values.env}, ${values.planner}, seeds ${values.seeds}: ${native.steps} steps native, ${wasm.steps} in wasm`);
-  console.log("stage       native med/p90 ms    wasm med/p90 ms   wasm/native (median)");
-  for (const stage of [...Object.keys(native.stages).filter((s) => s !== "total"), "total"]) {
-    const n = native.stages[stage], w = wasm.stages[stage];
-    const ratio = n.median_ms > 0 ? (w.median_ms / n.median_ms).toFixed(2) : "-";
-    console.log(`${stage.padEnd(10)} ${n.median_ms.toFixed(3).padStart(8)} / ${n.p90_ms.toFixed(3).padStart(7)} ${w.median_ms.toFixed(3).padStart(9)} / ${w.p90_ms.toFixed(3).padStart(7)}   ${ratio}`);
+  console.log(
+    `${values.env}, ${values.planner}, seeds ${values.seeds}: ${native.steps} steps native, ${wasm.steps} in wasm`,
+  );
+  console.log('stage       native med/p90 ms    wasm med/p90 ms   wasm/native (median)');
+  for (const stage of [...Object.keys(native.stages).filter((s) => s !== 'total'), 'total']) {
+    const n = native.stages[stage],
+      w = wasm.stages[stage];
+    const ratio = n.median_ms > 0 ? (w.median_ms / n.median_ms).toFixed(2) : '-';
+    console.log(
+      `${stage.padEnd(10)} ${n.median_ms.toFixed(3).padStart(8)} / ${n.p90_ms.toFixed(3).padStart(7)} ${w.median_ms.toFixed(3).padStart(9)} / ${w.p90_ms.toFixed(3).padStart(7)}   ${ratio}`,
+    );
   }
   console.log(`trials/s: native ${native.trials_per_s.toFixed(2)}, wasm ${wasm.trials_per_s.toFixed(2)}`);
   console.log(`wasm linear memory after the run (its peak): ${(wasm.memory_bytes / 2 ** 20).toFixed(1)} MiB`);
 }
-if (native.steps !== wasm.steps) throw new Error(`native took ${native.steps} steps, wasm ${wasm.steps}: the runs differ`);
+if (native.steps !== wasm.steps)
+  throw new Error(`native took ${native.steps} steps, wasm ${wasm.steps}: the runs differ`);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what building and testing need, skipping whatever is already there:
 # the wasm32 target, wasm-pack and wasm-bindgen-cli (from crates.io, pinned to the crate's
-# wasm-bindgen so wasm-pack downloads nothing), node packages, and Debian's Chromium (tests).
+# wasm-bindgen so wasm-pack downloads nothing), ruff (PyPI), node packages, and Debian's
+# Chromium (tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,7 +18,11 @@ if ! command -v wasm-bindgen >/dev/null || [[ "$(wasm-bindgen --version)" != "wa
   # Not --locked: its lockfile wants a webpki-roots version the registry mirror lacks.
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --force
 fi
-if [[ ! -d node_modules/vite || ! -d node_modules/playwright-core ]]; then
+if ! python3 -m ruff --version >/dev/null 2>&1; then
+  # Python's linter and formatter (a single wheel from PyPI).
+  python3 -m pip install --quiet ruff==0.17.5 || python3 -m pip install --quiet --user --break-system-packages ruff==0.17.5
+fi
+if [[ ! -d node_modules/vite || ! -d node_modules/playwright-core || ! -d node_modules/@biomejs/biome ]]; then
   npm ci
 fi
 if [[ "${LSP_GNN_SKIP_CHROMIUM:-}" != 1 ]] && ! command -v chromium >/dev/null; then

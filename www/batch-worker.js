@@ -17,15 +17,41 @@ self.onmessage = async ({ data }) => {
           session = new Session(env, seed, planner, undefined);
         } catch (error) {
           finished++;
-          self.postMessage({ type: 'trial', finished, total, trial: { seed, planner, success: false,
-            failure: `not run: ${error instanceof Error ? error.message : String(error)}`, steps: 0, costCells: 0, costM: 0, shortestPathCells: null } });
+          self.postMessage({
+            type: 'trial',
+            finished,
+            total,
+            trial: {
+              seed,
+              planner,
+              success: false,
+              failure: `not run: ${error instanceof Error ? error.message : String(error)}`,
+              steps: 0,
+              costCells: 0,
+              costM: 0,
+              shortestPathCells: null,
+            },
+          });
           continue;
         }
         try {
           const s = session.run(undefined);
           finished++;
-          self.postMessage({ type: 'trial', finished, total, trial: { seed, planner, success: s.success, failure: s.failure ?? null,
-            steps: s.steps, costCells: s.costCells, costM: s.costM, shortestPathCells: s.shortestPathCells } });
+          self.postMessage({
+            type: 'trial',
+            finished,
+            total,
+            trial: {
+              seed,
+              planner,
+              success: s.success,
+              failure: s.failure ?? null,
+              steps: s.steps,
+              costCells: s.costCells,
+              costM: s.costM,
+              shortestPathCells: s.shortestPathCells,
+            },
+          });
         } finally {
           session.free();
         }

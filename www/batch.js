@@ -30,7 +30,8 @@ export class Batch {
     this.el.progress.value = 0;
     this.el.status.textContent = 'loading the planners in a worker…';
     return new Promise((resolve) => {
-      const worker = (this.worker = new Worker(new URL('./batch-worker.js', import.meta.url), { type: 'module' }));
+      const worker = new Worker(new URL('./batch-worker.js', import.meta.url), { type: 'module' });
+      this.worker = worker;
       this.finished = resolve;
       worker.onmessage = ({ data }) => {
         if (data.type === 'trial') {
@@ -136,8 +137,21 @@ export class Batch {
   csv() {
     const header = 'seed,planner,success,steps,cost_cells,cost_m,shortest_path_cells,failure';
     const quote = (s) => (s === null ? '' : `"${String(s).replaceAll('"', '""')}"`);
-    return [header, ...this.trials.map((t) => [t.seed, t.planner, t.success, t.steps, t.costCells.toFixed(3),
-      t.costM.toFixed(3), t.shortestPathCells === null ? '' : t.shortestPathCells.toFixed(3), quote(t.failure)].join(','))].join('\n') + '\n';
+    return `${[
+      header,
+      ...this.trials.map((t) =>
+        [
+          t.seed,
+          t.planner,
+          t.success,
+          t.steps,
+          t.costCells.toFixed(3),
+          t.costM.toFixed(3),
+          t.shortestPathCells === null ? '' : t.shortestPathCells.toFixed(3),
+          quote(t.failure),
+        ].join(','),
+      ),
+    ].join('\n')}\n`;
   }
 
   downloadCsv() {
@@ -145,8 +159,13 @@ export class Batch {
   }
 
   downloadJson() {
-    const doc = { env: this.spec.env, planners: this.spec.planners, seeds: [this.spec.first, this.spec.first + this.spec.count],
-      summary: this.summary(), trials: this.trials };
+    const doc = {
+      env: this.spec.env,
+      planners: this.spec.planners,
+      seeds: [this.spec.first, this.spec.first + this.spec.count],
+      summary: this.summary(),
+      trials: this.trials,
+    };
     download(`lsp-gnn-${this.spec.env}-batch.json`, JSON.stringify(doc, null, 2), 'application/json');
   }
 }
@@ -156,23 +175,41 @@ function scatter(points, baseline) {
   const figure = document.createElement('figure');
   figure.className = 'plot';
   const canvas = document.createElement('canvas');
-  const size = 260, pad = 38;
-  canvas.width = size; canvas.height = size;
+  const size = 260,
+    pad = 38;
+  canvas.width = size;
+  canvas.height = size;
   const ctx = canvas.getContext('2d');
-  ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, size, size);
+  ctx.fillStyle = '#fff';
+  ctx.fillRect(0, 0, size, size);
   const max = Math.max(1, ...points.flat()) * 1.05;
   const px = (v) => pad + (v / max) * (size - pad - 10);
   const py = (v) => size - pad - (v / max) * (size - pad - 10);
-  ctx.strokeStyle = '#888'; ctx.lineWidth = 1;
-  ctx.beginPath(); ctx.moveTo(px(0), py(0)); ctx.lineTo(px(max), py(0)); ctx.moveTo(px(0), py(0)); ctx.lineTo(px(0), py(max)); ctx.stroke();
+  ctx.strokeStyle = '#888';
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  ctx.moveTo(px(0), py(0));
+  ctx.lineTo(px(max), py(0));
+  ctx.moveTo(px(0), py(0));
+  ctx.lineTo(px(0), py(max));
+  ctx.stroke();
   ctx.setLineDash([4, 4]);
-  ctx.beginPath(); ctx.moveTo(px(0), py(0)); ctx.lineTo(px(max), py(max)); ctx.stroke();
+  ctx.beginPath();
+  ctx.moveTo(px(0), py(0));
+  ctx.lineTo(px(max), py(max));
+  ctx.stroke();
   ctx.setLineDash([]);
-  ctx.fillStyle = '#333'; ctx.font = '11px system-ui, sans-serif'; ctx.textAlign = 'center';
+  ctx.fillStyle = '#333';
+  ctx.font = '11px system-ui, sans-serif';
+  ctx.textAlign = 'center';
   ctx.fillText(`${baseline} cost (m)`, size / 2 + pad / 2, size - 8);
   ctx.fillText(`0`, px(0), py(0) + 14);
   ctx.fillText(`${max.toFixed(0)}`, px(max) - 8, py(0) + 14);
-  ctx.save(); ctx.translate(12, size / 2 - pad / 2); ctx.rotate(-Math.PI / 2); ctx.fillText('LSP-GNN cost (m)', 0, 0); ctx.restore();
+  ctx.save();
+  ctx.translate(12, size / 2 - pad / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.fillText('LSP-GNN cost (m)', 0, 0);
+  ctx.restore();
   // Costs are sums of f32 steps: two routes that differ only in float rounding (1e-6 cells on a
   // 200-cell path) are a tie, not a win.
   const compare = (x, y) => (Math.abs(x - y) <= 1e-6 * Math.max(x, y) ? 0 : Math.sign(y - x));
@@ -180,7 +217,9 @@ function scatter(points, baseline) {
   for (const [x, y] of points) {
     better += compare(x, y) < 0 ? 1 : 0;
     ctx.fillStyle = ['rgba(20, 120, 60, 0.8)', 'rgba(60, 60, 60, 0.8)', 'rgba(200, 50, 50, 0.8)'][compare(x, y) + 1];
-    ctx.beginPath(); ctx.arc(px(x), py(y), 3.5, 0, 2 * Math.PI); ctx.fill();
+    ctx.beginPath();
+    ctx.arc(px(x), py(y), 3.5, 0, 2 * Math.PI);
+    ctx.fill();
   }
   const caption = document.createElement('figcaption');
   caption.textContent = `LSP-GNN vs ${baseline}: cheaper in ${better} of ${points.length} trials (points below the diagonal)`;

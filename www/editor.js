@@ -3,8 +3,23 @@
 // Pressing on the start or the goal marker drags it whatever the tool.
 import { CODES } from './map.js';
 
-export const PALETTE = [[24, 24, 30], [60, 60, 70], [236, 236, 228], [214, 200, 160], [226, 92, 80], [82, 128, 226], [196, 120, 60]];
-const BRUSHES = { wall: CODES.wall, hallway: CODES.hallway, room: CODES.room, red: CODES.red, blue: CODES.blue, erase: CODES.unknown };
+export const PALETTE = [
+  [24, 24, 30],
+  [60, 60, 70],
+  [236, 236, 228],
+  [214, 200, 160],
+  [226, 92, 80],
+  [82, 128, 226],
+  [196, 120, 60],
+];
+const BRUSHES = {
+  wall: CODES.wall,
+  hallway: CODES.hallway,
+  room: CODES.room,
+  red: CODES.red,
+  blue: CODES.blue,
+  erase: CODES.unknown,
+};
 
 export class Editor {
   /** `onChange(map)` runs after every finished edit. */
@@ -88,7 +103,10 @@ export class Editor {
     const data = this.image.data;
     for (let i = 0; i < map.cells.length; i++) {
       const rgb = PALETTE[map.cells[i]];
-      data[4 * i] = rgb[0]; data[4 * i + 1] = rgb[1]; data[4 * i + 2] = rgb[2]; data[4 * i + 3] = 255;
+      data[4 * i] = rgb[0];
+      data[4 * i + 1] = rgb[1];
+      data[4 * i + 2] = rgb[2];
+      data[4 * i + 3] = 255;
     }
     this.pixels.getContext('2d').putImageData(this.image, 0, 0);
     const ctx = this.canvas.getContext('2d');
@@ -97,13 +115,20 @@ export class Editor {
     const s = this.scale;
     if (this.drag && (this.drag.tool === 'line' || this.drag.tool === 'rect')) {
       const { from, last } = this.drag;
-      ctx.strokeStyle = '#e0a000'; ctx.lineWidth = 2; ctx.setLineDash([4, 3]);
+      ctx.strokeStyle = '#e0a000';
+      ctx.lineWidth = 2;
+      ctx.setLineDash([4, 3]);
       ctx.beginPath();
       if (this.drag.tool === 'line') {
         ctx.moveTo((from.x + 0.5) * s, (from.y + 0.5) * s);
         ctx.lineTo((last.x + 0.5) * s, (last.y + 0.5) * s);
       } else {
-        ctx.rect(Math.min(from.x, last.x) * s, Math.min(from.y, last.y) * s, (Math.abs(last.x - from.x) + 1) * s, (Math.abs(last.y - from.y) + 1) * s);
+        ctx.rect(
+          Math.min(from.x, last.x) * s,
+          Math.min(from.y, last.y) * s,
+          (Math.abs(last.x - from.x) + 1) * s,
+          (Math.abs(last.y - from.y) + 1) * s,
+        );
       }
       ctx.stroke();
       ctx.setLineDash([]);
@@ -116,9 +141,12 @@ export class Editor {
 function marker(ctx, p, scale, colour, letter) {
   const r = Math.max(5, Math.min(0.9 * scale, 14));
   ctx.fillStyle = colour;
-  ctx.beginPath(); ctx.arc(p.x * scale, p.y * scale, r, 0, 2 * Math.PI); ctx.fill();
+  ctx.beginPath();
+  ctx.arc(p.x * scale, p.y * scale, r, 0, 2 * Math.PI);
+  ctx.fill();
   ctx.fillStyle = '#fff';
   ctx.font = `bold ${Math.round(r * 1.3)}px system-ui, sans-serif`;
-  ctx.textAlign = 'center'; ctx.textBaseline = 'middle';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
   ctx.fillText(letter, p.x * scale, p.y * scale + 0.5);
 }

@@ -18,7 +18,15 @@ export async function importFiles(files, wasm, { seed = 0, pixelM = 0.05 } = {})
   if (pgm || yaml) {
     if (!pgm) throw new Error(`${yaml.name}: a ROS map needs its PGM image too — drop or choose both files together`);
     if (!yaml) throw new Error(`${pgm.name}: a ROS map needs its YAML file too — drop or choose both files together`);
-    const json = floor(wasm, 'ros', pgm.name, new Uint8Array(await pgm.arrayBuffer()), await yaml.text(), undefined, seed);
+    const json = floor(
+      wasm,
+      'ros',
+      pgm.name,
+      new Uint8Array(await pgm.arrayBuffer()),
+      await yaml.text(),
+      undefined,
+      seed,
+    );
     return MapModel.fromJson(json, wasm, 'university');
   }
   if (list.length > 1) throw new Error(`give one map file (or a PGM with its YAML), not ${list.length} files`);

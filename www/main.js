@@ -10,8 +10,19 @@ import { Batch } from './batch.js';
 const $ = (id) => document.getElementById(id);
 
 // The environment lists and planner check boxes, written once here for every view.
-const ENVIRONMENTS = [['jintersection', 'J-Intersection'], ['hallway', 'Parallel Hallway'], ['university', 'University Building'], ['random', 'Random map']];
-const CHOICES = [['known', 'Known', true], ['optimistic', 'Optimistic', true], ['lsp-local', 'LSP-Local', true], ['lsp-gnn', 'LSP-GNN', true], ['lsp-oracle', 'LSP oracle', false]];
+const ENVIRONMENTS = [
+  ['jintersection', 'J-Intersection'],
+  ['hallway', 'Parallel Hallway'],
+  ['university', 'University Building'],
+  ['random', 'Random map'],
+];
+const CHOICES = [
+  ['known', 'Known', true],
+  ['optimistic', 'Optimistic', true],
+  ['lsp-local', 'LSP-Local', true],
+  ['lsp-gnn', 'LSP-GNN', true],
+  ['lsp-oracle', 'LSP oracle', false],
+];
 for (const id of ['env', 'like', 'batch-env']) {
   for (const [value, label] of ENVIRONMENTS) $(id).append(new Option(label, value));
 }
@@ -24,14 +35,37 @@ for (const id of ['planner-toggles', 'batch-planners']) {
   }
 }
 const ui = {
-  env: $('env'), floor: $('floor'), floorChoice: $('floor-choice'), seed: $('seed'), generate: $('generate'), random: $('random'),
-  blankWidth: $('blank-width'), blankHeight: $('blank-height'), blankResolution: $('blank-resolution'), blank: $('blank'),
-  brush: $('brush'), undo: $('undo'), redo: $('redo'), clear: $('clear'),
-  import: $('import'), pixelM: $('pixel-m'), like: $('like'), drop: $('drop'), mapInfo: $('map-info'),
-  message: $('message'), watchThis: $('watch-this'),
-  play: $('play'), step: $('step'), reset: $('reset'), speed: $('speed'), speedValue: $('speed-value'),
-  batchEnv: $('batch-env'), batchCount: $('batch-count'), batchFirst: $('batch-first'),
-  batchRun: $('batch-run'), batchCancel: $('batch-cancel'),
+  env: $('env'),
+  floor: $('floor'),
+  floorChoice: $('floor-choice'),
+  seed: $('seed'),
+  generate: $('generate'),
+  random: $('random'),
+  blankWidth: $('blank-width'),
+  blankHeight: $('blank-height'),
+  blankResolution: $('blank-resolution'),
+  blank: $('blank'),
+  brush: $('brush'),
+  undo: $('undo'),
+  redo: $('redo'),
+  clear: $('clear'),
+  import: $('import'),
+  pixelM: $('pixel-m'),
+  like: $('like'),
+  drop: $('drop'),
+  mapInfo: $('map-info'),
+  message: $('message'),
+  watchThis: $('watch-this'),
+  play: $('play'),
+  step: $('step'),
+  reset: $('reset'),
+  speed: $('speed'),
+  speedValue: $('speed-value'),
+  batchEnv: $('batch-env'),
+  batchCount: $('batch-count'),
+  batchFirst: $('batch-first'),
+  batchRun: $('batch-run'),
+  batchCancel: $('batch-cancel'),
 };
 const app = { map: null, tab: 'map', loadedMap: null, loadedVersion: -1, loadedJson: null };
 
@@ -75,7 +109,8 @@ function generate() {
   const university = ui.env.value === 'university';
   ui.floorChoice.hidden = !university;
   try {
-    const json = university && ui.floor.value ? wasm.floorWorldMap(ui.floor.value, seed) : wasm.generateMap(ui.env.value, seed);
+    const json =
+      university && ui.floor.value ? wasm.floorWorldMap(ui.floor.value, seed) : wasm.generateMap(ui.env.value, seed);
     setMap(MapModel.fromJson(json, wasm, ui.env.value));
     ui.batchEnv.value = ui.env.value;
     ui.batchFirst.value = String(seed);
@@ -97,29 +132,72 @@ ui.generate.addEventListener('click', generate);
 ui.env.addEventListener('change', generate);
 ui.floor.addEventListener('change', generate);
 ui.seed.addEventListener('change', generate);
-ui.random.addEventListener('click', () => { ui.seed.value = String(Math.floor(Math.random() * 1e6)); generate(); });
+ui.random.addEventListener('click', () => {
+  ui.seed.value = String(Math.floor(Math.random() * 1e6));
+  generate();
+});
 ui.blank.addEventListener('click', () => {
   clearMessage();
   try {
-    setMap(MapModel.blank(Number(ui.blankWidth.value), Number(ui.blankHeight.value), Number(ui.blankResolution.value), ui.like.value));
+    setMap(
+      MapModel.blank(
+        Number(ui.blankWidth.value),
+        Number(ui.blankHeight.value),
+        Number(ui.blankResolution.value),
+        ui.like.value,
+      ),
+    );
   } catch (error) {
     showError(error);
   }
 });
 for (const radio of document.querySelectorAll('input[name=tool]')) {
-  radio.addEventListener('change', () => { editor.tool = radio.value; });
+  radio.addEventListener('change', () => {
+    editor.tool = radio.value;
+  });
 }
-ui.brush.addEventListener('change', () => { editor.brush = Number(ui.brush.value); });
-const undo = () => { if (app.map.undo()) { editor.draw(); describeMap(); } };
-const redo = () => { if (app.map.redo()) { editor.draw(); describeMap(); } };
+ui.brush.addEventListener('change', () => {
+  editor.brush = Number(ui.brush.value);
+});
+const undo = () => {
+  if (app.map.undo()) {
+    editor.draw();
+    describeMap();
+  }
+};
+const redo = () => {
+  if (app.map.redo()) {
+    editor.draw();
+    describeMap();
+  }
+};
 ui.undo.addEventListener('click', undo);
 ui.redo.addEventListener('click', redo);
-ui.clear.addEventListener('click', () => { app.map.checkpoint(); app.map.clear(); editor.draw(); describeMap(); });
-ui.like.addEventListener('change', () => { app.map.like = ui.like.value; app.map.version++; describeMap(); });
-ui.import.addEventListener('change', () => { if (ui.import.files.length) load(ui.import.files); ui.import.value = ''; });
-ui.drop.addEventListener('dragover', (e) => { e.preventDefault(); ui.drop.classList.add('over'); });
+ui.clear.addEventListener('click', () => {
+  app.map.checkpoint();
+  app.map.clear();
+  editor.draw();
+  describeMap();
+});
+ui.like.addEventListener('change', () => {
+  app.map.like = ui.like.value;
+  app.map.version++;
+  describeMap();
+});
+ui.import.addEventListener('change', () => {
+  if (ui.import.files.length) load(ui.import.files);
+  ui.import.value = '';
+});
+ui.drop.addEventListener('dragover', (e) => {
+  e.preventDefault();
+  ui.drop.classList.add('over');
+});
 ui.drop.addEventListener('dragleave', () => ui.drop.classList.remove('over'));
-ui.drop.addEventListener('drop', (e) => { e.preventDefault(); ui.drop.classList.remove('over'); load(e.dataTransfer.files); });
+ui.drop.addEventListener('drop', (e) => {
+  e.preventDefault();
+  ui.drop.classList.remove('over');
+  load(e.dataTransfer.files);
+});
 $('export-json').addEventListener('click', () => download('map.json', app.map.toJson(), 'application/json'));
 $('export-png').addEventListener('click', async () => download('map.png', await mapPng(app.map)));
 $('export-ros').addEventListener('click', () => {
@@ -131,16 +209,22 @@ $('export-ros').addEventListener('click', () => {
 // ---- Watch view -------------------------------------------------------------------------------
 
 // One compile of the wasm module, shared with the workers (instantiating a compiled module is quick).
-const module = await WebAssembly.compile(await (await fetch(new URL('./pkg/lsp_gnn_bg.wasm', import.meta.url))).arrayBuffer());
+const module = await WebAssembly.compile(
+  await (await fetch(new URL('./pkg/lsp_gnn_bg.wasm', import.meta.url))).arrayBuffer(),
+);
 await init({ module_or_path: module });
 for (const name of wasm.universityFloors()) ui.floor.append(new Option(name, name));
 
-const watch = new Watch(module, { panels: $('panels'), summary: $('summary'), tooltip: $('tooltip'), frameTime: $('frame-time') }, (state) => {
-  document.body.dataset.state = state;
-  ui.play.textContent = state === 'running' ? '⏸ Pause' : '▶ Play';
-  ui.play.disabled = state === 'finished' || state === 'loading';
-  ui.step.disabled = state === 'finished' || state === 'loading' || state === 'running';
-});
+const watch = new Watch(
+  module,
+  { panels: $('panels'), summary: $('summary'), tooltip: $('tooltip'), frameTime: $('frame-time') },
+  (state) => {
+    document.body.dataset.state = state;
+    ui.play.textContent = state === 'running' ? '⏸ Pause' : '▶ Play';
+    ui.play.disabled = state === 'finished' || state === 'loading';
+    ui.step.disabled = state === 'finished' || state === 'loading' || state === 'running';
+  },
+);
 watch.onError = showError;
 
 const chosenPlanners = (container) => [...container.querySelectorAll('input:checked')].map((i) => i.value);
@@ -163,24 +247,37 @@ async function loadWatch() {
 ui.play.addEventListener('click', () => watch.play());
 ui.step.addEventListener('click', () => watch.step());
 ui.reset.addEventListener('click', () => loadWatch());
-ui.speed.addEventListener('input', () => { ui.speedValue.textContent = ui.speed.value; watch.speed = Number(ui.speed.value); });
+ui.speed.addEventListener('input', () => {
+  ui.speedValue.textContent = ui.speed.value;
+  watch.speed = Number(ui.speed.value);
+});
 for (const box of $('planner-toggles').querySelectorAll('input')) box.addEventListener('change', () => loadWatch());
 for (const box of $('layer-toggles').querySelectorAll('input')) {
   box.addEventListener('change', () => {
-    if (box.checked) watch.layers.add(box.value); else watch.layers.delete(box.value);
+    if (box.checked) watch.layers.add(box.value);
+    else watch.layers.delete(box.value);
     watch.render();
   });
 }
 
 // ---- Batch view -------------------------------------------------------------------------------
 
-const batch = new Batch({ progress: $('batch-progress'), status: $('batch-status'), table: $('batch-table'), plots: $('batch-plots'), downloads: $('batch-downloads') });
+const batch = new Batch({
+  progress: $('batch-progress'),
+  status: $('batch-status'),
+  table: $('batch-table'),
+  plots: $('batch-plots'),
+  downloads: $('batch-downloads'),
+});
 ui.batchRun.addEventListener('click', async () => {
   clearMessage();
-  const count = Number(ui.batchCount.value), first = Number(ui.batchFirst.value);
+  const count = Number(ui.batchCount.value),
+    first = Number(ui.batchFirst.value);
   const planners = chosenPlanners($('batch-planners'));
-  if (!Number.isInteger(count) || count < 1 || count > 1000) return showError(`trials ${ui.batchCount.value} is not a whole number from 1 to 1000`);
-  if (!Number.isSafeInteger(first) || first < 0) return showError(`seed ${ui.batchFirst.value} is not a whole number ≥ 0`);
+  if (!Number.isInteger(count) || count < 1 || count > 1000)
+    return showError(`trials ${ui.batchCount.value} is not a whole number from 1 to 1000`);
+  if (!Number.isSafeInteger(first) || first < 0)
+    return showError(`seed ${ui.batchFirst.value} is not a whole number ≥ 0`);
   if (planners.length === 0) return showError('choose at least one planner for the batch');
   ui.batchRun.disabled = true;
   ui.batchCancel.disabled = false;
@@ -208,28 +305,53 @@ function showTab(tab) {
   }
   app.tab = tab;
   document.body.dataset.tab = tab;
-  for (const button of document.querySelectorAll('[role=tab]')) button.setAttribute('aria-selected', String(button.dataset.tab === tab));
+  for (const button of document.querySelectorAll('[role=tab]'))
+    button.setAttribute('aria-selected', String(button.dataset.tab === tab));
   for (const view of ['map', 'watch', 'batch']) $(`view-${view}`).hidden = view !== tab;
 }
-for (const button of document.querySelectorAll('[role=tab]')) button.addEventListener('click', () => showTab(button.dataset.tab));
-ui.watchThis.addEventListener('click', () => { app.loadedVersion = -1; showTab('watch'); });
+for (const button of document.querySelectorAll('[role=tab]'))
+  button.addEventListener('click', () => showTab(button.dataset.tab));
+ui.watchThis.addEventListener('click', () => {
+  app.loadedVersion = -1;
+  showTab('watch');
+});
 
 document.addEventListener('keydown', (event) => {
   const target = event.target;
-  if (target instanceof HTMLSelectElement || (target instanceof HTMLInputElement && !['checkbox', 'radio', 'range'].includes(target.type))) return;
+  if (
+    target instanceof HTMLSelectElement ||
+    (target instanceof HTMLInputElement && !['checkbox', 'radio', 'range'].includes(target.type))
+  )
+    return;
   const ctrl = event.ctrlKey || event.metaKey;
-  if (app.tab === 'map' && ctrl && event.key.toLowerCase() === 'z') { event.preventDefault(); if (event.shiftKey) redo(); else undo(); }
-  else if (app.tab === 'map' && ctrl && event.key.toLowerCase() === 'y') { event.preventDefault(); redo(); }
-  else if (app.tab === 'watch' && !ctrl && event.key === ' ') { event.preventDefault(); watch.play(); }
-  else if (app.tab === 'watch' && !ctrl && (event.key === 'ArrowRight' || event.key === 's')) { event.preventDefault(); watch.step(); }
-  else if (app.tab === 'watch' && !ctrl && event.key === 'r') { event.preventDefault(); loadWatch(); }
+  if (app.tab === 'map' && ctrl && event.key.toLowerCase() === 'z') {
+    event.preventDefault();
+    if (event.shiftKey) redo();
+    else undo();
+  } else if (app.tab === 'map' && ctrl && event.key.toLowerCase() === 'y') {
+    event.preventDefault();
+    redo();
+  } else if (app.tab === 'watch' && !ctrl && event.key === ' ') {
+    event.preventDefault();
+    watch.play();
+  } else if (app.tab === 'watch' && !ctrl && (event.key === 'ArrowRight' || event.key === 's')) {
+    event.preventDefault();
+    watch.step();
+  } else if (app.tab === 'watch' && !ctrl && event.key === 'r') {
+    event.preventDefault();
+    loadWatch();
+  }
 });
 
 const params = new URLSearchParams(location.search);
 if (params.has('env')) ui.env.value = params.get('env');
 if (params.has('seed')) ui.seed.value = params.get('seed');
 if (params.has('floor')) ui.floor.value = params.get('floor');
-if (params.has('speed')) { ui.speed.value = params.get('speed'); ui.speedValue.textContent = ui.speed.value; watch.speed = Number(ui.speed.value); }
+if (params.has('speed')) {
+  ui.speed.value = params.get('speed');
+  ui.speedValue.textContent = ui.speed.value;
+  watch.speed = Number(ui.speed.value);
+}
 if (params.has('planners')) {
   const wanted = params.get('planners').split(',');
   for (const box of $('planner-toggles').querySelectorAll('input')) box.checked = wanted.includes(box.value);

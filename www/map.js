@@ -31,11 +31,26 @@ export class MapModel {
     if (width * height > MAX_EDIT_CELLS) {
       throw new Error(`a ${width} × ${height} grid has more than the ${MAX_EDIT_CELLS} cells the editor handles`);
     }
-    if (!(resolution > 0 && resolution <= 5)) throw new Error(`resolution ${resolution} m is not between 0 and 5 m per cell`);
+    if (!(resolution > 0 && resolution <= 5))
+      throw new Error(`resolution ${resolution} m is not between 0 and 5 m per cell`);
     const cells = new Uint8Array(width * height).fill(CODES.hallway);
-    for (let x = 0; x < width; x++) { cells[x] = CODES.wall; cells[(height - 1) * width + x] = CODES.wall; }
-    for (let y = 0; y < height; y++) { cells[y * width] = CODES.wall; cells[y * width + width - 1] = CODES.wall; }
-    return new MapModel({ width, height, resolution, cells, start: { x: 2.5, y: 2.5 }, goal: { x: width - 2.5, y: height - 2.5 }, like });
+    for (let x = 0; x < width; x++) {
+      cells[x] = CODES.wall;
+      cells[(height - 1) * width + x] = CODES.wall;
+    }
+    for (let y = 0; y < height; y++) {
+      cells[y * width] = CODES.wall;
+      cells[y * width + width - 1] = CODES.wall;
+    }
+    return new MapModel({
+      width,
+      height,
+      resolution,
+      cells,
+      start: { x: 2.5, y: 2.5 },
+      goal: { x: width - 2.5, y: height - 2.5 },
+      like,
+    });
   }
 
   /** A map in the JSON map format; `wasm` parses the cells (so every encoding the format allows works). */
@@ -52,7 +67,15 @@ export class MapModel {
     const cells = wasm.mapCells(text);
     const height = doc.rows.length;
     const width = cells.length / height;
-    return new MapModel({ width, height, resolution: doc.resolution ?? 0.4, cells, start: doc.start, goal: doc.goal, like });
+    return new MapModel({
+      width,
+      height,
+      resolution: doc.resolution ?? 0.4,
+      cells,
+      start: doc.start,
+      goal: doc.goal,
+      like,
+    });
   }
 
   /** The map in the JSON map format (one character per cell). */
@@ -64,8 +87,13 @@ export class MapModel {
       rows.push(row);
     }
     return JSON.stringify({
-      format: 'lsp-gnn-map', version: 1, resolution: this.resolution,
-      start: this.start, goal: this.goal, encoding: 'rows', rows,
+      format: 'lsp-gnn-map',
+      version: 1,
+      resolution: this.resolution,
+      start: this.start,
+      goal: this.goal,
+      encoding: 'rows',
+      rows,
     });
   }
 
@@ -134,15 +162,23 @@ export class MapModel {
 
   /** Paints the cells of the segment (x0, y0)–(x1, y1) (Bresenham) with the brush. */
   line(x0, y0, x1, y1, code, size = 1) {
-    const dx = Math.abs(x1 - x0), dy = -Math.abs(y1 - y0);
-    const sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+    const dx = Math.abs(x1 - x0),
+      dy = -Math.abs(y1 - y0);
+    const sx = x0 < x1 ? 1 : -1,
+      sy = y0 < y1 ? 1 : -1;
     let err = dx + dy;
     for (;;) {
       this.paint(x0, y0, code, size);
       if (x0 === x1 && y0 === y1) break;
       const e2 = 2 * err;
-      if (e2 >= dy) { err += dy; x0 += sx; }
-      if (e2 <= dx) { err += dx; y0 += sy; }
+      if (e2 >= dy) {
+        err += dy;
+        x0 += sx;
+      }
+      if (e2 <= dx) {
+        err += dx;
+        y0 += sy;
+      }
     }
   }
 
@@ -156,8 +192,14 @@ export class MapModel {
 
   clear() {
     this.cells.fill(CODES.hallway);
-    for (let x = 0; x < this.width; x++) { this.cells[x] = CODES.wall; this.cells[(this.height - 1) * this.width + x] = CODES.wall; }
-    for (let y = 0; y < this.height; y++) { this.cells[y * this.width] = CODES.wall; this.cells[y * this.width + this.width - 1] = CODES.wall; }
+    for (let x = 0; x < this.width; x++) {
+      this.cells[x] = CODES.wall;
+      this.cells[(this.height - 1) * this.width + x] = CODES.wall;
+    }
+    for (let y = 0; y < this.height; y++) {
+      this.cells[y * this.width] = CODES.wall;
+      this.cells[y * this.width + this.width - 1] = CODES.wall;
+    }
     this.version++;
   }
 

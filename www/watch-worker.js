@@ -31,7 +31,10 @@ function snapshot({ planner, session }, graph) {
 function frame(graph) {
   const panels = sessions.map((s) => snapshot(s, graph));
   const done = panels.every((p) => p.stats.done);
-  self.postMessage({ type: 'frame', panels, done }, panels.flatMap((p) => [p.partial.buffer, p.frontier.buffer, p.path.buffer, p.trajectory.buffer]));
+  self.postMessage(
+    { type: 'frame', panels, done },
+    panels.flatMap((p) => [p.partial.buffer, p.frontier.buffer, p.path.buffer, p.trajectory.buffer]),
+  );
 }
 
 self.onmessage = async ({ data }) => {

@@ -37,7 +37,8 @@ export class Watch {
     this.worker = new Worker(new URL('./watch-worker.js', import.meta.url), { type: 'module' });
     this.worker.postMessage({ type: 'init', module });
     this.worker.onmessage = ({ data }) => this.receive(data);
-    this.worker.onerror = (event) => this.fail(new Error(`the simulation worker failed: ${event.message ?? 'unknown error'}`));
+    this.worker.onerror = (event) =>
+      this.fail(new Error(`the simulation worker failed: ${event.message ?? 'unknown error'}`));
     this.inFlight = false;
     this.onError = () => {};
   }
@@ -65,8 +66,16 @@ export class Watch {
     this.panels = [];
     this.setState('loading');
     this.inFlight = true;
-    this.worker.postMessage({ type: 'load', json, like, planners: PLANNERS.filter((p) => planners.includes(p.id)).map((p) => p.id), graph: this.layers.has('graph') });
-    return new Promise((resolve) => { this.loaded = resolve; });
+    this.worker.postMessage({
+      type: 'load',
+      json,
+      like,
+      planners: PLANNERS.filter((p) => planners.includes(p.id)).map((p) => p.id),
+      graph: this.layers.has('graph'),
+    });
+    return new Promise((resolve) => {
+      this.loaded = resolve;
+    });
   }
 
   receive(data) {
@@ -113,9 +122,22 @@ export class Watch {
     this.el.panels.append(section);
     const q = (s) => section.querySelector(s);
     const panel = {
-      planner, section, canvas: q('canvas'), grid: document.createElement('canvas'), error: error ?? null, snap: null,
-      status: q('.status'), steps: q('.steps'), cost: q('.cost'), costM: q('.cost-m'), relative: q('.relative'),
-      subgoals: [], graph: null, width, height, truth,
+      planner,
+      section,
+      canvas: q('canvas'),
+      grid: document.createElement('canvas'),
+      error: error ?? null,
+      snap: null,
+      status: q('.status'),
+      steps: q('.steps'),
+      cost: q('.cost'),
+      costM: q('.cost-m'),
+      relative: q('.relative'),
+      subgoals: [],
+      graph: null,
+      width,
+      height,
+      truth,
     };
     if (error) {
       // One planner that cannot run here leaves the others running.
@@ -144,7 +166,10 @@ export class Watch {
       const x = ((event.clientX - rect.left) / rect.width) * panel.width;
       const y = ((event.clientY - rect.top) / rect.height) * panel.height;
       const near = panel.subgoals.find((s) => Math.hypot(s.x - x, s.y - y) < Math.max(2, 10 / panel.scale));
-      if (!near) { tip.hidden = true; return; }
+      if (!near) {
+        tip.hidden = true;
+        return;
+      }
       // The cost of trying this subgoal first (paper Eq. 2, first term): travel there, then
       // ps × the cost beyond it, else (1 − ps) × the cost of exploring it and coming back.
       const expected = near.distance + near.ps * near.rs + (1 - near.ps) * near.re;
@@ -158,7 +183,9 @@ export class Watch {
       tip.style.top = `${event.pageY + 10}px`;
       tip.dataset.subgoal = String(near.id);
     });
-    panel.canvas.addEventListener('mouseleave', () => { tip.hidden = true; });
+    panel.canvas.addEventListener('mouseleave', () => {
+      tip.hidden = true;
+    });
   }
 
   drawMap(panel) {
@@ -187,7 +214,8 @@ export class Watch {
     if (this.layers.has('graph') && panel.graph) {
       const graph = panel.graph;
       const goal = graph.nodes.length - 1;
-      ctx.strokeStyle = 'rgba(40, 40, 60, 0.7)'; ctx.lineWidth = 1.5;
+      ctx.strokeStyle = 'rgba(40, 40, 60, 0.7)';
+      ctx.lineWidth = 1.5;
       for (const [a, b] of graph.edges) {
         if (a === goal || b === goal) continue;
         ctx.beginPath();
@@ -206,8 +234,11 @@ export class Watch {
       for (const g of snap.subgoals) {
         disc(ctx, g, s, 5, psColour(g.ps));
         if (g.order === 0) {
-          ctx.strokeStyle = '#111'; ctx.lineWidth = 2;
-          ctx.beginPath(); ctx.arc(g.x * s, g.y * s, 9, 0, 2 * Math.PI); ctx.stroke();
+          ctx.strokeStyle = '#111';
+          ctx.lineWidth = 2;
+          ctx.beginPath();
+          ctx.arc(g.x * s, g.y * s, 9, 0, 2 * Math.PI);
+          ctx.stroke();
         }
       }
     }
@@ -215,7 +246,8 @@ export class Watch {
     disc(ctx, snap.goal, s, 7, '#c828c8');
     const robot = snap.robot;
     disc(ctx, robot, s, 6, '#0b5d2a');
-    ctx.strokeStyle = '#fff'; ctx.lineWidth = 2;
+    ctx.strokeStyle = '#fff';
+    ctx.lineWidth = 2;
     ctx.beginPath();
     ctx.moveTo(robot.x * s, robot.y * s);
     ctx.lineTo((robot.x + 2.5 * Math.cos(robot.heading)) * s, (robot.y + 2.5 * Math.sin(robot.heading)) * s);
@@ -229,10 +261,17 @@ export class Watch {
     panel.costM.textContent = st.costM.toFixed(1);
     const status = st.success ? 'succeeded' : st.done ? 'failed' : 'running';
     panel.status.className = `status status-${status}`;
-    panel.status.textContent = st.success ? 'reached the goal' : st.done ? 'failed' : st.steps === 0 ? 'at the start' : 'driving';
+    panel.status.textContent = st.success
+      ? 'reached the goal'
+      : st.done
+        ? 'failed'
+        : st.steps === 0
+          ? 'at the start'
+          : 'driving';
     panel.status.title = st.failure ?? '';
     panel.section.dataset.status = status;
-    panel.relative.textContent = st.done && knownCost > 0 ? `${(st.costCells / knownCost).toFixed(2)}× Known` : st.failure ?? '';
+    panel.relative.textContent =
+      st.done && knownCost > 0 ? `${(st.costCells / knownCost).toFixed(2)}× Known` : (st.failure ?? '');
   }
 
   /** Draws every panel from its last snapshot (layer changes redraw without stepping). */
@@ -260,7 +299,11 @@ export class Watch {
   }
 
   play() {
-    if (this.state === 'running') { this.stop(); this.setState('paused'); return; }
+    if (this.state === 'running') {
+      this.stop();
+      this.setState('paused');
+      return;
+    }
     if (this.state !== 'ready' && this.state !== 'paused') return;
     this.setState('running');
     this.runStart = performance.now();
@@ -314,7 +357,9 @@ export class Watch {
 
   /** The end-of-run table: every planner's cost and its ratio to Known. */
   summary() {
-    const rows = this.panels.filter((p) => p.snap).map((p) => ({ title: p.planner.title, id: p.planner.id, ...p.snap.stats }));
+    const rows = this.panels
+      .filter((p) => p.snap)
+      .map((p) => ({ title: p.planner.title, id: p.planner.id, ...p.snap.stats }));
     const known = rows.find((r) => r.id === 'known');
     const table = document.createElement('table');
     table.innerHTML = `<caption>Summary</caption><thead><tr><th>planner</th><th>result</th><th>steps</th>
@@ -342,7 +387,9 @@ export function median(values) {
 
 function polyline(ctx, flat, scale, colour, width) {
   if (flat.length < 4) return;
-  ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.lineJoin = 'round';
+  ctx.strokeStyle = colour;
+  ctx.lineWidth = width;
+  ctx.lineJoin = 'round';
   ctx.beginPath();
   ctx.moveTo(flat[0] * scale, flat[1] * scale);
   for (let i = 2; i < flat.length; i += 2) ctx.lineTo(flat[i] * scale, flat[i + 1] * scale);
@@ -351,5 +398,7 @@ function polyline(ctx, flat, scale, colour, width) {
 
 function disc(ctx, p, scale, radius, colour) {
   ctx.fillStyle = colour;
-  ctx.beginPath(); ctx.arc(p.x * scale, p.y * scale, radius, 0, 2 * Math.PI); ctx.fill();
+  ctx.beginPath();
+  ctx.arc(p.x * scale, p.y * scale, radius, 0, 2 * Math.PI);
+  ctx.fill();
 }

@@ -1,5 +1,15 @@
 // Type-checked against the package's declarations (scripts/test-package.mjs runs tsc on it).
-import { init, World, Trial, runBatch, CellCode, LspGnnError, type BatchResult, type Subgoal, type TrialStats } from 'lsp-gnn';
+import {
+  init,
+  World,
+  Trial,
+  runBatch,
+  CellCode,
+  LspGnnError,
+  type BatchResult,
+  type Subgoal,
+  type TrialStats,
+} from 'lsp-gnn';
 
 await init();
 const world: World = World.generate('university', 3);
@@ -15,5 +25,10 @@ try {
 } catch (error) {
   if (error instanceof LspGnnError) console.log(error.message);
 }
-const batch: BatchResult = await runBatch({ env: 'hallway', seeds: [0, 2], planners: ['optimistic'], signal: AbortSignal.timeout(60_000) });
+const batch: BatchResult = await runBatch({
+  env: 'hallway',
+  seeds: [0, 2],
+  planners: ['optimistic'],
+  signal: AbortSignal.timeout(60_000),
+});
 console.log(batch.summary.optimistic?.averageCostM);

@@ -229,8 +229,7 @@ mod tests {
                 })
                 .count();
             pockets += usize::from(unreachable_free > 0);
-            narrow +=
-                usize::from(world.grid.cells().contains(&ROOM) && unreachable_free > 0);
+            narrow += usize::from(world.grid.cells().contains(&ROOM) && unreachable_free > 0);
             // The border is wall all round.
             for x in 0..w {
                 assert_eq!(world.grid[x], Cell::Wall);

@@ -569,9 +569,7 @@ mod tests {
             .filter(|&&c| c == Cell::Wall)
             .count();
         assert!(plan_walls(&x) > bare + 100, "clutter adds walls");
-        assert!(x
-            .grid
-            .cells().contains(&Cell::Free(SemanticClass::Room)));
+        assert!(x.grid.cells().contains(&Cell::Free(SemanticClass::Room)));
     }
 
     /// Doors of `grid`: pairs of regions whose cells touch, with the clearance (distance to the

@@ -20,7 +20,10 @@ let server, browser, base;
 
 before(async () => {
   assert.ok(existsSync(`${root}/pkg/lsp_gnn.js`), 'www/pkg is missing: run `npm run build:web` first');
-  assert.ok(existsSync(executablePath), `no Chromium at ${executablePath}: apt-get install chromium, or set CHROMIUM_PATH`);
+  assert.ok(
+    existsSync(executablePath),
+    `no Chromium at ${executablePath}: apt-get install chromium, or set CHROMIUM_PATH`,
+  );
   mkdirSync(screenshots, { recursive: true });
   server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, strictPort: false } });
   await server.listen();
@@ -28,8 +31,16 @@ before(async () => {
   browser = await chromium.launch({
     executablePath,
     headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-      '--disable-component-update', '--no-first-run', '--disable-sync', '--disable-quic'],
+    args: [
+      '--headless',
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--no-first-run',
+      '--disable-sync',
+      '--disable-quic',
+    ],
   });
 });
 
@@ -44,20 +55,33 @@ async function openPage(query = '', viewport = { width: 1280, height: 800 }) {
   const offsite = [];
   // (Chromium's hint about repeated getImageData is about this test's own pixel readbacks.)
   page.on('console', (m) => {
-    if ((m.type() === 'error' || m.type() === 'warning') && !m.text().includes('willReadFrequently')) problems.push(`${m.type()}: ${m.text()}`);
+    if ((m.type() === 'error' || m.type() === 'warning') && !m.text().includes('willReadFrequently'))
+      problems.push(`${m.type()}: ${m.text()}`);
   });
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-  page.on('request', (r) => { if (!r.url().startsWith(base) && !r.url().startsWith('data:') && !r.url().startsWith('blob:')) offsite.push(r.url()); });
+  page.on('request', (r) => {
+    if (!r.url().startsWith(base) && !r.url().startsWith('data:') && !r.url().startsWith('blob:'))
+      offsite.push(r.url());
+  });
   await page.goto(`${base}${query}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
   return { page, problems, offsite };
 }
 
 /** The editor's map as the page holds it. */
-const mapOf = (page) => page.evaluate(() => {
-  const m = window.__lsp.app.map;
-  return { width: m.width, height: m.height, walls: m.count(1), cells: Array.from(m.cells), start: m.start, goal: m.goal, like: m.like };
-});
+const mapOf = (page) =>
+  page.evaluate(() => {
+    const m = window.__lsp.app.map;
+    return {
+      width: m.width,
+      height: m.height,
+      walls: m.count(1),
+      cells: Array.from(m.cells),
+      start: m.start,
+      goal: m.goal,
+      like: m.like,
+    };
+  });
 
 /** Page coordinates of the centre of cell (x, y) of the editor canvas. */
 async function cellPoint(page, x, y) {
@@ -67,18 +91,19 @@ async function cellPoint(page, x, y) {
 }
 
 /** Distinct colours and painted pixels of a canvas. */
-const canvasSummary = (page, selector) => page.evaluate((selector) => {
-  const canvas = document.querySelector(selector);
-  const data = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
-  const colours = new Set();
-  let drawn = 0;
-  for (let i = 0; i < data.length; i += 4) {
-    if (data[i + 3] === 0) continue;
-    drawn++;
-    colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
-  }
-  return { drawn, colours: colours.size, pixels: data.length / 4 };
-}, selector);
+const canvasSummary = (page, selector) =>
+  page.evaluate((selector) => {
+    const canvas = document.querySelector(selector);
+    const data = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
+    const colours = new Set();
+    let drawn = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (data[i + 3] === 0) continue;
+      drawn++;
+      colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+    }
+    return { drawn, colours: colours.size, pixels: data.length / 4 };
+  }, selector);
 
 test('a generated map loads into the editor; drawing a wall with the mouse changes it; undo and redo', async () => {
   const { page, problems, offsite } = await openPage();
@@ -104,7 +129,8 @@ test('a generated map loads into the editor; drawing a wall with the mouse chang
   assert.equal(blank.walls, 2 * 30 + 2 * 18, 'a blank map is walled round');
   await page.check('input[name=tool][value=wall]');
   await page.locator('#editor').scrollIntoViewIfNeeded();
-  const from = await cellPoint(page, 5, 10), to = await cellPoint(page, 15, 10);
+  const from = await cellPoint(page, 5, 10),
+    to = await cellPoint(page, 15, 10);
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
   await page.mouse.move(to.x, to.y, { steps: 12 });
@@ -114,8 +140,12 @@ test('a generated map loads into the editor; drawing a wall with the mouse chang
   for (let x = 5; x <= 15; x++) assert.equal(drawn.cells[10 * 30 + x], 1);
   // A wall rectangle from (20, 3) to (24, 7): a 5 × 5 outline of 16 cells.
   await page.check('input[name=tool][value=rect]');
-  const a = await cellPoint(page, 20, 3), b = await cellPoint(page, 24, 7);
-  await page.mouse.move(a.x, a.y); await page.mouse.down(); await page.mouse.move(b.x, b.y, { steps: 5 }); await page.mouse.up();
+  const a = await cellPoint(page, 20, 3),
+    b = await cellPoint(page, 24, 7);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  await page.mouse.move(b.x, b.y, { steps: 5 });
+  await page.mouse.up();
   assert.equal((await mapOf(page)).walls, drawn.walls + 16);
   await page.screenshot({ path: `${screenshots}/editor.png`, fullPage: true });
   // Undo twice → the blank map; redo once → the stroke is back. Ctrl+Z works too.
@@ -126,8 +156,12 @@ test('a generated map loads into the editor; drawing a wall with the mouse chang
   await page.click('#redo');
   assert.equal((await mapOf(page)).walls, drawn.walls);
   // Dragging the goal marker moves the goal.
-  const goal = await cellPoint(page, Math.floor(blank.goal.x), Math.floor(blank.goal.y)), there = await cellPoint(page, 26, 12);
-  await page.mouse.move(goal.x, goal.y); await page.mouse.down(); await page.mouse.move(there.x, there.y, { steps: 6 }); await page.mouse.up();
+  const goal = await cellPoint(page, Math.floor(blank.goal.x), Math.floor(blank.goal.y)),
+    there = await cellPoint(page, 26, 12);
+  await page.mouse.move(goal.x, goal.y);
+  await page.mouse.down();
+  await page.mouse.move(there.x, there.y, { steps: 6 });
+  await page.mouse.up();
   assert.deepEqual((await mapOf(page)).goal, { x: 26.5, y: 12.5 });
   assert.deepEqual(problems, []);
   assert.deepEqual(offsite, [], 'everything loads from the page itself (no CDN)');
@@ -137,7 +171,11 @@ test('a generated map loads into the editor; drawing a wall with the mouse chang
 test('the University Building lists the embedded floors; an MIT floor loads with its labels', async () => {
   const { page, problems } = await openPage();
   await page.selectOption('#env', 'hallway');
-  assert.equal(await page.locator('#floor-choice').isHidden(), true, 'the floor choice is for the University Building only');
+  assert.equal(
+    await page.locator('#floor-choice').isHidden(),
+    true,
+    'the floor choice is for the University Building only',
+  );
   await page.selectOption('#env', 'university');
   assert.equal(await page.locator('#floor-choice').isVisible(), true);
   const options = await page.locator('#floor option').allTextContents();
@@ -166,8 +204,12 @@ test('a map with no way to the goal is refused with a message, not a stuck robot
   await page.check('input[name=tool][value=wall]');
   await page.selectOption('#brush', '2');
   await page.locator('#editor').scrollIntoViewIfNeeded();
-  const top = await cellPoint(page, 15, 0), bottom = await cellPoint(page, 15, 19);
-  await page.mouse.move(top.x, top.y); await page.mouse.down(); await page.mouse.move(bottom.x, bottom.y, { steps: 25 }); await page.mouse.up();
+  const top = await cellPoint(page, 15, 0),
+    bottom = await cellPoint(page, 15, 19);
+  await page.mouse.move(top.x, top.y);
+  await page.mouse.down();
+  await page.mouse.move(bottom.x, bottom.y, { steps: 25 });
+  await page.mouse.up();
   assert.match(await page.locator('#map-info').textContent(), /not ready to run: start and goal are not connected/);
   await page.click('#watch-this');
   assert.equal(await page.evaluate(() => document.body.dataset.tab), 'map');
@@ -188,7 +230,11 @@ test('importing a bad file shows a readable error; a JSON map and a ROS map impo
   mkdirSync(dir, { recursive: true });
   const bad = [
     ['broken.json', '{"rows": ["###", "#.', /broken\.json: not valid JSON/],
-    ['wrong.json', '{"format": "lsp-gnn-map", "rows": ["#####", "#.x.#", "#####"], "start": {"x": 1.5, "y": 1.5}, "goal": {"x": 3.5, "y": 1.5}}', /wrong\.json: .*'x'/],
+    [
+      'wrong.json',
+      '{"format": "lsp-gnn-map", "rows": ["#####", "#.x.#", "#####"], "start": {"x": 1.5, "y": 1.5}, "goal": {"x": 3.5, "y": 1.5}}',
+      /wrong\.json: .*'x'/,
+    ],
     ['truncated.pgm', 'P5\n100 100\n255\n\u0000\u0000', /ROS map needs its YAML/],
     ['notes.txt', 'hello', /unsupported file type \.txt/],
     ['empty.png', '', /empty\.png: /],
@@ -199,10 +245,15 @@ test('importing a bad file shows a readable error; a JSON map and a ROS map impo
     await page.waitForFunction(() => document.getElementById('message').textContent !== '');
     assert.match(await page.locator('#message').textContent(), message, name);
     await page.screenshot({ path: `${screenshots}/bad-file.png` });
-    await page.evaluate(() => { document.getElementById('message').textContent = ''; });
+    await page.evaluate(() => {
+      document.getElementById('message').textContent = '';
+    });
   }
   // A truncated PGM with its YAML: the importer's own message.
-  writeFileSync(join(dir, 'floor.yaml'), 'image: floor.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n');
+  writeFileSync(
+    join(dir, 'floor.yaml'),
+    'image: floor.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n',
+  );
   await page.setInputFiles('#import', [join(dir, 'truncated.pgm'), join(dir, 'floor.yaml')]);
   await page.waitForFunction(() => document.getElementById('message').textContent !== '');
   assert.match(await page.locator('#message').textContent(), /truncated\.pgm: ros floor: .*(truncated|short|pixels)/i);
@@ -219,7 +270,9 @@ test('importing a bad file shows a readable error; a JSON map and a ROS map impo
   await page.evaluate((text) => {
     const transfer = new DataTransfer();
     transfer.items.add(new File([text], 'dropped.json', { type: 'application/json' }));
-    document.getElementById('drop').dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+    document
+      .getElementById('drop')
+      .dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
   }, json);
   await page.waitForFunction((n) => window.__lsp.app.map.cells.length === n, before.cells.length);
   assert.deepEqual((await mapOf(page)).cells, before.cells);
@@ -252,10 +305,19 @@ test('all four planners drive to the goal side by side and the summary appears',
   await page.waitForFunction(() => document.body.dataset.state === 'finished', null, { timeout: 180_000 });
   // Main-thread work while playing (the trials step in a worker): per animation frame, and per
   // redraw of the four panels when a step arrives. Reported, not asserted (timings vary).
-  const t = await page.evaluate(() => ({ frames: window.__lsp.watch.frameTimes, draws: window.__lsp.watch.drawTimes,
-    seconds: window.__lsp.watch.playSeconds(), steps: Math.max(...window.__lsp.watch.panels.map((p) => p.snap.stats.steps)) }));
-  const stat = (xs) => { const v = [...xs].sort((a, b) => a - b); return `median ${v[v.length >> 1].toFixed(2)} / p90 ${v[Math.floor(0.9 * v.length)].toFixed(2)} / max ${v[v.length - 1].toFixed(1)} ms`; };
-  console.log(`hallway seed 3, 4 planners, 60 steps/s asked: ${t.steps} steps in ${t.seconds.toFixed(1)} s (${(t.steps / t.seconds).toFixed(1)} steps/s of all four); main thread per frame ${stat(t.frames)} over ${t.frames.length} frames; redraw per step ${stat(t.draws)} over ${t.draws.length} redraws`);
+  const t = await page.evaluate(() => ({
+    frames: window.__lsp.watch.frameTimes,
+    draws: window.__lsp.watch.drawTimes,
+    seconds: window.__lsp.watch.playSeconds(),
+    steps: Math.max(...window.__lsp.watch.panels.map((p) => p.snap.stats.steps)),
+  }));
+  const stat = (xs) => {
+    const v = [...xs].sort((a, b) => a - b);
+    return `median ${v[v.length >> 1].toFixed(2)} / p90 ${v[Math.floor(0.9 * v.length)].toFixed(2)} / max ${v[v.length - 1].toFixed(1)} ms`;
+  };
+  console.log(
+    `hallway seed 3, 4 planners, 60 steps/s asked: ${t.steps} steps in ${t.seconds.toFixed(1)} s (${(t.steps / t.seconds).toFixed(1)} steps/s of all four); main thread per frame ${stat(t.frames)} over ${t.frames.length} frames; redraw per step ${stat(t.draws)} over ${t.draws.length} redraws`,
+  );
   const rows = page.locator('#summary tbody tr');
   assert.equal(await rows.count(), 4);
   const costs = {};
@@ -266,7 +328,11 @@ test('all four planners drive to the goal side by side and the summary appears',
     costs[planner] = Number(await page.locator(`.panel[data-planner="${planner}"] .cost`).textContent());
   }
   assert.equal(await page.locator('#summary tr[data-planner="known"] .ratio').textContent(), '1.00');
-  for (const planner of WATCHED) assert.ok(costs[planner] >= costs.known - 1e-9, `${planner} ${costs[planner]} is not cheaper than Known ${costs.known}`);
+  for (const planner of WATCHED)
+    assert.ok(
+      costs[planner] >= costs.known - 1e-9,
+      `${planner} ${costs[planner]} is not cheaper than Known ${costs.known}`,
+    );
   // The page's costs are the wasm trials' own (same map, same planner).
   const direct = await page.evaluate(async () => {
     const wasm = await import('./pkg/lsp_gnn.js');
@@ -294,15 +360,24 @@ test('subgoals, frontiers and the graph are drawn; hovering a subgoal shows ps, 
   const info = await page.evaluate(() => {
     const panel = window.__lsp.watch.panels.find((p) => p.planner.id === 'lsp-gnn');
     const rect = panel.canvas.getBoundingClientRect();
-    return { rect: { x: rect.x, y: rect.y, w: rect.width, h: rect.height }, width: panel.width, height: panel.height,
-      subgoals: panel.subgoals, graph: panel.graph, frontier: panel.snap.frontier.length };
+    return {
+      rect: { x: rect.x, y: rect.y, w: rect.width, h: rect.height },
+      width: panel.width,
+      height: panel.height,
+      subgoals: panel.subgoals,
+      graph: panel.graph,
+      frontier: panel.snap.frontier.length,
+    };
   });
   assert.ok(info.subgoals.length > 0, 'LSP-GNN has subgoals');
   assert.ok(info.frontier >= info.subgoals.length, 'every subgoal stands for frontier cells');
   assert.equal(info.graph.nodes[info.graph.nodes.length - 1].kind, 'goal');
   assert.ok(info.graph.nodes.some((n) => n.kind === 'subgoal'));
   const s = info.subgoals[0];
-  await page.mouse.move(info.rect.x + (s.x / info.width) * info.rect.w, info.rect.y + (s.y / info.height) * info.rect.h);
+  await page.mouse.move(
+    info.rect.x + (s.x / info.width) * info.rect.w,
+    info.rect.y + (s.y / info.height) * info.rect.h,
+  );
   const tip = page.locator('#tooltip');
   assert.equal(await tip.isVisible(), true);
   const text = await tip.textContent();
@@ -315,13 +390,19 @@ test('subgoals, frontiers and the graph are drawn; hovering a subgoal shows ps, 
   await page.uncheck('#layer-toggles input[value=frontiers]');
   await page.uncheck('#layer-toggles input[value=graph]');
   const without = await canvasSummary(page, '[data-planner="lsp-gnn"] canvas');
-  assert.ok(without.colours < withLayers.colours, `fewer colours without frontiers and graph (${without.colours} vs ${withLayers.colours})`);
+  assert.ok(
+    without.colours < withLayers.colours,
+    `fewer colours without frontiers and graph (${without.colours} vs ${withLayers.colours})`,
+  );
   await page.check('#layer-toggles input[value=frontiers]');
   await page.check('#layer-toggles input[value=graph]');
   // Without the partial map layer the panel shows only the faint true map: fewer colours again.
   await page.uncheck('#layer-toggles input[value=partial]');
   const truthOnly = await canvasSummary(page, '[data-planner="lsp-gnn"] canvas');
-  assert.ok(truthOnly.colours < withLayers.colours, `the partial map layer adds colours (${truthOnly.colours} vs ${withLayers.colours})`);
+  assert.ok(
+    truthOnly.colours < withLayers.colours,
+    `the partial map layer adds colours (${truthOnly.colours} vs ${withLayers.colours})`,
+  );
   await page.check('#layer-toggles input[value=partial]');
   await page.screenshot({ path: `${screenshots}/subgoals.png`, fullPage: true });
   // R resets to step 0.
@@ -339,11 +420,14 @@ test('a batch of 5 trials runs in a worker: progress, table, scatter plots, CSV'
   await page.fill('#batch-count', '5');
   await page.fill('#batch-first', '10');
   await page.click('#batch-run');
-  await page.waitForFunction(() => document.getElementById('batch-status').textContent.includes('trials done'), null, { timeout: 120_000 });
+  await page.waitForFunction(() => document.getElementById('batch-status').textContent.includes('trials done'), null, {
+    timeout: 120_000,
+  });
   assert.equal(await page.locator('#batch-progress').getAttribute('value'), '20');
   const table = page.locator('#batch-table tbody tr');
   assert.equal(await table.count(), 4);
-  for (const planner of WATCHED) assert.equal(await page.locator(`#batch-table tr[data-planner="${planner}"] .successes`).textContent(), '5');
+  for (const planner of WATCHED)
+    assert.equal(await page.locator(`#batch-table tr[data-planner="${planner}"] .successes`).textContent(), '5');
   const plots = page.locator('#batch-plots figure');
   assert.equal(await plots.count(), 3, 'LSP-GNN against Known, Optimistic and LSP-Local');
   for (let i = 0; i < 3; i++) assert.equal(await plots.nth(i).getAttribute('data-points'), '5');
@@ -353,18 +437,26 @@ test('a batch of 5 trials runs in a worker: progress, table, scatter plots, CSV'
   const plot = await canvasSummary(page, '#batch-plots canvas');
   assert.ok(plot.colours > 3, 'the plot is drawn');
   const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#batch-csv')]);
-  const text = readFileSync(await csv.path(), 'utf8').trim().split('\n');
+  const text = readFileSync(await csv.path(), 'utf8')
+    .trim()
+    .split('\n');
   assert.equal(text[0], 'seed,planner,success,steps,cost_cells,cost_m,shortest_path_cells,failure');
   assert.equal(text.length, 21);
   // The table's averages are the CSV's.
-  const gnn = text.slice(1).map((l) => l.split(',')).filter((f) => f[1] === 'lsp-gnn').map((f) => Number(f[5]));
+  const gnn = text
+    .slice(1)
+    .map((l) => l.split(','))
+    .filter((f) => f[1] === 'lsp-gnn')
+    .map((f) => Number(f[5]));
   const mean = gnn.reduce((a, b) => a + b, 0) / gnn.length;
   assert.equal(await page.locator('#batch-table tr[data-planner="lsp-gnn"] .average').textContent(), mean.toFixed(2));
   await page.screenshot({ path: `${screenshots}/batch.png`, fullPage: true });
   // A long batch can be cancelled.
   await page.fill('#batch-count', '500');
   await page.click('#batch-run');
-  await page.waitForFunction(() => Number(document.getElementById('batch-progress').value) >= 2, null, { timeout: 60_000 });
+  await page.waitForFunction(() => Number(document.getElementById('batch-progress').value) >= 2, null, {
+    timeout: 60_000,
+  });
   await page.click('#batch-cancel');
   assert.match(await page.locator('#batch-status').textContent(), /cancelled after \d+ trials/);
   assert.equal(await page.locator('#batch-run').isEnabled(), true);
@@ -376,7 +468,9 @@ test('a narrow window still shows the controls and the panels one above the othe
   const { page, problems } = await openPage('?env=jintersection&seed=1', { width: 420, height: 800 });
   await page.click('#watch-this');
   await page.waitForFunction(() => document.body.dataset.state === 'ready');
-  const boxes = await page.evaluate(() => [...document.querySelectorAll('.panel')].map((p) => p.getBoundingClientRect().toJSON()));
+  const boxes = await page.evaluate(() =>
+    [...document.querySelectorAll('.panel')].map((p) => p.getBoundingClientRect().toJSON()),
+  );
   assert.equal(boxes.length, 4);
   for (const b of boxes) assert.ok(b.right <= 421, `a panel fits the width (${b.right})`);
   assert.ok(boxes[1].top > boxes[0].top, 'panels stack');

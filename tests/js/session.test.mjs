@@ -48,13 +48,15 @@ test('maps, partial maps and trajectories have consistent shapes', () => {
   // One point per waypoint passed (at least one per step), the start first.
   assert.ok(trajectory.length >= 2 * 21 && trajectory.length % 2 === 0);
   let length = 0;
-  for (let i = 2; i < trajectory.length; i += 2) length += Math.hypot(trajectory[i] - trajectory[i - 2], trajectory[i + 1] - trajectory[i - 1]);
+  for (let i = 2; i < trajectory.length; i += 2)
+    length += Math.hypot(trajectory[i] - trajectory[i - 2], trajectory[i + 1] - trajectory[i - 1]);
   assert.ok(Math.abs(length - session.stats().costCells) < 1e-3, 'the trajectory is as long as the cost');
   const robot = session.robot();
   assert.equal(robot.x, trajectory[trajectory.length - 2]);
   assert.ok(session.plannedPath().length >= 2);
   // Revealed cells agree with the true map.
-  const partial = session.partialMap(), truth = session.trueMap();
+  const partial = session.partialMap(),
+    truth = session.trueMap();
   for (let i = 0; i < cells; i++) if (partial[i] !== 0) assert.equal(partial[i], truth[i]);
   session.free();
 });
@@ -79,10 +81,16 @@ test('lsp-oracle exposes its subgoals with properties and the chosen order', () 
   // ...and its length is the target's travel distance (octile steps between cell centres).
   let length = 0;
   for (let i = 2; i < path.length; i += 2) length += Math.hypot(path[i] - path[i - 2], path[i + 1] - path[i - 1]);
-  assert.ok(Math.abs(length - targets[0].distance) < 0.01 * length + 0.01, `route ${length} vs distance ${targets[0].distance}`);
+  assert.ok(
+    Math.abs(length - targets[0].distance) < 0.01 * length + 0.01,
+    `route ${length} vs distance ${targets[0].distance}`,
+  );
   // The frontier cells are those the subgoals stand for, each a cell of the map.
   const frontier = session.frontierCells();
-  assert.equal(frontier.length, subgoals.reduce((n, s) => n + s.cells, 0));
+  assert.equal(
+    frontier.length,
+    subgoals.reduce((n, s) => n + s.cells, 0),
+  );
   assert.ok(frontier.every((c) => c < session.width * session.height));
   assert.deepEqual(new lsp.Session('hallway', 5, 'known', undefined).subgoals(), []);
 });
@@ -130,7 +138,15 @@ test('bench times every planning step in wasm, stage by stage', () => {
     s.free();
   }
   assert.equal(report.steps, steps);
-  assert.deepEqual(Object.keys(report.stages).sort(), ['frontiers', 'graph', 'inference', 'motion', 'observe', 'ordering', 'total']);
+  assert.deepEqual(Object.keys(report.stages).sort(), [
+    'frontiers',
+    'graph',
+    'inference',
+    'motion',
+    'observe',
+    'ordering',
+    'total',
+  ]);
   for (const [name, s] of Object.entries(report.stages)) {
     assert.ok(s.median_ms >= 0 && s.median_ms <= s.p90_ms && s.p90_ms <= s.max_ms, name);
   }
@@ -157,12 +173,18 @@ test('a learned planner runs a model given as bytes, and bad bytes are an error'
   assert.deepEqual(given.run(undefined), embedded.run(undefined));
   given.free();
   embedded.free();
-  assert.throws(() => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes.subarray(0, 100), undefined), /lsp-gnn model/);
+  assert.throws(
+    () => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', bytes.subarray(0, 100), undefined),
+    /lsp-gnn model/,
+  );
   assert.throws(() => lsp.Session.withModel('jintersection', 3, 'known', bytes, undefined), /takes no model/);
   // The model the fuzzer found (a graph output no node produces) made tract panic: now an Error,
   // and the module still runs trials.
   const dangling = readFileSync(new URL('../fixtures/fuzz/onnx-dangling-output.onnx', import.meta.url));
-  assert.throws(() => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', dangling, undefined), /graph output "y" is not produced/);
+  assert.throws(
+    () => lsp.Session.withModel('jintersection', 3, 'lsp-gnn', dangling, undefined),
+    /graph output "y" is not produced/,
+  );
   const after = new lsp.Session('jintersection', 3, 'known', undefined);
   assert.equal(after.run(undefined).success, true);
   after.free();
@@ -190,7 +212,8 @@ test('every export given wrong types or values throws an Error with a message; t
     'floorMap(empty png)': () => lsp.floorMap('png', new Uint8Array(0), undefined, undefined, 0),
     'floorMap(png, negative pixel)': () => lsp.floorMap('png', new Uint8Array(8), undefined, -1, 0),
     'floorMap(ros without yaml)': () => lsp.floorMap('ros', new Uint8Array(8), undefined, undefined, 0),
-    'floorMap(vectormap not utf8)': () => lsp.floorMap('vectormap', new Uint8Array([0xff, 0xfe]), undefined, undefined, 0),
+    'floorMap(vectormap not utf8)': () =>
+      lsp.floorMap('vectormap', new Uint8Array([0xff, 0xfe]), undefined, undefined, 0),
     'mapInfo(NaN inflation)': () => lsp.mapInfo(map, NaN),
     'mapInfo(negative inflation)': () => lsp.mapInfo(map, -1),
     'mapInfo(garbage)': () => lsp.mapInfo('][', undefined),
@@ -207,7 +230,10 @@ test('every export given wrong types or values throws an Error with a message; t
     } catch (error) {
       thrown = error;
     }
-    assert.ok(thrown instanceof Error, `${name}: expected an Error, got ${thrown === null ? 'a result' : String(thrown)}`);
+    assert.ok(
+      thrown instanceof Error,
+      `${name}: expected an Error, got ${thrown === null ? 'a result' : String(thrown)}`,
+    );
     assert.ok(!(thrown instanceof WebAssembly.RuntimeError), `${name}: a wasm trap (${thrown.message})`);
     assert.ok(thrown.message.length > 10, `${name}: the message "${thrown.message}" says nothing`);
   }

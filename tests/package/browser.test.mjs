@@ -12,17 +12,30 @@ const project = process.env.LSP_GNN_PACKAGE_PROJECT;
 const screenshots = fileURLToPath(new URL('../browser/screenshots', import.meta.url));
 
 test('the browser example runs as written', { skip: project ? false : 'LSP_GNN_PACKAGE_PROJECT not set' }, async () => {
-  const server = await preview({ root: project, logLevel: 'error', build: { outDir: project }, preview: { host: '127.0.0.1', port: 0 } });
-  const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-gpu'] });
+  const server = await preview({
+    root: project,
+    logLevel: 'error',
+    build: { outDir: project },
+    preview: { host: '127.0.0.1', port: 0 },
+  });
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu'],
+  });
   try {
     const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
     const problems = [];
     // Chromium asks for /favicon.ico, which the example (rightly) does not have.
     const favicon = (m) => new URL(m.location().url || 'about:blank').pathname === '/favicon.ico';
-    page.on('console', (m) => { if ((m.type() === 'error' || m.type() === 'warning') && !favicon(m)) problems.push(`${m.type()}: ${m.text()}`); });
+    page.on('console', (m) => {
+      if ((m.type() === 'error' || m.type() === 'warning') && !favicon(m)) problems.push(`${m.type()}: ${m.text()}`);
+    });
     page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
     const missing = [];
-    page.on('response', (r) => { if (r.status() >= 400) missing.push(new URL(r.url()).pathname); });
+    page.on('response', (r) => {
+      if (r.status() >= 400) missing.push(new URL(r.url()).pathname);
+    });
     await page.goto(`${server.resolvedUrls.local[0]}browser.html`);
     await page.waitForFunction(() => /reached the goal|failed/.test(document.title), null, { timeout: 60_000 });
     assert.match(await page.title(), /^reached the goal after \d+\.\d m$/);

@@ -15,8 +15,11 @@ before(async () => {
 
 /** A hand-made map: a corridor with a side room; start left, goal right. */
 const CORRIDOR = JSON.stringify({
-  format: 'lsp-gnn-map', version: 1, resolution: 0.4,
-  start: { x: 2.5, y: 3.5, heading: 0 }, goal: { x: 37.5, y: 3.5 },
+  format: 'lsp-gnn-map',
+  version: 1,
+  resolution: 0.4,
+  start: { x: 2.5, y: 3.5, heading: 0 },
+  goal: { x: 37.5, y: 3.5 },
   rows: [
     '#'.repeat(40),
     ...Array.from({ length: 6 }, () => `#${'.'.repeat(38)}#`),
@@ -42,7 +45,10 @@ test('every environment and planner reaches the goal, no planner beating Known',
       const stats = trial.run();
       assert.equal(stats.success, true, `${env} ${planner}: ${stats.failure}`);
       assert.equal(stats.estimateFailures, 0, `${env} ${planner}: ${stats.estimateError}`);
-      assert.ok(stats.budgetCells > 30 * world.shortestPathCells, `${env} ${planner}: budget ${stats.budgetCells} ≤ 30 × ${world.shortestPathCells}`);
+      assert.ok(
+        stats.budgetCells > 30 * world.shortestPathCells,
+        `${env} ${planner}: budget ${stats.budgetCells} ≤ 30 × ${world.shortestPathCells}`,
+      );
       const end = trial.trajectory().at(-1);
       assert.ok(Math.hypot(end.x - world.goal.x, end.y - world.goal.y) < 1e-3, `${env} ${planner} ends at the goal`);
       costs[planner] = stats.costCells;
@@ -53,7 +59,10 @@ test('every environment and planner reaches the goal, no planner beating Known',
     for (const planner of ['optimistic', 'lsp-local', 'lsp-gnn']) {
       assert.ok(costs[planner] >= 0.98 * costs.known, `${env}: ${planner} ${costs[planner]} < known ${costs.known}`);
     }
-    assert.ok(costs.known >= world.shortestPathCells * 0.98, `${env}: known ${costs.known} below the shortest path ${world.shortestPathCells}`);
+    assert.ok(
+      costs.known >= world.shortestPathCells * 0.98,
+      `${env}: known ${costs.known} below the shortest path ${world.shortestPathCells}`,
+    );
   }
 });
 
@@ -165,7 +174,8 @@ test('a ROS map made by hand: a 6 m room, walls all round', () => {
   });
   const header = new TextEncoder().encode(`P5\n${w} ${h}\n255\n`);
   const pgm = new Uint8Array([...header, ...pixels]);
-  const yaml = 'image: corridor.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n';
+  const yaml =
+    'image: corridor.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n';
   // Too small for a start and goal 40 m apart: they are the farthest pair found instead.
   const world = World.fromRos(pgm, yaml);
   assert.equal(world.width, 40);
@@ -193,7 +203,10 @@ test('real floors: the ROS GDC2 map and an amrl vector map give walkable worlds'
     assert.equal(trial.run().success, true);
     trial.free();
   }
-  assert.notEqual(World.fromVectorMap(vectorMap, { seed: 1 }).toJson(), World.fromVectorMap(vectorMap, { seed: 2 }).toJson());
+  assert.notEqual(
+    World.fromVectorMap(vectorMap, { seed: 1 }).toJson(),
+    World.fromVectorMap(vectorMap, { seed: 2 }).toJson(),
+  );
 });
 
 test('the MIT floors: embedded, and a semantic PNG keeps its classes (doors included)', () => {
@@ -205,7 +218,10 @@ test('the MIT floors: embedded, and a semantic PNG keeps its classes (doors incl
   const metres = world.shortestPathCells * world.resolution;
   assert.ok(metres >= 20 && metres <= 45, `start-goal ${metres} m on a semantic floor (20 to 45 m)`);
   assert.ok(world.cells().includes(CellCode.door), 'doors labelled');
-  assert.throws(() => World.onFloor('MIT-99-9', 0), (e) => e instanceof LspGnnError && /unknown floor "MIT-99-9"/.test(e.message));
+  assert.throws(
+    () => World.onFloor('MIT-99-9', 0),
+    (e) => e instanceof LspGnnError && /unknown floor "MIT-99-9"/.test(e.message),
+  );
   assert.ok(SHARED_MAPS, 'LSP_GNN_SHARED_MAPS names the directory of ../shared/maps');
   const png = new Uint8Array(readFileSync(`${SHARED_MAPS}/mit-floorplans/10-0.png`));
   const imported = World.fromPng(png, { seed: 4, pixelM: 0.05 });
@@ -240,7 +256,12 @@ test('bad input is an LspGnnError naming the problem', () => {
 
 test('runBatch: progress, summary from the trials, and cancellation', async () => {
   const progress = [];
-  const batch = await runBatch({ env: 'jintersection', seeds: [0, 3], planners: ['known', 'lsp-gnn'], onProgress: (p) => progress.push(p.done) });
+  const batch = await runBatch({
+    env: 'jintersection',
+    seeds: [0, 3],
+    planners: ['known', 'lsp-gnn'],
+    onProgress: (p) => progress.push(p.done),
+  });
   assert.deepEqual(progress, [1, 2, 3, 4, 5, 6]);
   assert.equal(batch.trials.length, 6);
   for (const planner of ['known', 'lsp-gnn']) {
@@ -254,7 +275,13 @@ test('runBatch: progress, summary from the trials, and cancellation', async () =
   assert.equal(alone.run().costCells, batch.trials.find((t) => t.seed === 1 && t.planner === 'lsp-gnn').costCells);
   alone.free();
   const controller = new AbortController();
-  const cancelled = runBatch({ env: 'jintersection', seeds: [0, 50], planners: ['known'], signal: controller.signal, onProgress: () => controller.abort() });
+  const cancelled = runBatch({
+    env: 'jintersection',
+    seeds: [0, 50],
+    planners: ['known'],
+    signal: controller.signal,
+    onProgress: () => controller.abort(),
+  });
   await assert.rejects(cancelled, /cancelled/);
   await assert.rejects(runBatch({ env: 'jintersection', seeds: [5, 5] }), /empty/);
 });
