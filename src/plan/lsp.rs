@@ -15,7 +15,7 @@ use super::route::route;
 use super::{Observation, Plan, PlanError, Planner, SubgoalView};
 use crate::env::{Cell, World};
 use crate::estimate::{validate, EstimatorInput, SubgoalEstimator, SubgoalProperties};
-use crate::frontier::{FrontierSet, SubgoalTracker};
+use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
 use crate::sim::SimConfig;
@@ -173,19 +173,61 @@ impl Planner for LspPlanner {
     fn plan(&mut self, observation: &Observation) -> Result<Plan, PlanError> {
         let mut clock = Stopwatch::start();
         self.times = StageTimes::default();
-        let partial = &observation.partial.grid;
-        let p = observation.robot.position;
         let robot = observation.robot_cell()?;
+        self.observe(observation);
+        clock.lap_into(&mut self.times, Stage::Observe);
+        // Every observation updates the frontier, also on steps that drive straight to the goal:
+        // the set is incremental, and a skipped update would leave stale frontier cells behind.
+        self.frontier.update(
+            &observation.partial.grid,
+            &observation.partial.newly_revealed,
+        );
+        clock.lap_into(&mut self.times, Stage::Frontiers);
+        if let Some(path) = self.straight_to_goal(observation, robot) {
+            return Ok(Plan { path });
+        }
+
+        let subgoals = self.find_subgoals(observation, robot)?;
+        clock.lap_into(&mut self.times, Stage::Frontiers);
+        let properties = self.estimate(observation, &subgoals);
+        let estimated = self.estimator.stage_times();
+        self.times.merge(&estimated);
+        self.times
+            .add(Stage::Inference, clock.lap() - estimated.total());
+
+        let chosen = self.choose(&subgoals, &properties);
+        let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
+        let robot_in_mask = self.fill_target_mask(&targets, robot);
+        let problem = OrderingProblem {
+            robot_distance: chosen
+                .iter()
+                .map(|&i| to_cells(subgoals[i].robot_distance))
+                .collect(),
+            between: self.distances_between(&targets, robot_in_mask),
+            properties: hopeful(chosen.iter().map(|&i| properties[i]).collect()),
+        };
+        let order = self.order(&problem, &subgoals, &chosen, observation);
+        self.previous_target = Some(subgoals[chosen[order[0]]].id);
+        self.show(&subgoals, &properties, &chosen, &order);
+        clock.lap_into(&mut self.times, Stage::Ordering);
+
+        self.route_towards(observation, &targets, order[0], robot, robot_in_mask)
+    }
+}
+
+impl LspPlanner {
+    /// Updates the inflated obstacles and the mask of known space the robot may drive through.
+    fn observe(&mut self, observation: &Observation) {
         // Walls are only ever added to a partial map, so inflation can grow incrementally.
         for cell in observation.partial.revealed_walls() {
             self.inflation.add_obstacle(cell);
         }
-        let (w, h, goal) = (self.width, self.height, self.goal_cell);
-        // Where the robot may drive through known space, as a flat mask for the many searches.
         let blocked = self.inflation.blocked();
         self.known.clear();
         self.known.extend(
-            partial
+            observation
+                .partial
+                .grid
                 .cells()
                 .iter()
                 .zip(blocked)
@@ -195,63 +237,82 @@ impl Planner for LspPlanner {
             self.known_version += 1;
             self.previous_known.clone_from(&self.known);
         }
+        self.view.clear();
+    }
+
+    /// The route to the goal when it lies in known space and the robot can reach it.
+    fn straight_to_goal(&mut self, observation: &Observation, robot: usize) -> Option<Vec<usize>> {
+        let partial = &observation.partial.grid;
+        let (w, h, goal) = (self.width, self.height, self.goal_cell);
+        if !partial[goal].is_free() {
+            return None;
+        }
+        let known_mask = &self.known;
+        let to_goal = |i: usize| known_mask[i] || i == goal;
+        let field = self
+            .subgoal_mapper
+            .distance_field_until(w, h, to_goal, &[goal], &[robot]);
+        route(
+            field,
+            w,
+            h,
+            to_goal,
+            |i| partial[i] == Cell::Wall,
+            robot,
+            self.radius,
+            &mut self.scratch,
+        )
+    }
+
+    /// The subgoals (grouped frontier cells) with their distances from the robot; an error when
+    /// there is none: nothing left to explore and the goal not reached.
+    fn find_subgoals(
+        &mut self,
+        observation: &Observation,
+        robot: usize,
+    ) -> Result<Vec<Subgoal>, PlanError> {
         let known_mask = &self.known;
         let known = |i: usize| known_mask[i];
-        let is_wall = |i: usize| partial[i] == Cell::Wall;
-        self.view.clear();
-        // Every observation updates the frontier, also on steps that drive straight to the goal:
-        // the set is incremental, and a skipped update would leave stale frontier cells behind.
-        clock.lap_into(&mut self.times, Stage::Observe);
-        self.frontier
-            .update(partial, &observation.partial.newly_revealed);
-        clock.lap_into(&mut self.times, Stage::Frontiers);
-
-        // The goal in known space: go straight to it.
-        if partial[goal].is_free() {
-            let to_goal = |i: usize| known(i) || i == goal;
-            let field = self
-                .subgoal_mapper
-                .distance_field_until(w, h, to_goal, &[goal], &[robot]);
-            if let Some(path) = route(
-                field,
-                w,
-                h,
-                to_goal,
-                is_wall,
-                robot,
-                self.radius,
-                &mut self.scratch,
-            ) {
-                return Ok(Plan { path });
-            }
-        }
-
-        let robot_field = self.robot_mapper.distance_field(w, h, known, &[robot]);
-        let frontier = self.frontier.cells();
-        let subgoals = self
-            .tracker
-            .update_with(partial, frontier, robot_field, known);
+        let robot_field =
+            self.robot_mapper
+                .distance_field(self.width, self.height, known, &[robot]);
+        let subgoals = self.tracker.update_with(
+            &observation.partial.grid,
+            self.frontier.cells(),
+            robot_field,
+            known,
+        );
         if subgoals.is_empty() {
+            let p = observation.robot.position;
             return Err(PlanError::NoPath {
                 planner: self.name,
                 x: p.x,
                 y: p.y,
             });
         }
-        clock.lap_into(&mut self.times, Stage::Frontiers);
+        Ok(subgoals)
+    }
+
+    /// The estimator's `ps, rs, re` for each subgoal, validated; when they are unusable, the
+    /// error is kept and every subgoal gets `ps = 0.5, rs = re = 0` (nearest-frontier exploration).
+    fn estimate(
+        &mut self,
+        observation: &Observation,
+        subgoals: &[Subgoal],
+    ) -> Vec<SubgoalProperties> {
         let input = EstimatorInput {
-            partial,
+            partial: &observation.partial.grid,
             robot: observation.robot,
             goal: observation.goal,
-            subgoals: &subgoals,
+            subgoals,
             resolution: observation.resolution,
-            frontier: Some(frontier),
+            frontier: Some(self.frontier.cells()),
         };
         let name = self.estimator.name();
-        let properties = match self
+        match self
             .estimator
             .estimate(&input)
-            .and_then(|e| validate(name, &subgoals, e))
+            .and_then(|e| validate(name, subgoals, e))
         {
             Ok(p) => {
                 self.last_estimate_error = None;
@@ -259,32 +320,21 @@ impl Planner for LspPlanner {
             }
             Err(e) => {
                 self.last_estimate_error = Some(e.to_string());
-                vec![
-                    SubgoalProperties {
-                        ps: 0.5,
-                        rs: 0.0,
-                        re: 0.0
-                    };
-                    subgoals.len()
-                ]
+                let neutral = SubgoalProperties {
+                    ps: 0.5,
+                    rs: 0.0,
+                    re: 0.0,
+                };
+                vec![neutral; subgoals.len()]
             }
-        };
+        }
+    }
 
-        let estimated = self.estimator.stage_times();
-        self.times.merge(&estimated);
-        self.times
-            .add(Stage::Inference, clock.lap() - estimated.total());
-
-        let mut chosen = select(
-            &subgoals
-                .iter()
-                .map(|s| s.robot_distance)
-                .collect::<Vec<_>>(),
-            &properties,
-            self.max_subgoals,
-        );
-        // The last step's subgoal stays in the search (if it still exists), so the hysteresis
-        // below can weigh staying with it against switching.
+    /// The subgoals the ordering search considers ([`select`]), plus the last step's subgoal if
+    /// it still exists, so that staying with it can be weighed against switching.
+    fn choose(&self, subgoals: &[Subgoal], properties: &[SubgoalProperties]) -> Vec<usize> {
+        let distances: Vec<u32> = subgoals.iter().map(|s| s.robot_distance).collect();
+        let mut chosen = select(&distances, properties, self.max_subgoals);
         if let Some(k) = self
             .previous_target
             .and_then(|id| subgoals.iter().position(|s| s.id == id))
@@ -298,89 +348,92 @@ impl Planner for LspPlanner {
                 chosen.push(k);
             }
         }
-        let mut props: Vec<SubgoalProperties> = chosen.iter().map(|&i| properties[i]).collect();
-        if props.iter().all(|p| p.ps <= 0.0) {
-            for p in &mut props {
-                p.ps = FLOOR_PS;
-            }
-        }
-        let n = chosen.len();
-        let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
-        // Subgoal-to-subgoal distances through known space. Distances are symmetric (moves and
-        // their costs are), so the search from subgoal a only needs the subgoals after it, and
-        // stops once they are settled. They depend only on the known mask and the targets (the
-        // robot's cell too when it lies outside the mask), so a robot driving through space it
-        // has seen reuses the last ones.
+        chosen
+    }
+
+    /// Known space plus the target cells and the robot's own cell (which links the subgoals even
+    /// when fresh walls put it in an inflated zone); returns whether the robot's cell was in
+    /// known space already.
+    fn fill_target_mask(&mut self, targets: &[usize], robot: usize) -> bool {
         self.target_mask.clear();
-        self.target_mask.extend(known_mask.iter());
-        for &t in &targets {
+        self.target_mask.extend(self.known.iter());
+        for &t in targets {
             self.target_mask[t] = true;
         }
-        // The robot's own cell links the subgoals even when fresh walls put it in an inflated zone.
         let robot_in_mask = self.target_mask[robot];
         self.target_mask[robot] = true;
-        let target_mask = &self.target_mask;
-        let passable = |i: usize| target_mask[i];
+        robot_in_mask
+    }
+
+    /// Subgoal-to-subgoal distances through the target mask, row-major `n × n`. Distances are
+    /// symmetric (moves and their costs are), so the search from subgoal a only needs the
+    /// subgoals after it, and stops once they are settled. They depend only on the known mask and
+    /// the targets (the robot's cell too when it lies outside the mask), so a robot driving
+    /// through space it has seen reuses the last ones.
+    fn distances_between(&mut self, targets: &[usize], robot_in_mask: bool) -> Vec<f64> {
         let cached = self
             .between_cache
             .as_ref()
             .filter(|_| robot_in_mask)
-            .and_then(|c| c.lookup(self.known_version, &targets));
-        let between = match cached {
-            Some(between) => between.to_vec(),
-            None => {
-                let mut between = vec![0.0; n * n];
-                for a in 0..n.saturating_sub(1) {
-                    let field = self.subgoal_mapper.distance_field_until(
-                        w,
-                        h,
-                        passable,
-                        &[targets[a]],
-                        &targets[a + 1..],
-                    );
-                    for b in a + 1..n {
-                        let d = if field[targets[b]] == UNREACHABLE {
-                            f64::INFINITY
-                        } else {
-                            to_cells(field[targets[b]])
-                        };
-                        between[a * n + b] = d;
-                        between[b * n + a] = d;
-                    }
-                }
-                self.between_cache = robot_in_mask.then(|| BetweenCache {
-                    known_version: self.known_version,
-                    targets: targets.clone(),
-                    between: between.clone(),
-                });
-                between
+            .and_then(|c| c.lookup(self.known_version, targets));
+        if let Some(between) = cached {
+            return between.to_vec();
+        }
+        let n = targets.len();
+        let target_mask = &self.target_mask;
+        let passable = |i: usize| target_mask[i];
+        let mut between = vec![0.0; n * n];
+        for a in 0..n.saturating_sub(1) {
+            let field = self.subgoal_mapper.distance_field_until(
+                self.width,
+                self.height,
+                passable,
+                &[targets[a]],
+                &targets[a + 1..],
+            );
+            for b in a + 1..n {
+                let d = if field[targets[b]] == UNREACHABLE {
+                    f64::INFINITY
+                } else {
+                    to_cells(field[targets[b]])
+                };
+                between[a * n + b] = d;
+                between[b * n + a] = d;
             }
-        };
-        let problem = OrderingProblem {
-            robot_distance: chosen
-                .iter()
-                .map(|&i| to_cells(subgoals[i].robot_distance))
-                .collect(),
-            between,
-            properties: props,
-        };
-        let (best_cost, mut order) = best_ordering(&problem);
+        }
+        self.between_cache = robot_in_mask.then(|| BetweenCache {
+            known_version: self.known_version,
+            targets: targets.to_vec(),
+            between: between.clone(),
+        });
+        between
+    }
+
+    /// The order of least expected cost (indices into `chosen`). Stays with the subgoal chosen
+    /// last step when the last step revealed nothing (no new information, no change of mind:
+    /// otherwise the robot can swing between two subgoals forever as the nearest-two selection
+    /// changes with its position), and else unless switching saves more than `switch_margin`
+    /// cells of expected cost, so that small changes of the estimates or of the frontier do not
+    /// make it dither.
+    fn order(
+        &self,
+        problem: &OrderingProblem,
+        subgoals: &[Subgoal],
+        chosen: &[usize],
+        observation: &Observation,
+    ) -> Vec<usize> {
+        let (best_cost, mut order) = best_ordering(problem);
         if order.is_empty() {
             // No ordering of finite cost (a subgoal cut off from the others): nearest first.
-            order = (0..n).collect();
+            order = (0..chosen.len()).collect();
             order.sort_by(|&a, &b| problem.robot_distance[a].total_cmp(&problem.robot_distance[b]));
         }
-        // Stay with the subgoal chosen last step when the last step revealed nothing (no new
-        // information, no change of mind: otherwise the robot can swing between two subgoals
-        // forever as the nearest-two selection changes with its position), and else unless
-        // switching saves more than `switch_margin` cells of expected cost, so that small changes
-        // of the estimates or of the frontier do not make it dither.
         let previous = self
             .previous_target
             .and_then(|id| chosen.iter().position(|&i| subgoals[i].id == id));
         if let Some(j) = previous {
             if order[0] != j {
-                let (stay_cost, stay_order) = best_ordering_from(&problem, j);
+                let (stay_cost, stay_order) = best_ordering_from(problem, j);
                 let nothing_new = observation.partial.newly_revealed.is_empty();
                 if !stay_order.is_empty()
                     && (nothing_new || stay_cost <= best_cost + self.switch_margin)
@@ -389,7 +442,18 @@ impl Planner for LspPlanner {
                 }
             }
         }
-        self.previous_target = Some(subgoals[chosen[order[0]]].id);
+        order
+    }
+
+    /// What the page and `explain` show: every subgoal with its properties and its rank in the
+    /// chosen order (none when the search left it out).
+    fn show(
+        &mut self,
+        subgoals: &[Subgoal],
+        properties: &[SubgoalProperties],
+        chosen: &[usize],
+        order: &[usize],
+    ) {
         for (k, s) in subgoals.iter().enumerate() {
             let rank = chosen
                 .iter()
@@ -401,9 +465,22 @@ impl Planner for LspPlanner {
                 order: rank,
             });
         }
+    }
 
-        clock.lap_into(&mut self.times, Stage::Ordering);
-        let target = targets[order[0]];
+    /// The route to `targets[first]` through the target mask, reusing the last drive's field
+    /// while it is exact at the robot's cell.
+    fn route_towards(
+        &mut self,
+        observation: &Observation,
+        targets: &[usize],
+        first: usize,
+        robot: usize,
+        robot_in_mask: bool,
+    ) -> Result<Plan, PlanError> {
+        let (w, h) = (self.width, self.height);
+        let target = targets[first];
+        let target_mask = &self.target_mask;
+        let passable = |i: usize| target_mask[i];
         let reusable = self.route_field.as_ref().is_some_and(|r| {
             let robot_distance = self
                 .route_mapper
@@ -411,7 +488,7 @@ impl Planner for LspPlanner {
                 .get(robot)
                 .copied()
                 .unwrap_or(UNREACHABLE);
-            robot_in_mask && r.serves(self.known_version, &targets, target, robot_distance)
+            robot_in_mask && r.serves(self.known_version, targets, target, robot_distance)
         });
         if !reusable {
             let field = self
@@ -420,18 +497,19 @@ impl Planner for LspPlanner {
             let settled = field.get(robot).copied().unwrap_or(UNREACHABLE);
             self.route_field = robot_in_mask.then(|| RouteField {
                 known_version: self.known_version,
-                targets: targets.clone(),
+                targets: targets.to_vec(),
                 target,
                 settled,
             });
         }
-        let field = self.route_mapper.last_field();
+        let partial = &observation.partial.grid;
+        let p = observation.robot.position;
         route(
-            field,
+            self.route_mapper.last_field(),
             w,
             h,
             passable,
-            is_wall,
+            |i| partial[i] == Cell::Wall,
             robot,
             self.radius,
             &mut self.scratch,
@@ -443,6 +521,17 @@ impl Planner for LspPlanner {
             y: p.y,
         })
     }
+}
+
+/// `properties` as the search uses them: when every `ps` is 0, each gets [`FLOOR_PS`], so the
+/// robot still explores the cheapest.
+fn hopeful(mut properties: Vec<SubgoalProperties>) -> Vec<SubgoalProperties> {
+    if properties.iter().all(|p| p.ps <= 0.0) {
+        for p in &mut properties {
+            p.ps = FLOOR_PS;
+        }
+    }
+    properties
 }
 
 /// Indices of the subgoals the search considers: the two nearest (by `robot_distance`), then

@@ -1,0 +1,387 @@
+//! Steps 1–5 of the module documentation of [`super`]: the thinned skeleton of observed space,
+//! its structural nodes and edges, the subgoal nodes and the goal node.
+
+use super::{skeleton, Edge, Graph, Node, NodeKind, MARGIN};
+use crate::env::{Cell, SemanticClass};
+use crate::frontier::Subgoal;
+use crate::grid::distance::{to_cells, MOVES, UNREACHABLE};
+use crate::grid::Grid;
+use glam::Vec2;
+
+/// The graph, with `goal_distances(goal cell, node cells)` giving the exact distance from the
+/// goal to each node cell through everything not known to be a wall.
+pub(super) fn build_from_parts(
+    partial: &Grid<Cell>,
+    subgoals: &[Subgoal],
+    goal: Vec2,
+    frontier: &[usize],
+    goal_distances: impl FnOnce(usize, &[usize]) -> Vec<u32>,
+) -> Graph {
+    let w = partial.width();
+    let skeleton = skeleton_of(partial, subgoals, frontier);
+    let mut builder = Builder {
+        partial,
+        w,
+        nodes: Vec::new(),
+        edges: Vec::new(),
+    };
+    builder.structural(&skeleton);
+    builder.attach_subgoals(subgoals);
+    builder.prune();
+    let mut graph = builder.finish();
+    let goal_cell = partial.index_of_point(goal);
+    let node_cells: Vec<Option<usize>> = graph
+        .nodes
+        .iter()
+        .map(|n| partial.index_of_point(n.position))
+        .collect();
+    let targets: Vec<usize> = node_cells.iter().flatten().copied().collect();
+    let mut distances = goal_cell
+        .map(|g| goal_distances(g, &targets))
+        .unwrap_or_default()
+        .into_iter();
+    for (node, cell) in graph.nodes.iter_mut().zip(node_cells) {
+        let d = cell.and_then(|_| distances.next()).unwrap_or(UNREACHABLE);
+        node.goal_distance = if d == UNREACHABLE {
+            node.position.distance(goal)
+        } else {
+            to_cells(d) as f32
+        };
+    }
+    let goal_index = graph.nodes.len();
+    let goal_class = goal_cell.and_then(|c| match partial[c] {
+        Cell::Free(k) => Some(k),
+        _ => None,
+    });
+    let goal_edges: Vec<Edge> = graph
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| Edge {
+            a: i,
+            b: goal_index,
+            length: n.goal_distance,
+        })
+        .collect();
+    graph.edges.extend(goal_edges);
+    graph.nodes.push(Node {
+        position: goal,
+        kind: NodeKind::Goal,
+        class: goal_class,
+        subgoal_id: None,
+        goal_distance: 0.0,
+    });
+    graph
+}
+
+/// Steps 1–3's pixels: the thinned mask restricted to observed free space.
+fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -> Vec<bool> {
+    let (w, h) = (partial.width(), partial.height());
+    // The bounding box of known cells, row by row.
+    let (mut x0, mut y0, mut x1, mut y1) = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
+    for (y, row) in partial.cells().chunks_exact(w.max(1)).enumerate() {
+        if let (Some(first), Some(last)) = (
+            row.iter().position(|c| c.is_known()),
+            row.iter().rposition(|c| c.is_known()),
+        ) {
+            x0 = x0.min(first as i64);
+            x1 = x1.max(last as i64);
+            y0 = y0.min(y as i64);
+            y1 = y1.max(y as i64);
+        }
+    }
+    let mut skeleton = vec![false; w * h];
+    if x0 > x1 {
+        return skeleton;
+    }
+    let (x0, y0) = ((x0 - MARGIN).max(0) as usize, (y0 - MARGIN).max(0) as usize);
+    let (x1, y1) = (
+        (x1 + MARGIN).min(w as i64 - 1) as usize,
+        (y1 + MARGIN).min(h as i64 - 1) as usize,
+    );
+    let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
+    let mut is_frontier = vec![false; w * h];
+    for &c in frontier {
+        if c < is_frontier.len() {
+            is_frontier[c] = true;
+        }
+    }
+    for s in subgoals {
+        if s.cell < is_frontier.len() {
+            is_frontier[s.cell] = false; // the opening
+        }
+    }
+    let mut mask = vec![false; ww * wh];
+    for y in 0..wh {
+        for x in 0..ww {
+            let i = (y + y0) * w + x + x0;
+            mask[y * ww + x] = partial[i] != Cell::Wall && !is_frontier[i];
+        }
+    }
+    skeleton::thin(&mut mask, ww, wh);
+    for y in 0..wh {
+        for x in 0..ww {
+            let i = (y + y0) * w + x + x0;
+            skeleton[i] = mask[y * ww + x] && partial[i].is_free();
+        }
+    }
+    skeleton
+}
+
+/// A graph under construction over the map it is built from.
+pub(super) struct Builder<'a> {
+    pub(super) partial: &'a Grid<Cell>,
+    pub(super) w: usize,
+    pub(super) nodes: Vec<Node>,
+    pub(super) edges: Vec<Edge>,
+}
+
+impl Builder<'_> {
+    fn neighbours(&self, skeleton: &[bool], i: usize) -> Vec<usize> {
+        let (x, y) = ((i % self.w) as i64, (i / self.w) as i64);
+        MOVES
+            .iter()
+            .filter_map(|&(dx, dy, _)| self.partial.index(x + dx, y + dy))
+            .filter(|&n| skeleton[n])
+            .collect()
+    }
+
+    fn crossings(&self, skeleton: &[bool], i: usize) -> usize {
+        let (x, y) = ((i % self.w) as i64, (i / self.w) as i64);
+        const RING: [(i64, i64); 8] = [
+            (0, -1),
+            (1, -1),
+            (1, 0),
+            (1, 1),
+            (0, 1),
+            (-1, 1),
+            (-1, 0),
+            (-1, -1),
+        ];
+        let on: Vec<bool> = RING
+            .iter()
+            .map(|&(dx, dy)| {
+                self.partial
+                    .index(x + dx, y + dy)
+                    .is_some_and(|n| skeleton[n])
+            })
+            .collect();
+        (0..8).filter(|&k| !on[k] && on[(k + 1) % 8]).count()
+    }
+
+    fn class_near(&self, position: Vec2) -> Option<SemanticClass> {
+        let (x, y) = (position.x.floor() as i64, position.y.floor() as i64);
+        for r in 0..=2i64 {
+            for dy in -r..=r {
+                for dx in -r..=r {
+                    if let Some(Cell::Free(k)) = self.partial.get(x + dx, y + dy) {
+                        return Some(*k);
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    fn add_node(&mut self, position: Vec2, kind: NodeKind, subgoal_id: Option<u32>) -> usize {
+        let class = self.class_near(position);
+        self.nodes.push(Node {
+            position,
+            kind,
+            class,
+            subgoal_id,
+            goal_distance: 0.0,
+        });
+        self.nodes.len() - 1
+    }
+
+    pub(super) fn add_edge(&mut self, a: usize, b: usize, length: f32) {
+        if a == b {
+            return;
+        }
+        let (a, b) = (a.min(b), a.max(b));
+        if let Some(e) = self.edges.iter_mut().find(|e| e.a == a && e.b == b) {
+            e.length = e.length.min(length);
+        } else {
+            self.edges.push(Edge { a, b, length });
+        }
+    }
+
+    /// Step 3: structural nodes and skeleton edges.
+    fn structural(&mut self, skeleton: &[bool]) {
+        let n = skeleton.len();
+        let mut node_of = vec![usize::MAX; n];
+        let pixels: Vec<usize> = (0..n).filter(|&i| skeleton[i]).collect();
+        // Branches meeting at a pixel: 0→1 transitions around its 8-neighbourhood (the crossing
+        // number), which unlike a neighbour count is not fooled by staircase corners.
+        let degree: Vec<usize> = pixels
+            .iter()
+            .map(|&i| self.crossings(skeleton, i))
+            .collect();
+        // Junction clusters.
+        for (k, &p) in pixels.iter().enumerate() {
+            if degree[k] < 3 || node_of[p] != usize::MAX {
+                continue;
+            }
+            let mut members = vec![p];
+            let mut stack = vec![p];
+            node_of[p] = usize::MAX - 1;
+            while let Some(c) = stack.pop() {
+                for q in self.neighbours(skeleton, c) {
+                    if node_of[q] == usize::MAX && self.crossings(skeleton, q) >= 3 {
+                        node_of[q] = usize::MAX - 1;
+                        members.push(q);
+                        stack.push(q);
+                    }
+                }
+            }
+            let centre = members
+                .iter()
+                .fold(Vec2::ZERO, |a, &m| a + self.partial.center(m))
+                / members.len() as f32;
+            let id = self.add_node(centre, NodeKind::Structural, None);
+            for m in members {
+                node_of[m] = id;
+            }
+        }
+        for (k, &p) in pixels.iter().enumerate() {
+            if degree[k] == 1 && node_of[p] == usize::MAX {
+                node_of[p] = self.add_node(self.partial.center(p), NodeKind::Structural, None);
+            }
+        }
+        let mut visited = vec![false; n];
+        let trace_from = |builder: &mut Self, node_of: &mut Vec<usize>, visited: &mut Vec<bool>| {
+            let node_pixels: Vec<usize> = pixels
+                .iter()
+                .copied()
+                .filter(|&p| node_of[p] < usize::MAX - 1)
+                .collect();
+            for p in node_pixels {
+                for q in builder.neighbours(skeleton, p) {
+                    if node_of[q] == node_of[p] || visited[q] {
+                        continue;
+                    }
+                    builder.trace(skeleton, node_of, visited, p, q);
+                }
+            }
+        };
+        trace_from(self, &mut node_of, &mut visited);
+        // Loops without any node: give each one a node and trace it.
+        for &p in &pixels {
+            if node_of[p] == usize::MAX && !visited[p] {
+                node_of[p] = self.add_node(self.partial.center(p), NodeKind::Structural, None);
+                visited[p] = true;
+                trace_from(self, &mut node_of, &mut visited);
+            }
+        }
+    }
+
+    /// Walks a branch from node pixel `start` through `next` to the next node pixel.
+    fn trace(
+        &mut self,
+        skeleton: &[bool],
+        node_of: &mut [usize],
+        visited: &mut [bool],
+        start: usize,
+        next: usize,
+    ) {
+        let from = node_of[start];
+        let step = |a: usize, b: usize, w: usize| {
+            if a % w != b % w && a / w != b / w {
+                std::f32::consts::SQRT_2
+            } else {
+                1.0
+            }
+        };
+        let mut length = step(start, next, self.w);
+        let (mut prev, mut cur) = (start, next);
+        let mut path = vec![];
+        loop {
+            if node_of[cur] < usize::MAX - 1 {
+                let to = node_of[cur];
+                if to == from {
+                    // A loop back to its own node: two nodes at its thirds make it a triangle.
+                    if path.len() >= 3 {
+                        let (p1, p2) = (path[path.len() / 3], path[2 * path.len() / 3]);
+                        let m1 = self.add_node(self.partial.center(p1), NodeKind::Structural, None);
+                        let m2 = self.add_node(self.partial.center(p2), NodeKind::Structural, None);
+                        node_of[p1] = m1;
+                        node_of[p2] = m2;
+                        self.add_edge(from, m1, length / 3.0);
+                        self.add_edge(m1, m2, length / 3.0);
+                        self.add_edge(m2, from, length / 3.0);
+                    }
+                } else {
+                    self.add_edge(from, to, length);
+                }
+                return;
+            }
+            visited[cur] = true;
+            path.push(cur);
+            let options: Vec<usize> = self
+                .neighbours(skeleton, cur)
+                .into_iter()
+                .filter(|&q| {
+                    q != prev
+                        && if node_of[q] < usize::MAX - 1 {
+                            node_of[q] != from || path.len() >= 2
+                        } else {
+                            !visited[q]
+                        }
+                })
+                .collect();
+            // Prefer a node pixel, then a straight move.
+            let pick = options.iter().copied().min_by_key(|&q| {
+                (
+                    node_of[q] >= usize::MAX - 1,
+                    (step(cur, q, self.w) * 10.0) as u32,
+                    q,
+                )
+            });
+            let Some(q) = pick else { return };
+            length += step(cur, q, self.w);
+            prev = cur;
+            cur = q;
+        }
+    }
+
+    /// Step 4: subgoal nodes.
+    fn attach_subgoals(&mut self, subgoals: &[Subgoal]) {
+        let structural: Vec<usize> = (0..self.nodes.len()).collect();
+        for s in subgoals {
+            let nearest = structural
+                .iter()
+                .copied()
+                .filter(|&i| self.nodes[i].kind == NodeKind::Structural)
+                .min_by(|&a, &b| {
+                    self.nodes[a]
+                        .position
+                        .distance(s.point)
+                        .total_cmp(&self.nodes[b].position.distance(s.point))
+                });
+            match nearest {
+                Some(i) if self.nodes[i].position.distance(s.point) <= 1.5 => {
+                    self.nodes[i].kind = NodeKind::Subgoal;
+                    self.nodes[i].subgoal_id = Some(s.id);
+                    self.nodes[i].position = s.point;
+                    self.nodes[i].class = self.class_near(s.point);
+                }
+                Some(i) => {
+                    let d = self.nodes[i].position.distance(s.point);
+                    let node = self.add_node(s.point, NodeKind::Subgoal, Some(s.id));
+                    self.add_edge(i, node, d);
+                }
+                None => {
+                    self.add_node(s.point, NodeKind::Subgoal, Some(s.id));
+                }
+            }
+        }
+    }
+
+    fn finish(self) -> Graph {
+        Graph {
+            nodes: self.nodes,
+            edges: self.edges,
+        }
+    }
+}

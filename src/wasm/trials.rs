@@ -1,0 +1,399 @@
+//! One trial of one planner on one world, stepped from JavaScript (`Session`), and the views
+//! it returns (statistics, subgoals, the graph).
+
+use super::errors::{
+    bytes, config_from, decimal, optional_bytes, optional_text, seed_from, text, to_js,
+};
+use crate::env::map_json::{self, Encoding};
+use crate::env::{EnvKind, World};
+use crate::plan::{Models, PlannerKind};
+use crate::sim::SimConfig;
+use crate::trial::Trial;
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+/// The models of a learned planner given `model` bytes (none: the embedded ones).
+fn models_for(planner: PlannerKind, model: Option<Vec<u8>>) -> Result<Models, JsError> {
+    let Some(model) = model else {
+        return Ok(Models::default());
+    };
+    let bytes: std::sync::Arc<[u8]> = model.into();
+    match planner {
+        PlannerKind::LspGnn => Ok(Models {
+            gnn: Some(bytes),
+            local: None,
+        }),
+        PlannerKind::LspLocal => Ok(Models {
+            gnn: None,
+            local: Some(bytes),
+        }),
+        other => Err(JsError::new(&format!(
+            "planner {} takes no model (give lsp-gnn or lsp-local)",
+            other.name()
+        ))),
+    }
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Stats {
+    planner: &'static str,
+    steps: u32,
+    cost_cells: f64,
+    cost_m: f64,
+    done: bool,
+    success: bool,
+    failure: Option<String>,
+    shortest_path_cells: f64,
+    budget_cells: f64,
+    estimate_failures: u32,
+    estimate_error: Option<String>,
+}
+
+#[derive(Serialize)]
+pub(super) struct Point {
+    pub(super) x: f32,
+    pub(super) y: f32,
+    pub(super) heading: f32,
+}
+
+#[derive(Serialize)]
+struct SubgoalInfo {
+    id: u32,
+    x: f32,
+    y: f32,
+    ps: f32,
+    rs: f32,
+    re: f32,
+    order: Option<usize>,
+    cells: usize,
+    distance: f64,
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct GraphNode {
+    x: f32,
+    y: f32,
+    kind: crate::graph::NodeKind,
+    class: Option<&'static str>,
+    degree: usize,
+    subgoal_id: Option<u32>,
+    goal_distance: f32,
+}
+
+#[derive(Serialize)]
+struct GraphView {
+    nodes: Vec<GraphNode>,
+    edges: Vec<(usize, usize, f32)>,
+}
+
+/// One trial of one planner on one world, stepped from JavaScript.
+#[wasm_bindgen]
+pub struct Session {
+    trial: Trial,
+}
+
+#[wasm_bindgen]
+impl Session {
+    /// A trial on the generated world `env` (`"jintersection"`, `"hallway"` or `"university"`) of
+    /// `seed`, driven by `planner` (see `planners()`); `config` (optional) overrides the
+    /// environment's robot: `{ beams, range_m, step_m, inflation_m, budget_factor }`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "string")] env: JsValue,
+        seed: f64,
+        #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+        config: JsValue,
+    ) -> Result<Session, JsError> {
+        let (env, planner) = (text(&env, "env")?, text(&planner, "planner")?);
+        let kind = EnvKind::parse(&env).map_err(|e| JsError::new(&e.to_string()))?;
+        let world = kind
+            .generate(seed_from(seed)?)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let config = if config.is_undefined() || config.is_null() {
+            kind.sim_config()
+        } else {
+            config_from(config)?
+        };
+        Self::on_world_with(world, &planner, config, Some(kind))
+    }
+
+    /// A trial on a map in the JSON map format (see the README). `env` (optional) names the
+    /// environment the map is like: its robot is the default `config` and its embedded models
+    /// drive the learned planners; `model` (optional, ONNX bytes) replaces the learned planner's
+    /// model.
+    #[wasm_bindgen(js_name = fromMap)]
+    pub fn from_map(
+        #[wasm_bindgen(unchecked_param_type = "string")] map: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+        config: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "string | undefined")] env: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array | undefined")] model: JsValue,
+    ) -> Result<Session, JsError> {
+        let (map, planner) = (text(&map, "map")?, text(&planner, "planner")?);
+        let (env, model) = (
+            optional_text(&env, "env")?,
+            optional_bytes(&model, "model")?,
+        );
+        let kind = env
+            .as_deref()
+            .map(EnvKind::parse)
+            .transpose()
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let config = match kind {
+            Some(kind) if config.is_undefined() || config.is_null() => kind.sim_config(),
+            _ => config_from(config)?,
+        };
+        let planner_kind = PlannerKind::parse(&planner).map_err(|e| JsError::new(&e))?;
+        let models = models_for(planner_kind, model)?;
+        let world = map_json::from_json(&map, config.inflation_m)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let trial = Trial::with_models(world, planner_kind, config, kind, &models)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Session { trial })
+    }
+
+    /// Like the constructor, with a learned planner (`"lsp-gnn"` or `"lsp-local"`) running the
+    /// ONNX model in `model` (bytes; the contract is in docs/architecture.md) instead of the embedded one.
+    #[wasm_bindgen(js_name = withModel)]
+    pub fn with_model(
+        #[wasm_bindgen(unchecked_param_type = "string")] env: JsValue,
+        seed: f64,
+        #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array")] model: JsValue,
+        config: JsValue,
+    ) -> Result<Session, JsError> {
+        let (env, planner, model) = (
+            text(&env, "env")?,
+            text(&planner, "planner")?,
+            bytes(&model, "model")?,
+        );
+        let kind = EnvKind::parse(&env).map_err(|e| JsError::new(&e.to_string()))?;
+        let planner_kind = PlannerKind::parse(&planner).map_err(|e| JsError::new(&e))?;
+        let models = models_for(planner_kind, Some(model))?;
+        let world = kind
+            .generate(seed_from(seed)?)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let config = if config.is_undefined() || config.is_null() {
+            kind.sim_config()
+        } else {
+            config_from(config)?
+        };
+        let trial = Trial::with_models(world, planner_kind, config, Some(kind), &models)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Session { trial })
+    }
+
+    fn on_world_with(
+        world: World,
+        planner: &str,
+        config: SimConfig,
+        env: Option<EnvKind>,
+    ) -> Result<Session, JsError> {
+        let kind = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
+        let trial =
+            Trial::in_env(world, kind, config, env).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(Session { trial })
+    }
+
+    /// One step (plan, move, observe). Returns true once the trial has ended.
+    pub fn step(&mut self) -> bool {
+        self.trial.step();
+        self.trial.stats().done
+    }
+
+    /// Steps until the trial ends (or `max_steps` more steps, if given); returns the stats.
+    pub fn run(&mut self, max_steps: Option<f64>) -> Result<JsValue, JsError> {
+        let mut left = match max_steps {
+            None => u64::MAX,
+            Some(n) if n >= 0.0 && n.fract() == 0.0 => n.min(u64::MAX as f64) as u64,
+            Some(n) => {
+                return Err(JsError::new(&format!(
+                    "maxSteps {n} is not a whole number ≥ 0"
+                )))
+            }
+        };
+        while !self.trial.stats().done && left > 0 {
+            self.trial.step();
+            left -= 1;
+        }
+        self.stats()
+    }
+
+    /// `{ planner, steps, costCells, costM, done, success, failure, shortestPathCells,
+    /// estimateFailures, estimateError }`.
+    pub fn stats(&self) -> Result<JsValue, JsError> {
+        let s = self.trial.stats();
+        to_js(&Stats {
+            planner: self.trial.planner_name(),
+            steps: s.steps,
+            cost_cells: s.cost_cells,
+            cost_m: s.cost_m,
+            done: s.done,
+            success: s.success,
+            failure: s.failure,
+            shortest_path_cells: s.shortest_path_cells,
+            budget_cells: s.budget_cells,
+            estimate_failures: s.estimate_failures,
+            estimate_error: s.estimate_error,
+        })
+    }
+
+    /// Grid columns.
+    #[wasm_bindgen(getter)]
+    pub fn width(&self) -> usize {
+        self.trial.world().grid.width()
+    }
+
+    /// Grid rows.
+    #[wasm_bindgen(getter)]
+    pub fn height(&self) -> usize {
+        self.trial.world().grid.height()
+    }
+
+    /// Metres per cell.
+    #[wasm_bindgen(getter)]
+    pub fn resolution(&self) -> f64 {
+        decimal(self.trial.world().resolution)
+    }
+
+    /// The robot's partial map, one byte per cell row-major: 0 unknown, 1 wall, 2 hallway,
+    /// 3 room, 4 red, 5 blue, 6 door.
+    #[wasm_bindgen(js_name = partialMap)]
+    pub fn partial_map(&self) -> Vec<u8> {
+        self.trial
+            .partial()
+            .grid
+            .cells()
+            .iter()
+            .map(|c| c.code())
+            .collect()
+    }
+
+    /// The true map, coded as [`Session::partial_map`].
+    #[wasm_bindgen(js_name = trueMap)]
+    pub fn true_map(&self) -> Vec<u8> {
+        self.trial
+            .world()
+            .grid
+            .cells()
+            .iter()
+            .map(|c| c.code())
+            .collect()
+    }
+
+    /// `{ x, y, heading }` of the robot (cell units, radians).
+    pub fn robot(&self) -> Result<JsValue, JsError> {
+        let p = self.trial.pose();
+        to_js(&Point {
+            x: p.position.x,
+            y: p.position.y,
+            heading: p.heading,
+        })
+    }
+
+    /// The goal `{ x, y, heading: 0 }`.
+    pub fn goal(&self) -> Result<JsValue, JsError> {
+        let g = self.trial.world().goal;
+        to_js(&Point {
+            x: g.x,
+            y: g.y,
+            heading: 0.0,
+        })
+    }
+
+    /// Positions visited so far, flattened `[x0, y0, x1, y1, …]`.
+    pub fn trajectory(&self) -> Vec<f32> {
+        self.trial
+            .trajectory()
+            .iter()
+            .flat_map(|p| [p.x, p.y])
+            .collect()
+    }
+
+    /// Cell centres of the last plan, flattened `[x0, y0, …]`, starting at the robot's cell.
+    #[wasm_bindgen(js_name = plannedPath)]
+    pub fn planned_path(&self) -> Vec<f32> {
+        let grid = &self.trial.world().grid;
+        self.trial
+            .last_plan()
+            .path
+            .iter()
+            .flat_map(|&c| {
+                let p = grid.center(c);
+                [p.x, p.y]
+            })
+            .collect()
+    }
+
+    /// The subgoals of the last plan: `[{ id, x, y, ps, rs, re, order, cells, distance }]` (cell
+    /// units; `order` is the place in the chosen visiting order, 0 = current target, or null;
+    /// `distance` the travel distance from the robot through known space).
+    pub fn subgoals(&self) -> Result<JsValue, JsError> {
+        let list: Vec<SubgoalInfo> = self
+            .trial
+            .subgoals()
+            .iter()
+            .map(|v| SubgoalInfo {
+                id: v.subgoal.id,
+                x: v.subgoal.point.x,
+                y: v.subgoal.point.y,
+                ps: v.properties.ps,
+                rs: v.properties.rs,
+                re: v.properties.re,
+                order: v.order,
+                cells: v.subgoal.cells.len(),
+                distance: crate::grid::distance::to_cells(v.subgoal.robot_distance),
+            })
+            .collect();
+        to_js(&list)
+    }
+
+    /// Row-major indices of the frontier cells behind the last plan's subgoals.
+    #[wasm_bindgen(js_name = frontierCells)]
+    pub fn frontier_cells(&self) -> Vec<u32> {
+        self.trial
+            .subgoals()
+            .iter()
+            .flat_map(|v| v.subgoal.cells.iter().map(|&c| c as u32))
+            .collect()
+    }
+
+    /// The skeleton graph of the current observation: `{ nodes: [{ x, y, kind, class, degree,
+    /// subgoalId, goalDistance }], edges: [[a, b, length]] }` (goal edges included; kind is
+    /// "structural", "subgoal" or "goal"; lengths in cells).
+    pub fn graph(&self) -> Result<JsValue, JsError> {
+        let radius = self.trial.config().inflation_m / self.trial.world().resolution;
+        let (_, g) = crate::graph::observe(
+            &self.trial.partial().grid,
+            self.trial.pose().position,
+            self.trial.world().goal,
+            radius,
+        );
+        let degrees = g.degrees();
+        let nodes: Vec<GraphNode> = g
+            .nodes
+            .iter()
+            .zip(degrees)
+            .map(|(n, degree)| GraphNode {
+                x: n.position.x,
+                y: n.position.y,
+                kind: n.kind,
+                class: n.class.map(|c| c.name()),
+                degree,
+                subgoal_id: n.subgoal_id,
+                goal_distance: n.goal_distance,
+            })
+            .collect();
+        let edges: Vec<(usize, usize, f32)> =
+            g.edges.iter().map(|e| (e.a, e.b, e.length)).collect();
+        to_js(&GraphView { nodes, edges })
+    }
+
+    /// The world in the JSON map format.
+    #[wasm_bindgen(js_name = mapJson)]
+    pub fn map_json(&self) -> String {
+        map_json::to_json(self.trial.world(), Encoding::Rle)
+    }
+}
