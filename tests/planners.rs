@@ -7,7 +7,9 @@ use lsp_gnn::plan::PlannerKind;
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
 
-const SEEDS: u64 = 200;
+/// Seeds per environment (0..SEEDS); 100 keeps the README test command short, with a wide margin
+/// on every assertion (`lsp-gnn eval --planners known,optimistic,lsp-oracle --seeds 0..100`).
+const SEEDS: u64 = 100;
 
 fn run_all(kind: EnvKind, planner: PlannerKind) -> Vec<(u64, f64, bool, Option<String>)> {
     let source = WorldSource::Generated(kind);

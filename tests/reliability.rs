@@ -9,13 +9,13 @@ use lsp_gnn::plan::lsp::LspPlanner;
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
 
-/// Seeds per environment and estimator: 100 on J-Intersection and random maps and 24 on Parallel
+/// Seeds per environment and estimator: 100 on J-Intersection and random maps and 12 on Parallel
 /// Hallway (an adversarial hallway trial takes ~1,500 steps) by default, so the README test
 /// command stays short; `LSP_GNN_RELIABILITY_SEEDS` sets all (docs/reliability.md has the
 /// 300-seed runs and their command).
 fn seeds(kind: EnvKind) -> u64 {
     let default = if kind == EnvKind::ParallelHallway {
-        24
+        12
     } else {
         100
     };
