@@ -5,6 +5,7 @@
 //! [`trial`] → [`eval`]; [`estimate`] holds the learned-model runtime; [`render`] draws trials.
 #![warn(missing_docs)]
 
+pub mod calibration;
 pub mod dataset;
 pub mod env;
 pub mod estimate;

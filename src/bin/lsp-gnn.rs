@@ -113,6 +113,30 @@ enum Command {
         #[command(flatten)]
         models: ModelArgs,
     },
+    /// How far a learned planner's ps can be leaned on, along its own trials: a reliability
+    /// diagram, expected calibration error and Brier score against the oracle's labels, and how
+    /// often a ps swings by more than 0.5 between steps with nothing revealed near the subgoal.
+    Calibration {
+        #[command(flatten)]
+        world: WorldArgs,
+        /// Planner: lsp-gnn or lsp-local (lsp-oracle as a check: ECE 0).
+        #[arg(long, default_value = "lsp-gnn")]
+        planner: String,
+        /// Half-open seed range A..B (validation seeds: never the ones results are quoted on).
+        #[arg(long, default_value = "0..50")]
+        seeds: String,
+        /// Bins of the reliability diagram.
+        #[arg(long, default_value_t = 10)]
+        bins: usize,
+        /// Also write the reliability diagram as an SVG picture.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Print exactly one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        models: ModelArgs,
+    },
     /// The guarantee under load: many trials of planners and of LSP with stress estimators;
     /// reports failures, the worst cost relative to Known and the longest trial.
     Soak {
@@ -700,6 +724,72 @@ fn floor_list(list: &str) -> Result<Vec<&'static str>> {
     Ok(names)
 }
 
+fn calibration(
+    world: &WorldArgs,
+    planner: &str,
+    seeds: &str,
+    bins: usize,
+    svg: Option<&std::path::Path>,
+    json: bool,
+    models: &ModelArgs,
+) -> Result<()> {
+    use lsp_gnn::calibration::{trial_predictions, CalibrationReport, QUIET_RADIUS_M, SWING};
+    let (env_name, source, config) = world.source()?;
+    let planner = PlannerKind::parse(planner).map_err(anyhow::Error::msg)?;
+    let [a, b] = parse_seeds(seeds)?;
+    let models = models.load()?;
+    let bar = ProgressBar::new(b - a);
+    let trials = (a..b)
+        .into_par_iter()
+        .map(|seed| {
+            let t = trial_predictions(&source, seed, planner, config, &models)
+                .with_context(|| format!("seed {seed}"));
+            bar.inc(1);
+            t
+        })
+        .collect::<Result<Vec<_>>>()?;
+    bar.finish_and_clear();
+    let report = CalibrationReport::new(&env_name, planner.name(), [a, b], &trials, bins);
+    if let Some(path) = svg {
+        std::fs::write(path, report.svg())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string(&report)?);
+        return Ok(());
+    }
+    println!(
+        "{env_name}, {}, seeds {a}..{b}: {} trials ({} reached the goal), {} predictions, {:.1}% lead to the goal",
+        report.planner,
+        report.trials,
+        report.successes,
+        report.predictions,
+        100.0 * report.positive_rate
+    );
+    println!(
+        "{:>12} {:>8} {:>10} {:>10}",
+        "ps bin", "count", "mean ps", "observed"
+    );
+    for bin in &report.bins {
+        let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
+        println!(
+            "{:>12} {:>8} {:>10} {:>10}",
+            format!("{:.1}-{:.1}", bin.lower, bin.upper),
+            bin.count,
+            show(bin.mean_predicted),
+            show(bin.observed)
+        );
+    }
+    println!("ECE {:.4}, Brier {:.4}", report.ece, report.brier);
+    println!(
+        "swings (|Δps| > {SWING} with nothing revealed within {QUIET_RADIUS_M} m): {} of {} step pairs ({:.2}%)",
+        report.swings,
+        report.quiet_pairs,
+        100.0 * report.swing_rate
+    );
+    Ok(())
+}
+
 fn segmentation(list: &str, settings: lsp_gnn::env::semantics::Settings, json: bool) -> Result<()> {
     use lsp_gnn::env::{semantics, university};
     let names = floor_list(list)?;
@@ -866,6 +956,23 @@ fn main() -> Result<()> {
             }
             Ok(())
         }
+        Command::Calibration {
+            world,
+            planner,
+            seeds,
+            bins,
+            svg,
+            json,
+            models,
+        } => calibration(
+            &world,
+            &planner,
+            &seeds,
+            bins,
+            svg.as_deref(),
+            json,
+            &models,
+        ),
         Command::Soak {
             world,
             planners,
