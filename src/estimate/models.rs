@@ -13,14 +13,18 @@ pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
         (EnvKind::JIntersection, ModelKind::Local) => {
             include_bytes!("../../models/jintersection-local.onnx")
         }
-        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Gnn) => {
+        (EnvKind::ParallelHallway, ModelKind::Gnn) => {
             include_bytes!("../../models/hallway-gnn.onnx")
         }
-        (EnvKind::ParallelHallway | EnvKind::Random, ModelKind::Local) => {
+        (EnvKind::ParallelHallway, ModelKind::Local) => {
             include_bytes!("../../models/hallway-local.onnx")
         }
-        (EnvKind::University, ModelKind::Gnn) => include_bytes!("../../models/university-gnn.onnx"),
-        (EnvKind::University, ModelKind::Local) => {
+        // Random maps have rooms and hallways, as the university floors do (the hallway models
+        // read paint); chosen by cost on validation seeds 70000..70200 (docs/results.md).
+        (EnvKind::University | EnvKind::Random, ModelKind::Gnn) => {
+            include_bytes!("../../models/university-gnn.onnx")
+        }
+        (EnvKind::University | EnvKind::Random, ModelKind::Local) => {
             include_bytes!("../../models/university-local.onnx")
         }
     })
