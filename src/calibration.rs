@@ -144,6 +144,68 @@ pub struct CalibrationReport {
     pub swings: usize,
     /// `swings / quiet_pairs` (0 when there are none).
     pub swing_rate: f64,
+    /// Platt scaling `[a, b]` that best fits these labels (`ps' = sigmoid(a · logit(ps) + b)`,
+    /// least log loss): `--gnn-platt a,b` / `--local-platt a,b` apply it.
+    pub platt: [f64; 2],
+}
+
+/// Platt scaling of `(ps, label)` pairs: the `[a, b]` minimising the log loss of
+/// `sigmoid(a · logit(ps) + b)` (Newton's method, halving steps that do not lower the loss;
+/// ps clamped to [1e-6, 1 − 1e-6]). `[1, 0]` without pairs.
+pub fn fit_platt(pairs: &[(f32, f32)]) -> [f64; 2] {
+    let data: Vec<(f64, f64)> = pairs
+        .iter()
+        .map(|&(p, y)| {
+            let p = f64::from(p).clamp(1e-6, 1.0 - 1e-6);
+            ((p / (1.0 - p)).ln(), f64::from(y))
+        })
+        .collect();
+    let sigmoid = |t: f64| 1.0 / (1.0 + (-t).exp());
+    let loss = |a: f64, b: f64| -> f64 {
+        data.iter()
+            .map(|&(z, y)| {
+                let q = sigmoid(a * z + b).clamp(1e-12, 1.0 - 1e-12);
+                -(y * q.ln() + (1.0 - y) * (1.0 - q).ln())
+            })
+            .sum()
+    };
+    let (mut a, mut b) = (1.0, 0.0);
+    if data.is_empty() {
+        return [a, b];
+    }
+    let mut current = loss(a, b);
+    for _ in 0..100 {
+        let (mut ga, mut gb, mut haa, mut hab, mut hbb) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for &(z, y) in &data {
+            let q = sigmoid(a * z + b);
+            let w = q * (1.0 - q);
+            ga += (q - y) * z;
+            gb += q - y;
+            haa += w * z * z;
+            hab += w * z;
+            hbb += w;
+        }
+        let det = haa * hbb - hab * hab;
+        if det.abs() < 1e-12 {
+            break;
+        }
+        let (da, db) = ((hbb * ga - hab * gb) / det, (haa * gb - hab * ga) / det);
+        let mut step = 1.0;
+        let mut improved = false;
+        while step > 1e-6 {
+            let (na, nb) = (a - step * da, b - step * db);
+            let l = loss(na, nb);
+            if l < current {
+                (a, b, current, improved) = (na, nb, l, true);
+                break;
+            }
+            step *= 0.5;
+        }
+        if !improved || (step * da).abs().max((step * db).abs()) < 1e-9 {
+            break;
+        }
+    }
+    [a, b]
 }
 
 impl CalibrationReport {
@@ -206,6 +268,12 @@ impl CalibrationReport {
             quiet_pairs,
             swings,
             swing_rate: per(swings as f64, quiet_pairs),
+            platt: fit_platt(
+                &trials
+                    .iter()
+                    .flat_map(|t| t.pairs.clone())
+                    .collect::<Vec<_>>(),
+            ),
         }
     }
 
@@ -315,6 +383,27 @@ mod tests {
         assert!(close(r.brier, 0.154), "brier {}", r.brier);
         assert!(close(r.positive_rate, 0.6));
         assert!(close(r.swing_rate, 0.25));
+    }
+
+    #[test]
+    fn platt_scaling_recovers_the_scaling_that_made_the_labels() {
+        // Soft labels made by sigmoid(2 · logit − 1): the least-log-loss fit is exactly (2, −1).
+        let sigmoid = |t: f64| 1.0 / (1.0 + (-t).exp());
+        let pairs: Vec<(f32, f32)> = (-40..=40)
+            .map(|k| {
+                let z = k as f64 / 8.0;
+                (sigmoid(z) as f32, sigmoid(2.0 * z - 1.0) as f32)
+            })
+            .collect();
+        let [a, b] = fit_platt(&pairs);
+        assert!(
+            (a - 2.0).abs() < 1e-3 && (b + 1.0).abs() < 1e-3,
+            "fit ({a}, {b})"
+        );
+        // Already calibrated predictions keep the identity.
+        let calibrated: Vec<(f32, f32)> = pairs.iter().map(|&(p, _)| (p, p)).collect();
+        let [a, b] = fit_platt(&calibrated);
+        assert!((a - 1.0).abs() < 1e-3 && b.abs() < 1e-3, "fit ({a}, {b})");
     }
 
     #[test]

@@ -318,6 +318,12 @@ struct ModelArgs {
     /// An ONNX model for lsp-local (instead of the embedded one).
     #[arg(long)]
     local_model: Option<PathBuf>,
+    /// Platt scaling `A,B` of lsp-gnn's ps: sigmoid(A · logit + B) (`calibration` fits it).
+    #[arg(long)]
+    gnn_platt: Option<String>,
+    /// Platt scaling `A,B` of lsp-local's ps.
+    #[arg(long)]
+    local_platt: Option<String>,
 }
 
 impl ModelArgs {
@@ -331,9 +337,23 @@ impl ModelArgs {
                 })
                 .transpose()
         };
+        let platt = |text: &Option<String>, flag: &str| -> Result<Option<[f32; 2]>> {
+            let Some(text) = text else { return Ok(None) };
+            let parts: Vec<f32> = text
+                .split(',')
+                .map(|p| p.trim().parse::<f32>())
+                .collect::<Result<_, _>>()
+                .with_context(|| format!("--{flag} {text}: expected A,B"))?;
+            match parts[..] {
+                [a, b] => Ok(Some([a, b])),
+                _ => bail!("--{flag} {text}: expected two numbers A,B"),
+            }
+        };
         Ok(Models {
             gnn: read(&self.gnn_model)?,
             local: read(&self.local_model)?,
+            gnn_platt: platt(&self.gnn_platt, "gnn-platt")?,
+            local_platt: platt(&self.local_platt, "local-platt")?,
         })
     }
 }
@@ -781,6 +801,16 @@ fn calibration(
         );
     }
     println!("ECE {:.4}, Brier {:.4}", report.ece, report.brier);
+    println!(
+        "Platt scaling that fits these labels: --{}-platt {:.4},{:.4}",
+        if planner == PlannerKind::LspLocal {
+            "local"
+        } else {
+            "gnn"
+        },
+        report.platt[0],
+        report.platt[1]
+    );
     println!(
         "swings (|Δps| > {SWING} with nothing revealed within {QUIET_RADIUS_M} m): {} of {} step pairs ({:.2}%)",
         report.swings,

@@ -55,6 +55,8 @@ pub struct LearnedEstimator {
     last: Option<LastEstimate>,
     /// The goal-distance field of the last graph, repaired as walls appear.
     goal_field: IncrementalField,
+    /// Platt scaling of the ps logit, `[a, b]`: `ps = sigmoid(a · logit + b)`.
+    platt: [f32; 2],
 }
 
 /// The inputs and answer of the previous call: a robot moving through space it has already seen
@@ -113,7 +115,21 @@ impl LearnedEstimator {
             times: StageTimes::default(),
             last: None,
             goal_field: IncrementalField::new(),
+            platt: [1.0, 0.0],
         })
+    }
+
+    /// Recalibrates ps by Platt scaling, `ps = sigmoid(a · logit + b)` (`lsp-gnn calibration`
+    /// fits `a` and `b`); `a` must be positive, so the order of the subgoals by ps is kept.
+    pub fn with_platt(mut self, a: f32, b: f32) -> Result<Self, ModelError> {
+        if !(a.is_finite() && a > 0.0 && b.is_finite()) {
+            return Err(ModelError::Interface(format!(
+                "Platt scaling [{a}, {b}]: a must be finite and positive, b finite"
+            )));
+        }
+        self.platt = [a, b];
+        self.last = None;
+        Ok(self)
     }
 
     /// Raw outputs `[N][3]` of the model on `graph`.
@@ -328,6 +344,7 @@ impl SubgoalEstimator for LearnedEstimator {
                         message: format!("subgoal {} has no graph node", s.id),
                     })?;
                 let [logit, rs, re] = out[node];
+                let logit = self.platt[0] * logit + self.platt[1];
                 Ok(SubgoalProperties {
                     ps: 1.0 / (1.0 + (-logit).exp()),
                     rs: (rs * COST_SCALE).max(0.0),

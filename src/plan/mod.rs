@@ -29,6 +29,10 @@ pub struct Models {
     pub gnn: Option<Arc<[u8]>>,
     /// The LSP-Local model's bytes.
     pub local: Option<Arc<[u8]>>,
+    /// Platt scaling `[a, b]` of LSP-GNN's ps: `ps = sigmoid(a · logit + b)` (none: as trained).
+    pub gnn_platt: Option<[f32; 2]>,
+    /// Platt scaling of LSP-Local's ps.
+    pub local_platt: Option<[f32; 2]>,
 }
 
 impl Models {
@@ -223,8 +227,17 @@ impl PlannerKind {
                     embedded(env, kind).ok_or_else(|| format!("no {} model for {} is embedded (embedded models exist for: {}); give a model file", self.name(), env.name(), with_models()))?
                 }
             };
-            let estimator = LearnedEstimator::from_bytes(kind, bytes)
+            let platt = match kind {
+                ModelKind::Gnn => models.gnn_platt,
+                ModelKind::Local => models.local_platt,
+            };
+            let mut estimator = LearnedEstimator::from_bytes(kind, bytes)
                 .map_err(|e| format!("{} model: {e}", self.name()))?;
+            if let Some([a, b]) = platt {
+                estimator = estimator
+                    .with_platt(a, b)
+                    .map_err(|e| format!("{}: {e}", self.name()))?;
+            }
             Ok(Box::new(lsp::LspPlanner::new(
                 self.name(),
                 world,

@@ -21,11 +21,11 @@ fn models_for(planner: PlannerKind, model: Option<Vec<u8>>) -> Result<Models, Js
     match planner {
         PlannerKind::LspGnn => Ok(Models {
             gnn: Some(bytes),
-            local: None,
+            ..Models::default()
         }),
         PlannerKind::LspLocal => Ok(Models {
-            gnn: None,
             local: Some(bytes),
+            ..Models::default()
         }),
         other => Err(JsError::new(&format!(
             "planner {} takes no model (give lsp-gnn or lsp-local)",
