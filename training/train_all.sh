@@ -15,8 +15,9 @@ cli=./target/release/lsp-gnn
 plan=(
   "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  1 loss"
   "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  1 loss"
-  "university    0..2000  20000..20080 0.2  12000 48 16000 32 32 2 20000..20100"
 )
+# The university pair: training/train_mit.sh (the MIT training buildings plus the amrl and
+# procedural floors, chosen by cost on the MIT validation buildings), installed below.
 for row in "${plan[@]}"; do
   read -r env train val sample gnn_steps batch local_steps gnn_width local_width runs choose <<<"$row"
   $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
@@ -41,3 +42,10 @@ for row in "${plan[@]}"; do
   done
   python3 training/make_fixture.py "$env" "$data/$env-val.jsonl.gz"
 done
+
+bash training/train_mit.sh "$data/mit"
+for model in gnn local; do
+  cp "$data/mit/university-$model.onnx" "models/university-$model.onnx"
+  cp "$data/mit/university-$model.pt" "models/university-$model.pt"
+done
+python3 training/make_fixture.py university "$data/mit/mit-val.jsonl.gz"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The MIT-floor experiment of docs/results.md ("Retraining on the MIT training buildings"): data
 # from the MIT training buildings plus the amrl and procedural floors, validation and choice by
-# planning cost on the MIT validation buildings. Writes to DATA_DIR only; the committed
-# university models come from train_all.sh. Run from the repository root:
+# planning cost on the MIT validation buildings: the committed university pair. Writes to
+# DATA_DIR only (train_all.sh installs the result into models/). Run from the repository root:
 #   bash training/train_mit.sh [DATA_DIR]
 set -euo pipefail
 data=${1:-/tmp/lsp-gnn-mit}
