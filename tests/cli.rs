@@ -574,3 +574,53 @@ fn eval_by_floor_splits_the_summary_by_floor() {
         assert!((total / 6.0 - whole["avg_cost_m"].as_f64().unwrap()).abs() < 1e-6);
     }
 }
+
+#[test]
+fn bad_platt_scaling_is_an_error_naming_the_flag() {
+    for (value, expected) in [
+        ("0.5", "expected two numbers"),
+        ("a,b", "expected A,B"),
+        ("-1,0", "a must be finite and positive"),
+    ] {
+        let out = cli(&[
+            "eval",
+            "--env",
+            "jintersection",
+            "--planners",
+            "lsp-gnn",
+            "--seeds",
+            "0..1",
+            &format!("--gnn-platt={value}"),
+        ]);
+        assert!(!out.status.success(), "--gnn-platt {value} was accepted");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(expected), "--gnn-platt {value}: {stderr}");
+    }
+}
+
+#[test]
+fn calibration_json_scores_the_oracle_as_exact() {
+    let out = cli(&[
+        "calibration",
+        "--env",
+        "jintersection",
+        "--planner",
+        "lsp-oracle",
+        "--seeds",
+        "0..3",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    assert_eq!(report["trials"], 3);
+    assert_eq!(report["successes"], 3);
+    assert!(report["predictions"].as_u64().unwrap() > 0);
+    assert_eq!(report["ece"], 0.0);
+    assert_eq!(report["brier"], 0.0);
+    assert_eq!(report["bins"].as_array().unwrap().len(), 10);
+}

@@ -345,7 +345,8 @@ impl ModelArgs {
                 .collect::<Result<_, _>>()
                 .with_context(|| format!("--{flag} {text}: expected A,B"))?;
             match parts[..] {
-                [a, b] => Ok(Some([a, b])),
+                [a, b] if a.is_finite() && a > 0.0 && b.is_finite() => Ok(Some([a, b])),
+                [_, _] => bail!("--{flag} {text}: a must be finite and positive, b finite"),
                 _ => bail!("--{flag} {text}: expected two numbers A,B"),
             }
         };

@@ -399,6 +399,70 @@ mod tests {
     }
 
     #[test]
+    fn platt_scaling_maps_each_ps_through_its_logit_and_rejects_bad_parameters() {
+        use crate::env::{map_json::char_cell, EnvKind, Pose};
+        let rows = [
+            "?#############?",
+            "?......rrrrrrr?",
+            "?......rrrrrrr?",
+            "?......rrrrrrr?",
+            "?#############?",
+        ];
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+            .collect();
+        let partial = Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap();
+        let (goal, robot) = (Vec2::new(14.5, 2.5), Pose::at(Vec2::new(3.5, 2.5)));
+        let (subgoals, _) = graph::observe(&partial, robot.position, goal, 0.5);
+        assert!(!subgoals.is_empty());
+        let input = EstimatorInput {
+            partial: &partial,
+            robot,
+            goal,
+            subgoals: &subgoals,
+            resolution: 0.4,
+            frontier: None,
+        };
+        let model = crate::estimate::models::embedded(EnvKind::University, ModelKind::Gnn).unwrap();
+        let with = |platt: Option<(f32, f32)>| {
+            let mut e = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap();
+            if let Some((a, b)) = platt {
+                e = e.with_platt(a, b).unwrap();
+            }
+            e.estimate(&input).unwrap()
+        };
+        let plain = with(None);
+        assert_eq!(
+            with(Some((1.0, 0.0))),
+            plain,
+            "the identity changes nothing"
+        );
+        let scaled = with(Some((0.5, -1.0)));
+        for (p, q) in plain.iter().zip(&scaled) {
+            let logit = (p.ps / (1.0 - p.ps)).ln();
+            let expected = 1.0 / (1.0 + (-(0.5 * logit - 1.0)).exp());
+            assert!(
+                (q.ps - expected).abs() < 1e-4,
+                "{} -> {} (expected {expected})",
+                p.ps,
+                q.ps
+            );
+            assert_eq!((q.rs, q.re), (p.rs, p.re), "only ps is rescaled");
+        }
+        for (a, b) in [
+            (0.0, 0.0),
+            (-1.0, 0.0),
+            (f32::NAN, 0.0),
+            (1.0, f32::INFINITY),
+        ] {
+            let e = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap();
+            let error = e.with_platt(a, b).err().expect("rejected").to_string();
+            assert!(error.contains("Platt scaling"), "{error}");
+        }
+    }
+
+    #[test]
     fn a_repeated_question_gets_the_same_answer_and_a_changed_map_a_new_one() {
         use crate::env::{map_json::char_cell, EnvKind, Pose};
         let grid = |rows: &[&str]| {
