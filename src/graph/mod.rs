@@ -25,6 +25,7 @@
 //! goal / [`EDGE_SCALE`].
 
 mod building;
+pub mod incremental;
 mod features;
 mod pruning;
 pub mod skeleton;
