@@ -25,7 +25,6 @@
 //! goal / [`EDGE_SCALE`].
 
 mod building;
-pub mod incremental;
 mod features;
 mod pruning;
 pub mod skeleton;

@@ -15,20 +15,9 @@
 /// assert!(!rows.is_empty() && rows.iter().all(|&r| r == 2));
 /// ```
 pub fn thin(mask: &mut [bool], width: usize, height: usize) {
-    thin_timed(mask, width, height, |_, _| {});
-}
-
-/// [`thin`], telling `removed(pixel, t)` of every foreground pixel removed in sub-iteration `t`
-/// (1, 2, …; pass 0 in odd ones); returns a sub-iteration after which nothing changes.
-pub(crate) fn thin_timed(
-    mask: &mut [bool],
-    width: usize,
-    height: usize,
-    mut removed: impl FnMut(usize, u32),
-) -> u32 {
     if width < 3 || height < 3 {
         mask.iter_mut().for_each(|m| *m = false);
-        return 0;
+        return;
     }
     for x in 0..width {
         mask[x] = false;
@@ -71,11 +60,9 @@ pub(crate) fn thin_timed(
     }
     let mut to_test = [boundary.clone(), boundary];
     let mut remove = Vec::new();
-    let mut sub_iteration = 0;
     loop {
         let mut changed = false;
         for pass in 0..2 {
-            sub_iteration += 1;
             remove.clear();
             for &i in &to_test[pass] {
                 listed[pass][i] = false;
@@ -86,7 +73,6 @@ pub(crate) fn thin_timed(
             to_test[pass].clear();
             for &i in &remove {
                 mask[i] = false;
-                removed(i, sub_iteration);
             }
             for &i in &remove {
                 for n in neighbours(i) {
@@ -103,7 +89,7 @@ pub(crate) fn thin_timed(
             changed |= !remove.is_empty();
         }
         if !changed {
-            return sub_iteration;
+            return;
         }
     }
 }
@@ -111,25 +97,21 @@ pub(crate) fn thin_timed(
 /// The Zhang–Suen test for pixel `i` in sub-iteration `pass` (0 or 1): one lookup of its
 /// 8-neighbourhood in [`DELETABLE`].
 fn deletable(mask: &[bool], width: usize, i: usize, pass: usize) -> bool {
-    DELETABLE[pass][neighbourhood(|j| mask[j], width, i)]
-}
-
-/// The 8-neighbourhood code of pixel `i` (bit k = P(k+2), clockwise from north).
-pub(crate) fn neighbourhood(on: impl Fn(usize) -> bool, width: usize, i: usize) -> usize {
     let w = width;
     // Neighbours P2..P9 clockwise from north, as bits 0..7.
-    on(i - w) as usize
-        | (on(i - w + 1) as usize) << 1
-        | (on(i + 1) as usize) << 2
-        | (on(i + w + 1) as usize) << 3
-        | (on(i + w) as usize) << 4
-        | (on(i + w - 1) as usize) << 5
-        | (on(i - 1) as usize) << 6
-        | (on(i - w - 1) as usize) << 7
+    let code = mask[i - w] as usize
+        | (mask[i - w + 1] as usize) << 1
+        | (mask[i + 1] as usize) << 2
+        | (mask[i + w + 1] as usize) << 3
+        | (mask[i + w] as usize) << 4
+        | (mask[i + w - 1] as usize) << 5
+        | (mask[i - 1] as usize) << 6
+        | (mask[i - w - 1] as usize) << 7;
+    DELETABLE[pass][code]
 }
 
 /// [`deletable_by_rule`] for every neighbourhood code and both sub-iterations.
-pub(crate) const DELETABLE: [[bool; 256]; 2] = {
+const DELETABLE: [[bool; 256]; 2] = {
     let mut table = [[false; 256]; 2];
     let mut code = 0;
     while code < 256 {
