@@ -254,10 +254,12 @@ pub fn bench(
 ) -> Result<BenchReport, TrialError> {
     let mut per_step = Vec::new();
     let trials = seeds.clone().count();
+    let mut cells = 0;
     let start = web_time::Instant::now();
     for seed in seeds {
-        let mut trial =
-            Trial::with_models(source.world(seed)?, planner, config, source.env(), models)?;
+        let world = source.world(seed)?;
+        cells += world.grid.cells().len();
+        let mut trial = Trial::with_models(world, planner, config, source.env(), models)?;
         while !trial.stats().done {
             trial.step();
             per_step.extend(trial.stage_times().copied());
@@ -269,6 +271,7 @@ pub fn bench(
         &per_step,
         trials,
         start.elapsed().as_secs_f64(),
+        cells as f64 / trials.max(1) as f64,
     ))
 }
 

@@ -148,6 +148,9 @@ pub struct BenchReport {
     pub stages: BTreeMap<String, Spread>,
     /// Whole trials per second, one thread.
     pub trials_per_s: f64,
+    /// Grid cells (width × height) of the trials' worlds, averaged over the trials.
+    #[serde(default)]
+    pub grid_cells: f64,
 }
 
 impl BenchReport {
@@ -158,6 +161,7 @@ impl BenchReport {
         per_step: &[StageTimes],
         trials: usize,
         seconds: f64,
+        grid_cells: f64,
     ) -> BenchReport {
         let mut stages = BTreeMap::new();
         for stage in Stage::ALL {
@@ -176,8 +180,65 @@ impl BenchReport {
             } else {
                 0.0
             },
+            grid_cells,
         }
     }
+}
+
+/// Per-step total median (filled) and p90 (open) against grid cells, one point pair per report
+/// (`bench --per-floor --svg`); each point's tooltip names its floor.
+pub fn scaling_svg(reports: &[BenchReport]) -> String {
+    let (w, h, left, bottom, top, right) = (640.0, 400.0, 60.0, 50.0, 20.0, 20.0);
+    let max_cells = reports.iter().map(|r| r.grid_cells).fold(1.0, f64::max);
+    let max_ms = reports
+        .iter()
+        .map(|r| r.stages["total"].p90_ms)
+        .fold(1e-3, f64::max);
+    let x = |cells: f64| left + cells / max_cells * (w - left - right);
+    let y = |ms: f64| h - bottom - ms / max_ms * (h - bottom - top);
+    let mut out = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
+         font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{w}\" height=\"{h}\" \
+         fill=\"white\"/>\n<path d=\"M{left} {top} V{} H{}\" stroke=\"black\" fill=\"none\"/>\n",
+        h - bottom,
+        w - right
+    );
+    for k in 0..=4 {
+        let f = k as f64 / 4.0;
+        out += &format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{:.0}k</text>\n\
+             <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{:.1}</text>\n",
+            x(f * max_cells),
+            h - bottom + 16.0,
+            f * max_cells / 1000.0,
+            left - 6.0,
+            y(f * max_ms) + 4.0,
+            f * max_ms
+        );
+    }
+    for r in reports {
+        let (cx, total) = (x(r.grid_cells), &r.stages["total"]);
+        out += &format!(
+            "<g><title>{}: {:.0} cells, median {:.2} ms, p90 {:.2} ms</title>\
+             <circle cx=\"{cx:.1}\" cy=\"{:.1}\" r=\"3.5\" fill=\"#1f77b4\"/>\
+             <circle cx=\"{cx:.1}\" cy=\"{:.1}\" r=\"3.5\" fill=\"none\" stroke=\"#d62728\"/></g>\n",
+            r.env,
+            r.grid_cells,
+            total.median_ms,
+            total.p90_ms,
+            y(total.median_ms),
+            y(total.p90_ms)
+        );
+    }
+    out += &format!(
+        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">grid cells (width × height)</text>\n\
+         <text transform=\"translate(16 {:.1}) rotate(-90)\" text-anchor=\"middle\">ms per step \
+         (● median, ○ p90)</text>\n</svg>\n",
+        (left + w - right) / 2.0,
+        h - 12.0,
+        (top + h - bottom) / 2.0
+    );
+    out
 }
 
 #[cfg(test)]
@@ -214,11 +275,26 @@ mod tests {
         let mut b = a;
         b.merge(&a);
         assert_eq!(b.total(), 6.0);
-        let r = BenchReport::new("e", "p", &[a, b], 2, 4.0);
+        let r = BenchReport::new("e", "p", &[a, b], 2, 4.0, 100.0);
         assert_eq!(r.steps, 2);
         assert_eq!(r.stages.len(), Stage::ALL.len() + 1);
         assert_eq!(r.stages["total"].max_ms, 6.0);
         assert_eq!(r.stages["observe"].median_ms, 1.5);
         assert_eq!(r.trials_per_s, 0.5);
+    }
+
+    #[test]
+    fn the_scaling_plot_places_the_largest_floor_at_the_right_edge() {
+        let mut a = StageTimes::default();
+        a.add(Stage::Graph, 2.0);
+        let small = BenchReport::new("SMALL", "p", &[a], 1, 1.0, 1000.0);
+        let large = BenchReport::new("LARGE", "p", &[a, a], 1, 1.0, 4000.0);
+        let svg = scaling_svg(&[small, large]);
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        // Plot area x from 60 to 620: 1000 of 4000 cells at 200, 4000 at 620; both medians 2 ms
+        // are the top of the y axis (the largest p90), y = 20.
+        assert!(svg.contains("<title>SMALL: 1000 cells, median 2.00 ms"));
+        assert!(svg.contains("cx=\"200.0\" cy=\"20.0\""));
+        assert!(svg.contains("cx=\"620.0\" cy=\"20.0\""));
     }
 }

@@ -107,6 +107,13 @@ enum Command {
         /// Half-open seed range A..B.
         #[arg(long, default_value = "0..10")]
         seeds: String,
+        /// With `--floor`: time each named floor on its own, one row per floor (the scaling with
+        /// floor area).
+        #[arg(long, requires = "floor")]
+        per_floor: bool,
+        /// With `--per-floor`: also write per-step median and p90 against grid cells as an SVG.
+        #[arg(long, requires = "per_floor")]
+        svg: Option<PathBuf>,
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -221,8 +228,9 @@ struct WorldArgs {
     #[arg(long)]
     map: Option<PathBuf>,
     /// Embedded university floors to draw from instead of the training floors: names (GDC1,
-    /// MIT-10-0), `held-out` (the amrl floors kept out of training), `training`, `mit` (the 49
-    /// MIT floors), `mit-training` or `mit-validation` (the MIT floors split by building).
+    /// MIT-10-0), `all`, `held-out` (the amrl floors kept out of training), `training`, `mit`
+    /// (the 49 MIT floors), `mit-training` or `mit-validation` (the MIT floors split by
+    /// building).
     #[arg(long, conflicts_with = "map")]
     floor: Option<String>,
     /// Metres per pixel of a PNG floor plan.
@@ -715,12 +723,65 @@ fn gen_data(
 }
 
 /// The names `--floor` gives: floor names and the sets of [`WorldArgs::floor`].
+/// `bench --per-floor`: each floor of `--floor` timed on its own.
+fn bench_per_floor(
+    world: &WorldArgs,
+    planner: &str,
+    seeds: &str,
+    svg: Option<&std::path::Path>,
+    json: bool,
+    models: &ModelArgs,
+) -> Result<()> {
+    let planner = PlannerKind::parse(planner).map_err(anyhow::Error::msg)?;
+    let [a, b] = parse_seeds(seeds)?;
+    let names = floor_list(world.floor.as_deref().unwrap_or_default())?;
+    let (_, _, config) = world.source()?;
+    let models = models.load()?;
+    let mut reports = Vec::new();
+    if !json {
+        println!(
+            "{}, seeds {a}..{b} per floor, one thread; per-step total, ms",
+            planner.name()
+        );
+        println!(
+            "{:<12} {:>9} {:>6} {:>8} {:>8} {:>8}",
+            "floor", "cells", "steps", "median", "p90", "graph"
+        );
+    }
+    for name in names {
+        let source = WorldSource::Floors(vec![name]);
+        let report = lsp_gnn::eval::bench(&source, name, planner, a..b, config, &models)?;
+        if !json {
+            println!(
+                "{name:<12} {:>9.0} {:>6} {:>8.3} {:>8.3} {:>8.3}",
+                report.grid_cells,
+                report.steps,
+                report.stages["total"].median_ms,
+                report.stages["total"].p90_ms,
+                report.stages["graph"].median_ms
+            );
+        }
+        reports.push(report);
+    }
+    if let Some(path) = svg {
+        std::fs::write(path, lsp_gnn::timing::scaling_svg(&reports))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if json {
+        let out =
+            serde_json::json!({ "planner": planner.name(), "seeds": [a, b], "floors": reports });
+        println!("{out}");
+    }
+    Ok(())
+}
+
 fn floor_list(list: &str) -> Result<Vec<&'static str>> {
     use lsp_gnn::env::university;
     let all = university::floor_names();
     let mut names = Vec::new();
     for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         match item {
+            "all" => names.extend(&all),
             "held-out" => names.extend(university::HELD_OUT),
             "training" => names.extend(university::training_floors()),
             "mit" => names.extend(university::mit_floor_names()),
@@ -731,8 +792,8 @@ fn floor_list(list: &str) -> Result<Vec<&'static str>> {
                     .find(|n| n.eq_ignore_ascii_case(item))
                     .with_context(|| {
                         format!(
-                    "--floor {item:?}: no such floor (floors: {}, or held-out, training, mit, \
-                     mit-training, mit-validation)",
+                    "--floor {item:?}: no such floor (floors: {}, or all, held-out, training, \
+                     mit, mit-training, mit-validation)",
                     all.join(", ")
                 )
                     })?,
@@ -957,8 +1018,18 @@ fn main() -> Result<()> {
             world,
             planner,
             seeds,
+            per_floor: true,
+            svg,
             json,
             models,
+        } => bench_per_floor(&world, &planner, &seeds, svg.as_deref(), json, &models),
+        Command::Bench {
+            world,
+            planner,
+            seeds,
+            json,
+            models,
+            ..
         } => {
             let (env_name, source, config) = world.source()?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
