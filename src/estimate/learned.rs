@@ -15,7 +15,6 @@ use super::{EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties};
 use crate::env::Cell;
 use crate::frontier::frontier_cells;
 use crate::graph::{self, Graph, NodeKind};
-use crate::grid::incremental::IncrementalField;
 use crate::grid::Grid;
 use crate::timing::{Stage, StageTimes, Stopwatch};
 use glam::Vec2;
@@ -53,8 +52,8 @@ pub struct LearnedEstimator {
     model: OnnxModel,
     times: StageTimes,
     last: Option<LastEstimate>,
-    /// The goal-distance field of the last graph, repaired as walls appear.
-    goal_field: IncrementalField,
+    /// The goal-distance field and thinning of the last graph, repaired as the map changes.
+    kept_graph: graph::KeptGraph,
     /// Platt scaling of the ps logit, `[a, b]`: `ps = sigmoid(a · logit + b)`.
     platt: [f32; 2],
 }
@@ -114,7 +113,7 @@ impl LearnedEstimator {
             model,
             times: StageTimes::default(),
             last: None,
-            goal_field: IncrementalField::new(),
+            kept_graph: graph::KeptGraph::new(),
             platt: [1.0, 0.0],
         })
     }
@@ -324,7 +323,7 @@ impl SubgoalEstimator for LearnedEstimator {
             input.subgoals,
             input.goal,
             frontier,
-            &mut self.goal_field,
+            &mut self.kept_graph,
         );
         clock.lap_into(&mut self.times, Stage::Graph);
         let out = self.outputs(&graph).map_err(|e| EstimateError::Failed {

@@ -9,23 +9,27 @@ use crate::grid::Grid;
 use glam::Vec2;
 
 /// The graph, with `goal_distances(goal cell, node cells)` giving the exact distance from the
-/// goal to each node cell through everything not known to be a wall.
+/// goal to each node cell through everything not known to be a wall, and `scratch` (all marks
+/// clear) kept from the last call or new.
 pub(super) fn build_from_parts(
     partial: &Grid<Cell>,
     subgoals: &[Subgoal],
     goal: Vec2,
     frontier: &[usize],
+    scratch: &mut PixelScratch,
     goal_distances: impl FnOnce(usize, &[usize]) -> Vec<u32>,
 ) -> Graph {
     let w = partial.width();
-    let skeleton = skeleton_of(partial, subgoals, frontier);
+    scratch.fit(partial.cells().len());
+    let pixels = skeleton_of(partial, subgoals, frontier, &mut scratch.is_frontier);
     let mut builder = Builder {
         partial,
         w,
         nodes: Vec::new(),
         edges: Vec::new(),
     };
-    builder.structural(&skeleton);
+    builder.structural(&pixels, scratch);
+    scratch.clear(&pixels);
     builder.attach_subgoals(subgoals);
     builder.prune();
     let mut graph = builder.finish();
@@ -74,10 +78,10 @@ pub(super) fn build_from_parts(
     graph
 }
 
-/// Steps 1–3's pixels: the thinned mask restricted to observed free space.
-fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -> Vec<bool> {
+/// The thinning window: the bounding box of known cells plus [`MARGIN`], `(x0, y0, x1, y1)`
+/// inclusive; `None` when nothing is known.
+fn thinning_window(partial: &Grid<Cell>) -> Option<(usize, usize, usize, usize)> {
     let (w, h) = (partial.width(), partial.height());
-    // The bounding box of known cells, row by row.
     let (mut x0, mut y0, mut x1, mut y1) = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
     for (y, row) in partial.cells().chunks_exact(w.max(1)).enumerate() {
         if let (Some(first), Some(last)) = (
@@ -90,17 +94,19 @@ fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -
             y1 = y1.max(y as i64);
         }
     }
-    let mut skeleton = vec![false; w * h];
-    if x0 > x1 {
-        return skeleton;
-    }
-    let (x0, y0) = ((x0 - MARGIN).max(0) as usize, (y0 - MARGIN).max(0) as usize);
-    let (x1, y1) = (
-        (x1 + MARGIN).min(w as i64 - 1) as usize,
-        (y1 + MARGIN).min(h as i64 - 1) as usize,
-    );
-    let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
-    let mut is_frontier = vec![false; w * h];
+    (x0 <= x1).then(|| {
+        (
+            (x0 - MARGIN).max(0) as usize,
+            (y0 - MARGIN).max(0) as usize,
+            (x1 + MARGIN).min(w as i64 - 1) as usize,
+            (y1 + MARGIN).min(h as i64 - 1) as usize,
+        )
+    })
+}
+
+/// Step 1's obstacles: `is_frontier` (all false on entry, `w × h`) marks every frontier cell but
+/// the subgoals' openings.
+fn mark_frontier(is_frontier: &mut [bool], subgoals: &[Subgoal], frontier: &[usize]) {
     for &c in frontier {
         if c < is_frontier.len() {
             is_frontier[c] = true;
@@ -111,6 +117,22 @@ fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -
             is_frontier[s.cell] = false; // the opening
         }
     }
+}
+
+/// Steps 1–3's pixels: the thinned mask restricted to observed free space, ascending;
+/// `is_frontier` (all false, `w × h`) is left so.
+fn skeleton_of(
+    partial: &Grid<Cell>,
+    subgoals: &[Subgoal],
+    frontier: &[usize],
+    is_frontier: &mut [bool],
+) -> Vec<usize> {
+    let w = partial.width();
+    let Some((x0, y0, x1, y1)) = thinning_window(partial) else {
+        return Vec::new();
+    };
+    let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
+    mark_frontier(is_frontier, subgoals, frontier);
     let mut mask = vec![false; ww * wh];
     for y in 0..wh {
         for x in 0..ww {
@@ -118,14 +140,51 @@ fn skeleton_of(partial: &Grid<Cell>, subgoals: &[Subgoal], frontier: &[usize]) -
             mask[y * ww + x] = partial[i] != Cell::Wall && !is_frontier[i];
         }
     }
+    for &c in frontier {
+        if let Some(f) = is_frontier.get_mut(c) {
+            *f = false;
+        }
+    }
     skeleton::thin(&mut mask, ww, wh);
+    let mut pixels = Vec::new();
     for y in 0..wh {
         for x in 0..ww {
             let i = (y + y0) * w + x + x0;
-            skeleton[i] = mask[y * ww + x] && partial[i].is_free();
+            if mask[y * ww + x] && partial[i].is_free() {
+                pixels.push(i);
+            }
         }
     }
-    skeleton
+    pixels
+}
+
+/// Per-cell marks of step 3 over the skeleton pixels, all clear between uses.
+#[derive(Debug, Default)]
+pub(super) struct PixelScratch {
+    is_frontier: Vec<bool>,
+    pub(super) on: Vec<bool>,
+    pub(super) node_of: Vec<usize>,
+    pub(super) visited: Vec<bool>,
+}
+
+impl PixelScratch {
+    fn fit(&mut self, n: usize) {
+        if self.on.len() != n {
+            self.is_frontier = vec![false; n];
+            self.on = vec![false; n];
+            self.node_of = vec![usize::MAX; n];
+            self.visited = vec![false; n];
+        }
+    }
+
+    /// Clears the marks, which step 3 sets only on `pixels`.
+    fn clear(&mut self, pixels: &[usize]) {
+        for &p in pixels {
+            self.on[p] = false;
+            self.node_of[p] = usize::MAX;
+            self.visited[p] = false;
+        }
+    }
 }
 
 /// A graph under construction over the map it is built from.
@@ -207,11 +266,18 @@ impl Builder<'_> {
         }
     }
 
-    /// Step 3: structural nodes and skeleton edges.
-    fn structural(&mut self, skeleton: &[bool]) {
-        let n = skeleton.len();
-        let mut node_of = vec![usize::MAX; n];
-        let pixels: Vec<usize> = (0..n).filter(|&i| skeleton[i]).collect();
+    /// Step 3: structural nodes and skeleton edges from the skeleton `pixels` (ascending).
+    fn structural(&mut self, pixels: &[usize], scratch: &mut PixelScratch) {
+        for &p in pixels {
+            scratch.on[p] = true;
+        }
+        let PixelScratch {
+            on: skeleton,
+            node_of,
+            visited,
+            ..
+        } = scratch;
+        let skeleton: &[bool] = skeleton;
         // Branches meeting at a pixel: 0→1 transitions around its 8-neighbourhood (the crossing
         // number), which unlike a neighbour count is not fooled by staircase corners.
         let degree: Vec<usize> = pixels
@@ -249,8 +315,7 @@ impl Builder<'_> {
                 node_of[p] = self.add_node(self.partial.center(p), NodeKind::Structural, None);
             }
         }
-        let mut visited = vec![false; n];
-        let trace_from = |builder: &mut Self, node_of: &mut Vec<usize>, visited: &mut Vec<bool>| {
+        let trace_from = |builder: &mut Self, node_of: &mut [usize], visited: &mut [bool]| {
             let node_pixels: Vec<usize> = pixels
                 .iter()
                 .copied()
@@ -265,13 +330,13 @@ impl Builder<'_> {
                 }
             }
         };
-        trace_from(self, &mut node_of, &mut visited);
+        trace_from(self, node_of, visited);
         // Loops without any node: give each one a node and trace it.
-        for &p in &pixels {
+        for &p in pixels {
             if node_of[p] == usize::MAX && !visited[p] {
                 node_of[p] = self.add_node(self.partial.center(p), NodeKind::Structural, None);
                 visited[p] = true;
-                trace_from(self, &mut node_of, &mut visited);
+                trace_from(self, node_of, visited);
             }
         }
     }

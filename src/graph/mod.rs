@@ -29,6 +29,7 @@ mod features;
 mod pruning;
 pub mod skeleton;
 
+use building::PixelScratch;
 pub use features::class_one_hot;
 
 use crate::env::{Cell, SemanticClass};
@@ -142,37 +143,71 @@ pub fn build_with_frontier(
     frontier: &[usize],
 ) -> Graph {
     // Goal distances searched only until every node is settled (exact there, as a full field).
-    building::build_from_parts(partial, subgoals, goal, frontier, |goal_cell, targets| {
-        let mut mapper = DistanceMapper::new();
-        let field = mapper.distance_field_until(
-            partial.width(),
-            partial.height(),
-            |i| partial[i] != Cell::Wall,
-            &[goal_cell],
-            targets,
-        );
-        targets.iter().map(|&t| field[t]).collect()
-    })
+    building::build_from_parts(
+        partial,
+        subgoals,
+        goal,
+        frontier,
+        &mut PixelScratch::default(),
+        |goal_cell, targets| {
+            let mut mapper = DistanceMapper::new();
+            let field = mapper.distance_field_until(
+                partial.width(),
+                partial.height(),
+                |i| partial[i] != Cell::Wall,
+                &[goal_cell],
+                targets,
+            );
+            targets.iter().map(|&t| field[t]).collect()
+        },
+    )
 }
 
-/// [`build_with_frontier`] for a robot's successive maps: `goal_field` keeps the goal-distance
-/// field between calls and only repairs it where new walls cut paths. Same graph.
+/// What [`build_reusing`] keeps from one of a robot's maps to the next.
+#[derive(Debug, Default)]
+pub struct KeptGraph {
+    /// The goal-distance field, repaired where new walls cut paths.
+    goal_field: IncrementalField,
+    /// Per-cell scratch of the skeleton's nodes and branches, cleared after each build.
+    scratch: PixelScratch,
+}
+
+impl KeptGraph {
+    /// Nothing kept yet: the first build computes everything.
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+/// [`build_with_frontier`] for a robot's successive maps: `kept` keeps the goal-distance field
+/// between calls (repaired where new walls cut paths) and per-cell scratch. Same graph.
 pub fn build_reusing(
     partial: &Grid<Cell>,
     subgoals: &[Subgoal],
     goal: Vec2,
     frontier: &[usize],
-    goal_field: &mut IncrementalField,
+    kept: &mut KeptGraph,
 ) -> Graph {
-    building::build_from_parts(partial, subgoals, goal, frontier, |goal_cell, targets| {
-        let field = goal_field.field(
-            partial.width(),
-            partial.height(),
-            |i| partial[i] != Cell::Wall,
-            goal_cell,
-        );
-        targets.iter().map(|&t| field[t]).collect()
-    })
+    let KeptGraph {
+        goal_field,
+        scratch,
+    } = kept;
+    building::build_from_parts(
+        partial,
+        subgoals,
+        goal,
+        frontier,
+        scratch,
+        |goal_cell, targets| {
+            let field = goal_field.field(
+                partial.width(),
+                partial.height(),
+                |i| partial[i] != Cell::Wall,
+                goal_cell,
+            );
+            targets.iter().map(|&t| field[t]).collect()
+        },
+    )
 }
 
 /// The subgoals and graph of an observation, for callers without an LSP planner (data
@@ -427,9 +462,10 @@ mod tests {
     }
 
     #[test]
-    fn a_kept_goal_field_gives_the_graphs_a_fresh_search_gives() {
+    fn a_kept_goal_field_and_scratch_give_the_graphs_a_fresh_build_gives() {
         // Along whole trials the map gains walls every few steps (and the goal cell may be
-        // revealed as free): the repaired goal field must give every graph a fresh one gives.
+        // revealed as free): the repaired goal field and kept scratch must give every graph a
+        // fresh build gives.
         use crate::plan::PlannerKind;
         use crate::sim::SimConfig;
         use crate::trial::Trial;
@@ -438,7 +474,7 @@ mod tests {
             let goal = world.goal;
             let mut trial =
                 Trial::new(world, PlannerKind::Optimistic, SimConfig::default()).unwrap();
-            let mut kept = IncrementalField::new();
+            let mut kept = KeptGraph::new();
             let mut steps = 0;
             while !trial.stats().done {
                 let partial = &trial.partial().grid;

@@ -78,6 +78,12 @@ impl Inflation {
 
     /// Marks the disc around the obstacle at `cell` (row-major) as blocked.
     pub fn add_obstacle(&mut self, cell: usize) {
+        self.add_obstacle_reporting(cell, |_| {});
+    }
+
+    /// [`add_obstacle`](Self::add_obstacle), telling `newly_blocked` each cell it blocks that
+    /// was not blocked before.
+    pub fn add_obstacle_reporting(&mut self, cell: usize, mut newly_blocked: impl FnMut(usize)) {
         if cell >= self.blocked.len() {
             return;
         }
@@ -85,7 +91,11 @@ impl Inflation {
         for &(dx, dy) in &self.offsets {
             let (nx, ny) = (x + dx, y + dy);
             if nx >= 0 && ny >= 0 && (nx as usize) < self.width && (ny as usize) < self.height {
-                self.blocked[ny as usize * self.width + nx as usize] = true;
+                let i = ny as usize * self.width + nx as usize;
+                if !self.blocked[i] {
+                    self.blocked[i] = true;
+                    newly_blocked(i);
+                }
             }
         }
     }

@@ -77,9 +77,8 @@ pub struct LspPlanner {
     estimator: Box<dyn SubgoalEstimator>,
     tracker: SubgoalTracker,
     frontier: FrontierSet,
+    /// Known free cells the robot fits in, and how many times the mask has changed.
     known: Vec<bool>,
-    /// The known mask of the previous plan, and how many times the mask has changed.
-    previous_known: Vec<bool>,
     known_version: u64,
     between_cache: Option<BetweenCache>,
     target_mask: Vec<bool>,
@@ -117,7 +116,6 @@ impl LspPlanner {
             tracker: SubgoalTracker::new(),
             frontier: FrontierSet::new(),
             known: Vec::new(),
-            previous_known: Vec::new(),
             known_version: 0,
             between_cache: None,
             target_mask: Vec::new(),
@@ -217,25 +215,40 @@ impl Planner for LspPlanner {
 
 impl LspPlanner {
     /// Updates the inflated obstacles and the mask of known space the robot may drive through.
+    /// A partial map only gains cells, so only the newly revealed free cells can join the mask
+    /// and only cells the new walls' discs block can leave it.
     fn observe(&mut self, observation: &Observation) {
-        // Walls are only ever added to a partial map, so inflation can grow incrementally.
-        for cell in observation.partial.revealed_walls() {
-            self.inflation.add_obstacle(cell);
-        }
-        let blocked = self.inflation.blocked();
-        self.known.clear();
-        self.known.extend(
-            observation
-                .partial
-                .grid
-                .cells()
+        let partial = &observation.partial;
+        let cells = partial.grid.cells();
+        let mut changed = false;
+        if self.known.len() != cells.len() {
+            for cell in partial.revealed_walls() {
+                self.inflation.add_obstacle(cell);
+            }
+            let blocked = self.inflation.blocked();
+            self.known = cells
                 .iter()
                 .zip(blocked)
-                .map(|(c, &b)| c.is_free() && !b),
-        );
-        if self.known != self.previous_known {
+                .map(|(c, &b)| c.is_free() && !b)
+                .collect();
+            changed = true;
+        } else {
+            let known = &mut self.known;
+            for cell in partial.revealed_walls() {
+                self.inflation.add_obstacle_reporting(cell, |b| {
+                    changed |= known[b];
+                    known[b] = false;
+                });
+            }
+            for &cell in &partial.newly_revealed {
+                if cells[cell].is_free() && !self.inflation.is_blocked(cell) && !known[cell] {
+                    known[cell] = true;
+                    changed = true;
+                }
+            }
+        }
+        if changed {
             self.known_version += 1;
-            self.previous_known.clone_from(&self.known);
         }
         self.view.clear();
     }
@@ -612,6 +625,62 @@ mod tests {
             !last.serves(2, &[10, 20, 30], 20, 630),
             "another passable set"
         );
+    }
+
+    #[test]
+    fn the_kept_known_mask_is_the_one_computed_afresh_along_whole_trials() {
+        // The mask is updated only at newly revealed cells and at the cells new walls block; it
+        // must equal the mask built from the whole partial map, and its version must change
+        // exactly when it does.
+        use crate::env::EnvKind;
+        use crate::estimate::ConstantEstimator;
+        use crate::grid::inflate::Inflation;
+        use crate::plan::PlannerKind;
+        use crate::trial::Trial;
+        for (world, kind) in [
+            (crate::env::hallway::generate(3), EnvKind::ParallelHallway),
+            (
+                crate::env::university::generate(1).unwrap(),
+                EnvKind::University,
+            ),
+        ] {
+            let config = kind.sim_config();
+            let neutral = SubgoalProperties {
+                ps: 0.5,
+                rs: 0.0,
+                re: 0.0,
+            };
+            let mut planner =
+                LspPlanner::new("lsp", &world, &config, Box::new(ConstantEstimator(neutral)));
+            let radius = config.inflation_m / world.resolution;
+            let mut trial = Trial::new(world, PlannerKind::Optimistic, config).unwrap();
+            let (mut steps, mut previous) = (0, Vec::new());
+            while !trial.stats().done && steps < 300 {
+                let partial = trial.partial();
+                let version = planner.known_version;
+                planner.observe(&Observation {
+                    partial,
+                    robot: trial.pose(),
+                    goal: trial.world().goal,
+                    resolution: trial.world().resolution,
+                });
+                let (w, h) = (partial.grid.width(), partial.grid.height());
+                let inflation = Inflation::of(w, h, radius, |i| partial.grid[i] == Cell::Wall);
+                let afresh: Vec<bool> = (0..w * h)
+                    .map(|i| partial.grid[i].is_free() && !inflation.is_blocked(i))
+                    .collect();
+                assert!(planner.known == afresh, "step {steps}");
+                assert_eq!(
+                    planner.known_version != version,
+                    afresh != previous,
+                    "step {steps}"
+                );
+                previous = afresh;
+                trial.step();
+                steps += 1;
+            }
+            assert!(steps >= 40, "a real trial: {steps} steps");
+        }
     }
 
     #[test]
