@@ -37,8 +37,13 @@ pub const MOVES: [(i64, i64, u32); 8] = [
 #[derive(Clone, Debug, Default)]
 pub struct DistanceMapper {
     distance: Vec<u32>,
+    /// The cells the last search gave a distance: all others are [`UNREACHABLE`], so the next
+    /// search on a grid of the same size resets only these.
+    reached: Vec<u32>,
     buckets: Vec<Vec<u32>>,
     is_target: Vec<bool>,
+    /// The cells flagged in `is_target` (cleared when a search settles them).
+    targets: Vec<usize>,
 }
 
 impl DistanceMapper {
@@ -113,12 +118,13 @@ impl DistanceMapper {
         sources: &[usize],
         targets: &[usize],
     ) -> &[u32] {
-        self.is_target.clear();
+        self.clear_targets();
         self.is_target.resize(width * height, false);
         let mut remaining = 0;
         for &t in targets {
             if t < self.is_target.len() && !self.is_target[t] {
                 self.is_target[t] = true;
+                self.targets.push(t);
                 remaining += 1;
             }
         }
@@ -144,8 +150,26 @@ impl DistanceMapper {
         sources: &[usize],
         limit: u32,
     ) {
-        self.is_target.clear();
+        self.clear_targets();
         self.run_until(width, height, passable, sources, limit, usize::MAX);
+    }
+
+    /// Unflags the last search's targets.
+    fn clear_targets(&mut self) {
+        for t in self.targets.drain(..) {
+            if let Some(flag) = self.is_target.get_mut(t) {
+                *flag = false;
+            }
+        }
+    }
+
+    /// Sets `cell`'s distance, remembering it for the next reset.
+    #[inline]
+    fn reach(&mut self, cell: usize, distance: u32) {
+        if self.distance[cell] == UNREACHABLE {
+            self.reached.push(cell as u32);
+        }
+        self.distance[cell] = distance;
     }
 
     /// Dijkstra; stops early once `targets_left` cells flagged in `is_target` are settled.
@@ -159,8 +183,15 @@ impl DistanceMapper {
         mut targets_left: usize,
     ) {
         let n = width * height;
-        self.distance.clear();
-        self.distance.resize(n, UNREACHABLE);
+        if self.distance.len() == n {
+            for &c in &self.reached {
+                self.distance[c as usize] = UNREACHABLE;
+            }
+        } else {
+            self.distance.clear();
+            self.distance.resize(n, UNREACHABLE);
+        }
+        self.reached.clear();
         if self.buckets.len() != BUCKETS {
             self.buckets = vec![Vec::new(); BUCKETS];
         }
@@ -170,7 +201,7 @@ impl DistanceMapper {
         let mut queued = 0usize;
         for &s in sources {
             if s < n && self.distance[s] != 0 {
-                self.distance[s] = 0;
+                self.reach(s, 0);
                 self.buckets[0].push(s as u32);
                 queued += 1;
             }
@@ -201,7 +232,7 @@ impl DistanceMapper {
                     let candidate = current + STRAIGHT;
                     for (next, is_open) in straight.into_iter().zip(open) {
                         if is_open && candidate < self.distance[next] && candidate <= limit {
-                            self.distance[next] = candidate;
+                            self.reach(next, candidate);
                             self.buckets[candidate as usize % BUCKETS].push(next as u32);
                             queued += 1;
                         }
@@ -221,7 +252,7 @@ impl DistanceMapper {
                             && candidate <= limit
                             && passable(next)
                         {
-                            self.distance[next] = candidate;
+                            self.reach(next, candidate);
                             self.buckets[candidate as usize % BUCKETS].push(next as u32);
                             queued += 1;
                         }
@@ -246,7 +277,7 @@ impl DistanceMapper {
                     }
                     let candidate = current + cost;
                     if candidate < self.distance[next] && candidate <= limit {
-                        self.distance[next] = candidate;
+                        self.reach(next, candidate);
                         self.buckets[candidate as usize % BUCKETS].push(next as u32);
                         queued += 1;
                     }
