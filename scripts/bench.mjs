@@ -1,6 +1,7 @@
 // Native vs wasm on the same seeds: `npm run bench -- [--env E] [--planner P] [--seeds A..B]`.
 // Runs `lsp-gnn bench --json` (release build) and the wasm `bench` under Node (pkg-node), then
-// prints both per-stage medians / p90s and the wasm / native ratio.
+// prints both per-stage medians / p90s and the wasm / native ratio. With `--floor F` (names or
+// any `--floor` selection, e.g. `all`): one row per university floor, per-step totals.
 import { execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
 import { parseArgs } from 'node:util';
@@ -10,6 +11,7 @@ const { values } = parseArgs({
     env: { type: 'string', default: 'hallway' },
     planner: { type: 'string', default: 'lsp-gnn' },
     seeds: { type: 'string', default: '0..5' },
+    floor: { type: 'string' },
     json: { type: 'boolean', default: false },
   },
 });
@@ -17,26 +19,57 @@ const match = /^(\d+)\.\.(\d+)$/.exec(values.seeds);
 if (!match) throw new Error(`--seeds ${values.seeds}: expected A..B`);
 const [a, b] = [Number(match[1]), Number(match[2])];
 
-const nativeOut = execFileSync(
-  'cargo',
-  [
-    'run',
-    '--release',
-    '--quiet',
-    '--',
-    'bench',
-    '--env',
-    values.env,
-    '--planner',
-    values.planner,
-    '--seeds',
-    values.seeds,
-    '--json',
-  ],
-  { encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] },
-);
-const native = JSON.parse(nativeOut);
 const lsp = createRequire(import.meta.url)('../pkg-node/lsp_gnn.js');
+const nativeBench = (...args) =>
+  JSON.parse(
+    execFileSync(
+      'cargo',
+      [
+        'run',
+        '--release',
+        '--quiet',
+        '--',
+        'bench',
+        '--planner',
+        values.planner,
+        '--seeds',
+        values.seeds,
+        '--json',
+        ...args,
+      ],
+      { encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] },
+    ),
+  );
+
+if (values.floor) {
+  const rows = nativeBench('--env', 'university', '--floor', values.floor, '--per-floor').floors.map((native) => {
+    const wasm = lsp.bench('university', values.planner, a, b, native.env);
+    if (native.steps !== wasm.steps)
+      throw new Error(`${native.env}: native took ${native.steps} steps, wasm ${wasm.steps}: the runs differ`);
+    return {
+      floor: native.env,
+      grid_cells: native.grid_cells,
+      steps: native.steps,
+      native: native.stages.total,
+      wasm: wasm.stages.total,
+    };
+  });
+  if (values.json) {
+    console.log(JSON.stringify({ planner: values.planner, seeds: [a, b], floors: rows }));
+  } else {
+    console.log(`${values.planner}, seeds ${values.seeds} per floor; per-step total, ms`);
+    console.log('floor            cells  steps   native med/p90    wasm med/p90   wasm/native');
+    for (const r of rows) {
+      const ratio = (r.wasm.median_ms / r.native.median_ms).toFixed(2);
+      console.log(
+        `${r.floor.padEnd(12)} ${r.grid_cells.toFixed(0).padStart(9)} ${String(r.steps).padStart(6)} ${r.native.median_ms.toFixed(2).padStart(8)} / ${r.native.p90_ms.toFixed(2).padStart(6)} ${r.wasm.median_ms.toFixed(2).padStart(7)} / ${r.wasm.p90_ms.toFixed(2).padStart(6)}   ${ratio}`,
+      );
+    }
+  }
+  process.exit(0);
+}
+
+const native = nativeBench('--env', values.env);
 const wasm = lsp.bench(values.env, values.planner, a, b);
 wasm.memory_bytes = lsp.memoryBytes();
 

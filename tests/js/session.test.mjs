@@ -132,12 +132,15 @@ test('bench times every planning step in wasm, stage by stage', () => {
   assert.equal(report.planner, 'known');
   // Every step but the last move onto the goal plans; the fixture has the native step counts.
   let steps = 0;
+  let cells = 0;
   for (const seed of [0, 1]) {
     const s = new lsp.Session('jintersection', seed, 'known', undefined);
+    cells += (s.width * s.height) / 2;
     steps += s.run(undefined).steps - 1;
     s.free();
   }
   assert.equal(report.steps, steps);
+  assert.equal(report.grid_cells, cells);
   assert.deepEqual(Object.keys(report.stages).sort(), [
     'frontiers',
     'graph',
@@ -153,6 +156,18 @@ test('bench times every planning step in wasm, stage by stage', () => {
   assert.ok(report.stages.total.max_ms > 0 && report.trials_per_s > 0);
   assert.throws(() => lsp.bench('jintersection', 'known', 3, 3), /empty/);
   assert.throws(() => lsp.bench('maze', 'known', 0, 1), /unknown environment/);
+});
+
+test('bench on one named floor times trials on that floor only', () => {
+  const report = lsp.bench('university', 'known', 0, 2, 'mit-54-16');
+  assert.equal(report.env, 'MIT-54-16');
+  // Every seed draws its start and goal on the named floor, so every trial has that grid.
+  const robot = lsp.robotConfig('university');
+  const info = lsp.mapInfo(lsp.floorWorldMap('MIT-54-16', 0), robot.inflation_m);
+  assert.ok(report.steps > 0);
+  assert.equal(report.grid_cells, info.width * info.height);
+  assert.throws(() => lsp.bench('university', 'known', 0, 1, 'NOPE-1'), /no floor named "NOPE-1"/);
+  assert.throws(() => lsp.bench('hallway', 'known', 0, 1, 'MIT-54-16'), /university floor/);
 });
 
 test('university floors run in wasm with their own robot', () => {
