@@ -146,6 +146,57 @@ fn bench_json_times_every_planning_step() {
     }
     assert!(stages["total"]["max_ms"].as_f64().unwrap() > 0.0);
     assert!(report["trials_per_s"].as_f64().unwrap() > 0.0);
+    let world = lsp_gnn::env::jintersection::generate(3);
+    assert_eq!(
+        report["grid_cells"].as_f64(),
+        Some((world.grid.width() * world.grid.height()) as f64)
+    );
+}
+
+#[test]
+fn bench_per_floor_times_each_floor_on_its_own() {
+    let dir = std::env::temp_dir().join(format!("lsp-gnn-per-floor-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("scaling.svg");
+    let floors = ["MIT-54-16", "MIT-W11-1"];
+    let out = cli(&[
+        "bench",
+        "--floor",
+        &floors.join(","),
+        "--per-floor",
+        "--planner",
+        "known",
+        "--seeds",
+        "0..1",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    let rows = report["floors"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for (row, name) in rows.iter().zip(floors) {
+        assert_eq!(row["env"], name);
+        // Each row's trials are on its own floor: its grid, the same seed drawn there.
+        let world = lsp_gnn::env::university::generate_on(&[name], 0).unwrap();
+        let cells = (world.grid.width() * world.grid.height()) as f64;
+        assert_eq!(row["grid_cells"].as_f64(), Some(cells), "{name}");
+        assert!(row["steps"].as_u64().unwrap() > 0);
+    }
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(picture.matches("<title>").count(), 2);
+    assert!(picture.contains("<title>MIT-W11-1: "));
+    std::fs::remove_dir_all(&dir).ok();
+    // Without floors there is nothing to time floor by floor.
+    let out = cli(&["bench", "--per-floor"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--floor"));
 }
 
 #[test]

@@ -183,7 +183,8 @@ impl DistanceMapper {
         mut targets_left: usize,
     ) {
         let n = width * height;
-        if self.distance.len() == n {
+        // Scattered resets beat a fill while the last search reached a small part of the grid.
+        if self.distance.len() == n && self.reached.len() < n / 4 {
             for &c in &self.reached {
                 self.distance[c as usize] = UNREACHABLE;
             }
