@@ -11,6 +11,17 @@ fn cli(args: &[&str]) -> std::process::Output {
         .expect("the CLI runs")
 }
 
+/// Runs the CLI, checks it succeeded, and parses its stdout as one JSON object.
+fn cli_json(args: &[&str]) -> serde_json::Value {
+    let out = cli(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
 #[test]
 fn eval_json_has_the_documented_shape() {
     let out = cli(&[
@@ -84,7 +95,7 @@ fn eval_shards_partition_the_seeds() {
 
 #[test]
 fn bench_json_times_every_planning_step() {
-    let out = cli(&[
+    let report = cli_json(&[
         "bench",
         "--env",
         "jintersection",
@@ -94,13 +105,6 @@ fn bench_json_times_every_planning_step() {
         "3..5",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value =
-        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
     assert_eq!(
         (report["env"].as_str(), report["planner"].as_str()),
         (Some("jintersection"), Some("lsp-oracle"))
@@ -159,7 +163,7 @@ fn bench_per_floor_times_each_floor_on_its_own() {
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("scaling.svg");
     let floors = ["MIT-54-16", "MIT-W11-1"];
-    let out = cli(&[
+    let report = cli_json(&[
         "bench",
         "--floor",
         &floors.join(","),
@@ -172,13 +176,6 @@ fn bench_per_floor_times_each_floor_on_its_own() {
         svg.to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value =
-        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
     let rows = report["floors"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
     for (row, name) in rows.iter().zip(floors) {
@@ -651,7 +648,7 @@ fn bad_platt_scaling_is_an_error_naming_the_flag() {
 
 #[test]
 fn calibration_json_scores_the_oracle_as_exact() {
-    let out = cli(&[
+    let report = cli_json(&[
         "calibration",
         "--env",
         "jintersection",
@@ -661,13 +658,6 @@ fn calibration_json_scores_the_oracle_as_exact() {
         "0..3",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value =
-        serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
     assert_eq!(report["trials"], 3);
     assert_eq!(report["successes"], 3);
     assert!(report["predictions"].as_u64().unwrap() > 0);
