@@ -188,6 +188,20 @@ impl Trial {
     pub fn subgoals(&self) -> &[crate::plan::SubgoalView] {
         self.planner.subgoals()
     }
+    /// Why the planner chose its last target (LSP planners; none for the others).
+    pub fn explanation(&self) -> Option<crate::plan::Explanation> {
+        self.planner.explanation()
+    }
+
+    /// Has `estimator` predict the same subgoals beside the planner's own from the next step
+    /// on ([`crate::plan::SubgoalView::second_opinion`]); an error for planners without subgoals.
+    pub fn set_second_opinion(
+        &mut self,
+        estimator: Box<dyn crate::estimate::SubgoalEstimator>,
+    ) -> Result<(), String> {
+        self.planner.set_second_opinion(estimator)
+    }
+
     /// The planner's name.
     pub fn planner_name(&self) -> &'static str {
         self.planner.name()

@@ -10,9 +10,11 @@
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
 
-use super::ordering::{best_ordering, best_ordering_from, OrderingProblem};
+use super::ordering::{best_ordering, best_ordering_from, expected_cost, OrderingProblem};
 use super::route::route;
-use super::{Observation, Plan, PlanError, Planner, SubgoalView};
+use super::{
+    Alternative, ChoiceReason, Explanation, Observation, Plan, PlanError, Planner, SubgoalView,
+};
 use crate::env::{Cell, World};
 use crate::estimate::{validate, EstimatorInput, SubgoalEstimator, SubgoalProperties};
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
@@ -63,6 +65,17 @@ impl RouteField {
     }
 }
 
+/// The last step's ordering problem and choice, kept so that [`Planner::explanation`] can
+/// search the alternatives only when asked.
+#[derive(Debug)]
+struct LastChoice {
+    problem: OrderingProblem,
+    /// Subgoal id of each problem index.
+    ids: Vec<u32>,
+    order: Vec<usize>,
+    reason: ChoiceReason,
+}
+
 impl BetweenCache {
     /// The stored distances, if they were computed for `targets` on mask `known_version`.
     fn lookup(&self, known_version: u64, targets: &[usize]) -> Option<&[f64]> {
@@ -98,6 +111,8 @@ pub struct LspPlanner {
     switch_margin: f64,
     times: StageTimes,
     last_estimate_error: Option<String>,
+    last_choice: Option<LastChoice>,
+    second_opinion: Option<Box<dyn SubgoalEstimator>>,
 }
 
 impl LspPlanner {
@@ -135,6 +150,8 @@ impl LspPlanner {
             switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
             times: StageTimes::default(),
             last_estimate_error: None,
+            last_choice: None,
+            second_opinion: None,
         }
     }
 
@@ -162,6 +179,42 @@ impl Planner for LspPlanner {
 
     fn subgoals(&self) -> &[SubgoalView] {
         &self.view
+    }
+
+    fn explanation(&self) -> Option<Explanation> {
+        let last = self.last_choice.as_ref()?;
+        let ids = |order: &[usize]| order.iter().map(|&k| last.ids[k]).collect::<Vec<u32>>();
+        let mut alternatives: Vec<Alternative> = (0..last.problem.len())
+            .map(|first| {
+                let (cost, order) = best_ordering_from(&last.problem, first);
+                Alternative {
+                    first: last.ids[first],
+                    expected_cost: cost,
+                    order: if order.is_empty() {
+                        vec![last.ids[first]]
+                    } else {
+                        ids(&order)
+                    },
+                }
+            })
+            .collect();
+        alternatives.sort_by(|a, b| {
+            a.expected_cost
+                .total_cmp(&b.expected_cost)
+                .then(a.first.cmp(&b.first))
+        });
+        Some(Explanation {
+            order: ids(&last.order),
+            expected_cost: expected_cost(&last.problem, &last.order),
+            reason: last.reason,
+            switch_margin: self.switch_margin,
+            alternatives,
+        })
+    }
+
+    fn set_second_opinion(&mut self, estimator: Box<dyn SubgoalEstimator>) -> Result<(), String> {
+        self.second_opinion = Some(estimator);
+        Ok(())
     }
 
     fn stage_times(&self) -> StageTimes {
@@ -204,10 +257,17 @@ impl Planner for LspPlanner {
             between: self.distances_between(&targets, robot_in_mask),
             properties: hopeful(chosen.iter().map(|&i| properties[i]).collect()),
         };
-        let order = self.order(&problem, &subgoals, &chosen, observation);
+        let (order, reason) = self.order(&problem, &subgoals, &chosen, observation);
         self.previous_target = Some(subgoals[chosen[order[0]]].id);
         self.show(&subgoals, &properties, &chosen, &order);
         clock.lap_into(&mut self.times, Stage::Ordering);
+        self.ask_second_opinion(observation, &subgoals);
+        self.last_choice = Some(LastChoice {
+            ids: chosen.iter().map(|&i| subgoals[i].id).collect(),
+            problem,
+            order: order.clone(),
+            reason,
+        });
 
         self.route_towards(observation, &targets, order[0], robot, robot_in_mask)
     }
@@ -251,6 +311,7 @@ impl LspPlanner {
             self.known_version += 1;
         }
         self.view.clear();
+        self.last_choice = None;
     }
 
     /// The route to the goal when it lies in known space and the robot can reach it.
@@ -434,12 +495,14 @@ impl LspPlanner {
         subgoals: &[Subgoal],
         chosen: &[usize],
         observation: &Observation,
-    ) -> Vec<usize> {
+    ) -> (Vec<usize>, ChoiceReason) {
         let (best_cost, mut order) = best_ordering(problem);
+        let mut reason = ChoiceReason::Cheapest;
         if order.is_empty() {
             // No ordering of finite cost (a subgoal cut off from the others): nearest first.
             order = (0..chosen.len()).collect();
             order.sort_by(|&a, &b| problem.robot_distance[a].total_cmp(&problem.robot_distance[b]));
+            reason = ChoiceReason::NearestFallback;
         }
         let previous = self
             .previous_target
@@ -452,10 +515,40 @@ impl LspPlanner {
                     && (nothing_new || stay_cost <= best_cost + self.switch_margin)
                 {
                     order = stay_order;
+                    reason = if nothing_new {
+                        ChoiceReason::KeptNothingNew
+                    } else {
+                        ChoiceReason::KeptWithinMargin
+                    };
                 }
             }
         }
-        order
+        (order, reason)
+    }
+
+    /// The second estimator's properties for this step's subgoals, put beside the planner's own
+    /// in the view; a failed or unusable answer leaves them out.
+    fn ask_second_opinion(&mut self, observation: &Observation, subgoals: &[Subgoal]) {
+        let Some(estimator) = self.second_opinion.as_mut() else {
+            return;
+        };
+        let input = EstimatorInput {
+            partial: &observation.partial.grid,
+            robot: observation.robot,
+            goal: observation.goal,
+            subgoals,
+            resolution: observation.resolution,
+            frontier: Some(self.frontier.cells()),
+        };
+        let name = estimator.name();
+        if let Ok(second) = estimator
+            .estimate(&input)
+            .and_then(|e| validate(name, subgoals, e))
+        {
+            for (view, p) in self.view.iter_mut().zip(second) {
+                view.second_opinion = Some(p);
+            }
+        }
     }
 
     /// What the page and `explain` show: every subgoal with its properties and its rank in the
@@ -476,6 +569,7 @@ impl LspPlanner {
                 subgoal: s.clone(),
                 properties: properties[k],
                 order: rank,
+                second_opinion: None,
             });
         }
     }
@@ -681,6 +775,118 @@ mod tests {
             }
             assert!(steps >= 40, "a real trial: {steps} steps");
         }
+    }
+
+    /// The cheapest order starting with `first` by trying every permutation.
+    fn brute_force_from(problem: &OrderingProblem, first: usize) -> f64 {
+        fn permute(p: &OrderingProblem, order: &mut Vec<usize>, k: usize, best: &mut f64) {
+            if k == order.len() {
+                *best = best.min(expected_cost(p, order));
+                return;
+            }
+            for i in k..order.len() {
+                order.swap(k, i);
+                permute(p, order, k + 1, best);
+                order.swap(k, i);
+            }
+        }
+        let mut order: Vec<usize> = std::iter::once(first)
+            .chain((0..problem.len()).filter(|&i| i != first))
+            .collect();
+        let mut best = f64::INFINITY;
+        permute(problem, &mut order, 1, &mut best);
+        best
+    }
+
+    #[test]
+    fn the_explanation_gives_every_first_choice_its_true_best_cost_along_a_trial() {
+        // Random estimates make the orders non-trivial; the planner plans on the observations of
+        // a trial that Optimistic drives. Each alternative's cost must be the brute-force best
+        // over the orders that start there, the chosen order's cost Eq. 2 of that order, and the
+        // reason must agree with the numbers.
+        use crate::env::EnvKind;
+        use crate::estimate::{ConstantEstimator, RandomEstimator};
+        use crate::trial::Trial;
+        let world = crate::env::hallway::generate(3);
+        let config = EnvKind::ParallelHallway.sim_config();
+        let random = RandomEstimator {
+            seed: 7,
+            max_cost: 200.0,
+        };
+        let mut planner = LspPlanner::new("lsp", &world, &config, Box::new(random));
+        let second = SubgoalProperties {
+            ps: 0.25,
+            rs: 3.0,
+            re: 4.0,
+        };
+        planner
+            .set_second_opinion(Box::new(ConstantEstimator(second)))
+            .unwrap();
+        let mut trial = Trial::new(world, crate::plan::PlannerKind::Optimistic, config).unwrap();
+        let (mut explained, mut reasons) = (0, std::collections::HashSet::new());
+        while !trial.stats().done {
+            let observation = Observation {
+                partial: trial.partial(),
+                robot: trial.pose(),
+                goal: trial.world().goal,
+                resolution: trial.world().resolution,
+            };
+            planner.plan(&observation).unwrap();
+            if let Some(e) = planner.explanation() {
+                let last = planner.last_choice.as_ref().unwrap();
+                let n = last.problem.len();
+                assert_eq!(e.alternatives.len(), n);
+                let mut ids = e.order.clone();
+                ids.sort();
+                let mut searched = last.ids.clone();
+                searched.sort();
+                assert_eq!(
+                    ids, searched,
+                    "the order visits every searched subgoal once"
+                );
+                let target = planner.view.iter().find(|v| v.order == Some(0)).unwrap();
+                assert_eq!(e.order[0], target.subgoal.id);
+                for a in &e.alternatives {
+                    let k = last.ids.iter().position(|&id| id == a.first).unwrap();
+                    let brute = brute_force_from(&last.problem, k);
+                    assert!(
+                        (a.expected_cost - brute).abs() < 1e-6 * brute.max(1.0)
+                            || (a.expected_cost.is_infinite() && brute.is_infinite()),
+                        "first {}: {} against brute force {brute}",
+                        a.first,
+                        a.expected_cost
+                    );
+                    assert_eq!(a.order[0], a.first);
+                }
+                assert!(e
+                    .alternatives
+                    .windows(2)
+                    .all(|w| w[0].expected_cost <= w[1].expected_cost));
+                let best = e.alternatives[0].expected_cost;
+                match e.reason {
+                    ChoiceReason::Cheapest => {
+                        assert!((e.expected_cost - best).abs() < 1e-6 * best.max(1.0))
+                    }
+                    ChoiceReason::KeptWithinMargin => {
+                        assert!(e.expected_cost <= best + e.switch_margin + 1e-6)
+                    }
+                    ChoiceReason::KeptNothingNew => assert!(e.expected_cost >= best - 1e-6),
+                    ChoiceReason::NearestFallback => assert!(best.is_infinite()),
+                }
+                assert!(planner
+                    .view
+                    .iter()
+                    .all(|v| v.second_opinion == Some(second)));
+                reasons.insert(e.reason);
+                explained += 1;
+            }
+            trial.step();
+        }
+        assert!(explained >= 50, "{explained} explained steps");
+        assert!(
+            reasons.contains(&ChoiceReason::Cheapest) && reasons.len() >= 2,
+            "{reasons:?}"
+        );
     }
 
     #[test]

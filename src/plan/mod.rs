@@ -13,7 +13,7 @@ use crate::env::World;
 use crate::estimate::learned::{LearnedEstimator, ModelKind};
 use crate::estimate::models::embedded;
 use crate::estimate::oracle::OracleEstimator;
-use crate::estimate::SubgoalProperties;
+use crate::estimate::{SubgoalEstimator, SubgoalProperties};
 use crate::frontier::Subgoal;
 use crate::sim::{PartialMap, SimConfig};
 use crate::timing::StageTimes;
@@ -117,6 +117,50 @@ pub struct SubgoalView {
     pub properties: SubgoalProperties,
     /// Position in the best order (0 = the one the robot heads for); `None` if not searched.
     pub order: Option<usize>,
+    /// A second estimator's properties for the same subgoal at the same observation, when the
+    /// planner was given one ([`Planner::set_second_opinion`]) and it answered.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub second_opinion: Option<SubgoalProperties>,
+}
+
+/// Why the planner heads for its current target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ChoiceReason {
+    /// The order of least expected cost starts there.
+    Cheapest,
+    /// Last step's target, kept because the last step revealed nothing.
+    KeptNothingNew,
+    /// Last step's target, kept because switching would save no more than the switch margin.
+    KeptWithinMargin,
+    /// No order has a finite cost (subgoals cut off from each other): the nearest first.
+    NearestFallback,
+}
+
+/// The best order that starts with one subgoal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Alternative {
+    /// The subgoal tried first.
+    pub first: u32,
+    /// Eq. 2 for `order` (cells; infinite when no order from there is finite).
+    pub expected_cost: f64,
+    /// Subgoal ids, in visiting order.
+    pub order: Vec<u32>,
+}
+
+/// Why an LSP planner chose its target at the last step (paper Eq. 2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Explanation {
+    /// The chosen visiting order, subgoal ids (first: the target).
+    pub order: Vec<u32>,
+    /// Eq. 2 for that order, cells.
+    pub expected_cost: f64,
+    /// Why the order starts where it does.
+    pub reason: ChoiceReason,
+    /// How much expected cost a switch must save, cells.
+    pub switch_margin: f64,
+    /// For every searched subgoal, the best order that starts with it, cheapest first.
+    pub alternatives: Vec<Alternative>,
 }
 
 /// Decides where the robot goes next.
@@ -138,6 +182,20 @@ pub trait Planner: Send {
     /// model), if it could not; the plan then explored without them.
     fn estimate_error(&self) -> Option<&str> {
         None
+    }
+    /// Why the last plan chose its target (planners that order subgoals).
+    fn explanation(&self) -> Option<Explanation> {
+        None
+    }
+    /// Asks `estimator` too, at every later step, for the properties of the same subgoals
+    /// (shown beside the planner's own; the plan does not use them). Planners without
+    /// subgoal estimates refuse.
+    fn set_second_opinion(&mut self, estimator: Box<dyn SubgoalEstimator>) -> Result<(), String> {
+        drop(estimator);
+        Err(format!(
+            "the {} planner has no subgoal predictions to compare",
+            self.name()
+        ))
     }
 }
 

@@ -6,6 +6,8 @@ use super::errors::{
 };
 use crate::env::map_json::{self, Encoding};
 use crate::env::{EnvKind, World};
+use crate::estimate::learned::{LearnedEstimator, ModelKind};
+use crate::estimate::models::embedded;
 use crate::plan::{Models, PlannerKind};
 use crate::sim::SimConfig;
 use crate::trial::Trial;
@@ -68,6 +70,8 @@ struct SubgoalInfo {
     order: Option<usize>,
     cells: usize,
     distance: f64,
+    /// `{ ps, rs, re }` of the second opinion, when one was asked for.
+    second: Option<crate::estimate::SubgoalProperties>,
 }
 
 #[derive(Serialize)]
@@ -82,6 +86,49 @@ struct GraphNode {
     goal_distance: f32,
 }
 
+/// [`crate::plan::Explanation`] as JavaScript sees it: infinite costs become `null`.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct ExplanationView {
+    order: Vec<u32>,
+    expected_cost: Option<f64>,
+    reason: crate::plan::ChoiceReason,
+    switch_margin: f64,
+    alternatives: Vec<AlternativeView>,
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct AlternativeView {
+    first: u32,
+    expected_cost: Option<f64>,
+    order: Vec<u32>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl From<crate::plan::Explanation> for ExplanationView {
+    fn from(e: crate::plan::Explanation) -> Self {
+        Self {
+            order: e.order,
+            expected_cost: finite(e.expected_cost),
+            reason: e.reason,
+            switch_margin: e.switch_margin,
+            alternatives: e
+                .alternatives
+                .into_iter()
+                .map(|a| AlternativeView {
+                    first: a.first,
+                    expected_cost: finite(a.expected_cost),
+                    order: a.order,
+                })
+                .collect(),
+        }
+    }
+}
+
 #[derive(Serialize)]
 struct GraphView {
     nodes: Vec<GraphNode>,
@@ -92,6 +139,8 @@ struct GraphView {
 #[wasm_bindgen]
 pub struct Session {
     trial: Trial,
+    /// The environment whose models the learned planners use, when known.
+    env: Option<EnvKind>,
 }
 
 #[wasm_bindgen]
@@ -151,7 +200,7 @@ impl Session {
             .map_err(|e| JsError::new(&e.to_string()))?;
         let trial = Trial::with_models(world, planner_kind, config, kind, &models)
             .map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(Session { trial })
+        Ok(Session { trial, env: kind })
     }
 
     /// Like the constructor, with a learned planner (`"lsp-gnn"` or `"lsp-local"`) running the
@@ -182,7 +231,10 @@ impl Session {
         };
         let trial = Trial::with_models(world, planner_kind, config, Some(kind), &models)
             .map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(Session { trial })
+        Ok(Session {
+            trial,
+            env: Some(kind),
+        })
     }
 
     fn on_world_with(
@@ -194,7 +246,7 @@ impl Session {
         let kind = PlannerKind::parse(planner).map_err(|e| JsError::new(&e))?;
         let trial =
             Trial::in_env(world, kind, config, env).map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(Session { trial })
+        Ok(Session { trial, env })
     }
 
     /// One step (plan, move, observe). Returns true once the trial has ended.
@@ -268,6 +320,20 @@ impl Session {
             .cells()
             .iter()
             .map(|c| c.code())
+            .collect()
+    }
+
+    /// Row-major indices of the cells the last observation revealed (after the last step that
+    /// moved; at the start, the first scan): `partialMap()` is the union of these over the
+    /// steps, so a caller can keep every step's map from them alone. Their codes are the
+    /// true map's, with its outside (0) seen as wall (1).
+    #[wasm_bindgen(js_name = revealedCells)]
+    pub fn revealed_cells(&self) -> Vec<u32> {
+        self.trial
+            .partial()
+            .newly_revealed
+            .iter()
+            .map(|&c| c as u32)
             .collect()
     }
 
@@ -345,6 +411,7 @@ impl Session {
                 order: v.order,
                 cells: v.subgoal.cells.len(),
                 distance: crate::grid::distance::to_cells(v.subgoal.robot_distance),
+                second: v.second_opinion,
             })
             .collect();
         to_js(&list)
@@ -389,6 +456,55 @@ impl Session {
         let edges: Vec<(usize, usize, f32)> =
             g.edges.iter().map(|e| (e.a, e.b, e.length)).collect();
         to_js(&GraphView { nodes, edges })
+    }
+
+    /// Why the planner chose its current target, for the LSP planners (null for the others
+    /// and on steps without subgoals): `{ order, expectedCost, reason, switchMargin,
+    /// alternatives: [{ first, expectedCost, order }] }` — subgoal ids, expected costs by paper
+    /// Eq. 2 in cells (`null` when infinite), `reason` one of "cheapest", "kept-nothing-new",
+    /// "kept-within-margin", "nearest-fallback"; alternatives cheapest first, one per searched
+    /// subgoal (the best order starting there).
+    pub fn explanation(&self) -> Result<JsValue, JsError> {
+        match self.trial.explanation() {
+            None => Ok(JsValue::NULL),
+            Some(e) => to_js(&ExplanationView::from(e)),
+        }
+    }
+
+    /// From the next step on, `planner`'s model (`"lsp-local"` or `"lsp-gnn"`, the embedded one
+    /// of this session's environment) also predicts this planner's subgoals at the same
+    /// observation; `subgoals()` then gives its `{ ps, rs, re }` as `second`. For comparing the
+    /// two learned planners on the same subgoals; the plan does not use it.
+    #[wasm_bindgen(js_name = compareWith)]
+    pub fn compare_with(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] planner: JsValue,
+    ) -> Result<(), JsError> {
+        let planner = text(&planner, "planner")?;
+        let kind = match PlannerKind::parse(&planner).map_err(|e| JsError::new(&e))? {
+            PlannerKind::LspGnn => ModelKind::Gnn,
+            PlannerKind::LspLocal => ModelKind::Local,
+            other => {
+                return Err(JsError::new(&format!(
+                    "compareWith takes a learned planner (lsp-gnn or lsp-local), not {}",
+                    other.name()
+                )))
+            }
+        };
+        let env = self.env.ok_or_else(|| {
+            JsError::new("compareWith needs the environment the map is like (give env when creating the session)")
+        })?;
+        let bytes = embedded(env, kind).ok_or_else(|| {
+            JsError::new(&format!(
+                "no {planner} model for {} is embedded",
+                env.name()
+            ))
+        })?;
+        let estimator = LearnedEstimator::from_bytes(kind, bytes)
+            .map_err(|e| JsError::new(&format!("{planner} model: {e}")))?;
+        self.trial
+            .set_second_opinion(Box::new(estimator))
+            .map_err(|e| JsError::new(&e))
     }
 
     /// The world in the JSON map format.
