@@ -109,9 +109,37 @@ export class Batch {
       body.append(tr);
     }
     table.append(body);
-    this.el.table.replaceChildren(table);
+    this.el.table.replaceChildren(table, this.trialTable());
     this.plots();
     this.el.downloads.hidden = false;
+  }
+
+  /** Every seed's costs, each linked to the Watch view of that seed (same environment and planners). */
+  trialTable() {
+    const { env, planners } = this.spec;
+    const bySeed = new Map();
+    for (const t of this.trials) {
+      if (!bySeed.has(t.seed)) bySeed.set(t.seed, {});
+      bySeed.get(t.seed)[t.planner] = t;
+    }
+    const details = document.createElement('details');
+    details.className = 'batch-trials';
+    details.innerHTML = `<summary>Trials (${bySeed.size} seeds): open one in Watch</summary>`;
+    const table = document.createElement('table');
+    table.innerHTML = `<thead><tr><th>seed</th>${planners.map((p) => `<th>${title(p)} (m)</th>`).join('')}<th></th></tr></thead>`;
+    const body = document.createElement('tbody');
+    for (const [seed, row] of [...bySeed].sort((a, b) => a[0] - b[0])) {
+      const tr = document.createElement('tr');
+      tr.dataset.seed = String(seed);
+      const link = `?${new URLSearchParams({ env, seed: String(seed), planners: planners.join(','), tab: 'watch' })}`;
+      tr.innerHTML = `<td>${seed}</td>${planners
+        .map((p) => `<td>${row[p] ? (row[p].success ? row[p].costM.toFixed(2) : 'failed') : '—'}</td>`)
+        .join('')}<td><a class="watch-link" href="${link}">Watch →</a></td>`;
+      body.append(tr);
+    }
+    table.append(body);
+    details.append(table);
+    return details;
   }
 
   /** LSP-GNN's cost (y) against each other planner's (x), per seed. */

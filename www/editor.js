@@ -62,7 +62,11 @@ export class Editor {
 
   down(event) {
     if (!this.map || event.button !== 0) return;
-    this.canvas.setPointerCapture?.(event.pointerId);
+    try {
+      this.canvas.setPointerCapture(event.pointerId);
+    } catch {
+      // A synthetic pointer cannot be captured; drawing still follows it over the canvas.
+    }
     const cell = this.cellAt(event);
     this.map.checkpoint();
     let tool = this.tool;

@@ -6,6 +6,7 @@ import { Editor } from './editor.js';
 import { importFiles, download, mapPng } from './files.js';
 import { Watch, LAYERS } from './watch.js';
 import { Batch } from './batch.js';
+import { shareLink, sharedTrial } from './share.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -58,6 +59,9 @@ const ui = {
   watchThis: $('watch-this'),
   play: $('play'),
   step: $('step'),
+  back: $('back'),
+  share: $('share'),
+  shareUrl: $('share-url'),
   reset: $('reset'),
   speed: $('speed'),
   speedValue: $('speed-value'),
@@ -217,12 +221,21 @@ for (const name of wasm.universityFloors()) ui.floor.append(new Option(name, nam
 
 const watch = new Watch(
   module,
-  { panels: $('panels'), summary: $('summary'), tooltip: $('tooltip'), frameTime: $('frame-time') },
+  {
+    panels: $('panels'),
+    summary: $('summary'),
+    tooltip: $('tooltip'),
+    frameTime: $('frame-time'),
+    timeline: $('timeline'),
+    timeLabel: $('time-label'),
+    why: $('why'),
+  },
   (state) => {
     document.body.dataset.state = state;
     ui.play.textContent = state === 'running' ? '⏸ Pause' : '▶ Play';
     ui.play.disabled = state === 'finished' || state === 'loading';
     ui.step.disabled = state === 'finished' || state === 'loading' || state === 'running';
+    ui.back.disabled = state === 'loading' || state === 'ready';
   },
 );
 watch.onError = showError;
@@ -246,6 +259,26 @@ async function loadWatch() {
 
 ui.play.addEventListener('click', () => watch.play());
 ui.step.addEventListener('click', () => watch.step());
+ui.back.addEventListener('click', () => watch.back());
+ui.share.addEventListener('click', async () => {
+  const link = await shareLink(location.href, {
+    map: app.loadedJson ?? app.map.toJson(),
+    like: app.map.like,
+    planners: chosenPlanners($('planner-toggles')),
+  });
+  ui.shareUrl.value = link;
+  ui.shareUrl.hidden = false;
+  ui.shareUrl.select();
+  try {
+    await navigator.clipboard.writeText(link);
+    ui.share.textContent = 'Link copied';
+  } catch {
+    ui.share.textContent = 'Copy the link beside';
+  }
+  setTimeout(() => {
+    ui.share.textContent = 'Copy link';
+  }, 2000);
+});
 ui.reset.addEventListener('click', () => loadWatch());
 ui.speed.addEventListener('input', () => {
   ui.speedValue.textContent = ui.speed.value;
@@ -337,6 +370,9 @@ document.addEventListener('keydown', (event) => {
   } else if (app.tab === 'watch' && !ctrl && (event.key === 'ArrowRight' || event.key === 's')) {
     event.preventDefault();
     watch.step();
+  } else if (app.tab === 'watch' && !ctrl && (event.key === 'ArrowLeft' || event.key === 'b')) {
+    event.preventDefault();
+    watch.back();
   } else if (app.tab === 'watch' && !ctrl && event.key === 'r') {
     event.preventDefault();
     loadWatch();
@@ -360,7 +396,18 @@ for (const layer of LAYERS) watch.layers.add(layer);
 
 generate();
 if (!app.map) setMap(MapModel.blank(60, 40, 0.4, 'hallway'));
-showTab(params.get('tab') ?? 'map');
+let startTab = params.get('tab') ?? 'map';
+try {
+  const shared = await sharedTrial(location.hash);
+  if (shared) {
+    setMap(MapModel.fromJson(shared.map, wasm, shared.like));
+    for (const box of $('planner-toggles').querySelectorAll('input')) box.checked = shared.planners.includes(box.value);
+    startTab = 'watch';
+  }
+} catch (error) {
+  showError(error);
+}
+showTab(startTab);
 document.body.dataset.ready = 'true';
 // For tests and the console.
 window.__lsp = { app, watch, batch, editor };

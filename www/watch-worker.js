@@ -1,40 +1,57 @@
-// The watched trials, off the main thread: the sessions step here and each reply carries what the
-// page draws, so a slow planning step never blocks the page.
+// The watched trials, off the main thread: the sessions step here and every step's record goes to
+// the page, which keeps them all (the timeline), so a slow planning step never blocks the page.
 //   in:  { type: 'init', module }           the compiled wasm module (shared with the page)
 //        { type: 'load', json, like, planners, graph }
 //        { type: 'step', steps, graph }     up to `steps` steps of every running trial
-//   out: { type: 'loaded', panels: [{ planner, error } | { planner, width, height, truth }] }
-//        { type: 'frame', panels: [snapshot], done }     after every load and step
+//   out: { type: 'loaded', panels: [{ planner, error } | { planner, width, height, truth, goal }] }
+//        { type: 'steps', steps: [[record]], trajectories: { planner: Float32Array }, done }
+//            after every load (one step: the start) and every step request; a record per
+//            running trial per step, see `record`
 //        { type: 'error', message }
 import init, { Session } from './pkg/lsp_gnn.js';
 
 let ready = null;
 let sessions = [];
 
-function snapshot({ planner, session }, graph) {
+/** What the page needs of one trial after one step; `revealed` lists the cells first seen then. */
+function record({ planner, session }, graph) {
+  const revealed = session.revealedCells();
   const out = {
     planner,
-    partial: session.partialMap(),
+    revealed,
+    revealedCount: revealed.length,
     frontier: session.frontierCells(),
     subgoals: session.subgoals(),
+    explanation: session.explanation(),
     path: session.plannedPath(),
-    trajectory: session.trajectory(),
     robot: session.robot(),
-    goal: session.goal(),
     stats: session.stats(),
+    trajectoryLength: session.trajectory().length / 2,
   };
   // The skeleton graph is what LSP-GNN reads; it costs a skeletonisation, so only when drawn.
   if (graph && planner === 'lsp-gnn') out.graph = session.graph();
   return out;
 }
 
-function frame(graph) {
-  const panels = sessions.map((s) => snapshot(s, graph));
-  const done = panels.every((p) => p.stats.done);
-  self.postMessage(
-    { type: 'frame', panels, done },
-    panels.flatMap((p) => [p.partial.buffer, p.frontier.buffer, p.path.buffer, p.trajectory.buffer]),
+function send(steps) {
+  const trajectories = Object.fromEntries(sessions.map((s) => [s.planner, s.session.trajectory()]));
+  const done = sessions.every((s) => s.session.stats().done);
+  const buffers = steps.flatMap((records) =>
+    records.flatMap((r) => [r.revealed.buffer, r.frontier.buffer, r.path.buffer]),
   );
+  buffers.push(...Object.values(trajectories).map((t) => t.buffer));
+  self.postMessage({ type: 'steps', steps, trajectories, done }, buffers);
+}
+
+/** The other learned planner's model predicts the same subgoals, for the explanation panel. */
+function compare(planner, session) {
+  const other = { 'lsp-gnn': 'lsp-local', 'lsp-local': 'lsp-gnn' }[planner];
+  if (!other) return;
+  try {
+    session.compareWith(other);
+  } catch {
+    // No embedded model of the other planner for this map: the panel shows one opinion.
+  }
 }
 
 self.onmessage = async ({ data }) => {
@@ -51,21 +68,30 @@ self.onmessage = async ({ data }) => {
       for (const planner of data.planners) {
         try {
           const session = Session.fromMap(data.json, planner, undefined, data.like, undefined);
+          compare(planner, session);
           sessions.push({ planner, session });
-          panels.push({ planner, width: session.width, height: session.height, truth: session.trueMap() });
+          panels.push({
+            planner,
+            width: session.width,
+            height: session.height,
+            truth: session.trueMap(),
+            goal: session.goal(),
+          });
         } catch (error) {
           panels.push({ planner, error: error.message });
         }
       }
       self.postMessage({ type: 'loaded', panels });
-      frame(data.graph);
+      send([sessions.map((s) => record(s, data.graph))]);
     } else if (data.type === 'step') {
+      const steps = [];
       for (let k = 0; k < data.steps; k++) {
-        let running = false;
-        for (const { session } of sessions) if (!session.stats().done) running = session.step() === false || running;
-        if (!running) break;
+        const running = sessions.filter((s) => !s.session.stats().done);
+        if (running.length === 0) break;
+        for (const s of running) s.session.step();
+        steps.push(running.map((s) => record(s, data.graph)));
       }
-      frame(data.graph);
+      send(steps);
     }
   } catch (error) {
     self.postMessage({ type: 'error', message: error instanceof Error ? error.message : String(error) });

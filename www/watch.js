@@ -1,7 +1,10 @@
 // Watching: the chosen planners on the same map, stepped together in a Web Worker
-// (watch-worker.js) so the page stays responsive however long a planning step takes; one canvas
-// per planner with toggleable layers, a tooltip for subgoals and a summary at the end.
+// (watch-worker.js) so the page stays responsive however long a planning step takes. Every step
+// of every trial is kept, so the timeline can show any of them; one panel is large (the focus)
+// and the others small, all sharing one zoom and pan; the explanation panel says why the focused
+// LSP planner chose its target.
 import { PALETTE } from './editor.js';
+import { explain } from './why.js';
 
 export const PLANNERS = [
   { id: 'known', title: 'Known (full map)' },
@@ -17,13 +20,17 @@ const rgba = ([r, g, b]) => ((255 << 24) | (b << 16) | (g << 8) | r) >>> 0;
 const SEEN_RGBA = PALETTE.map(rgba);
 const FAINT_RGBA = PALETTE.map((c) => rgba(faint(c)));
 const FRONTIER_RGBA = rgba([255, 150, 0]);
+const NEVER = 0x7fffffff;
+const WALL = 1;
+const MAX_ZOOM = 64;
 // ps in [0, 1] → red (0) … green (1).
 export const psColour = (ps) => `rgb(${Math.round(220 * (1 - ps))}, ${Math.round(60 + 140 * ps)}, 60)`;
 
 export class Watch {
   /**
    * `module`: the compiled wasm module (the worker instantiates it); `elements`: { panels,
-   * summary, tooltip, frameTime }; `onState(state)`: loading → ready ⇄ running ⇄ paused → finished.
+   * summary, tooltip, frameTime, timeline, timeLabel, why }; `onState(state)`: loading → ready ⇄
+   * running ⇄ paused → finished.
    */
   constructor(module, elements, onState) {
     this.el = elements;
@@ -33,7 +40,11 @@ export class Watch {
     this.speed = 10;
     this.state = 'loading';
     this.frameTimes = [];
-    this.stepsDone = 0;
+    this.drawTimes = [];
+    this.time = 0;
+    this.live = 0;
+    this.focus = null;
+    this.view = { zoom: 1, cx: null, cy: null };
     this.worker = new Worker(new URL('./watch-worker.js', import.meta.url), { type: 'module' });
     this.worker.postMessage({ type: 'init', module });
     this.worker.onmessage = ({ data }) => this.receive(data);
@@ -41,6 +52,11 @@ export class Watch {
       this.fail(new Error(`the simulation worker failed: ${event.message ?? 'unknown error'}`));
     this.inFlight = false;
     this.onError = () => {};
+    this.el.timeline.addEventListener('input', () => {
+      this.pause();
+      this.seek(Number(this.el.timeline.value));
+    });
+    new ResizeObserver(() => this.render()).observe(this.el.panels);
   }
 
   setState(state) {
@@ -60,19 +76,17 @@ export class Watch {
     this.stop();
     this.el.panels.replaceChildren();
     this.el.summary.replaceChildren();
+    this.el.why.replaceChildren();
     this.frameTimes = [];
     this.playedMs = 0;
     this.drawTimes = [];
     this.panels = [];
+    this.time = 0;
+    this.live = 0;
     this.setState('loading');
     this.inFlight = true;
-    this.worker.postMessage({
-      type: 'load',
-      json,
-      like,
-      planners: PLANNERS.filter((p) => planners.includes(p.id)).map((p) => p.id),
-      graph: this.layers.has('graph'),
-    });
+    const wanted = PLANNERS.filter((p) => planners.includes(p.id)).map((p) => p.id);
+    this.worker.postMessage({ type: 'load', json, like, planners: wanted, graph: this.layers.has('graph') });
     return new Promise((resolve) => {
       this.loaded = resolve;
     });
@@ -82,34 +96,58 @@ export class Watch {
     if (data.type === 'error') return this.fail(new Error(data.message));
     if (data.type === 'loaded') {
       this.panels = data.panels.map((p) => this.panel(p));
+      const ids = this.panels.filter((p) => !p.error).map((p) => p.planner.id);
+      if (!ids.includes(this.focus)) this.focus = ids.includes('lsp-gnn') ? 'lsp-gnn' : (ids[0] ?? null);
+      this.layout();
       return;
     }
-    // A frame: the trials after the last step.
+    // Records of one or more steps.
     this.inFlight = false;
-    for (const snap of data.panels) {
-      const panel = this.panels.find((p) => p.planner.id === snap.planner);
-      panel.snap = snap;
-      panel.subgoals = snap.subgoals;
-      if (snap.graph) panel.graph = snap.graph;
+    const following = this.time === this.live;
+    for (const records of data.steps) {
+      for (const record of records) this.keep(this.byId(record.planner), record);
     }
+    for (const [id, trajectory] of Object.entries(data.trajectories)) this.byId(id).trajectory = trajectory;
+    this.live = Math.max(0, ...this.panels.map((p) => p.records.length - 1));
+    this.done = data.done;
+    if (following) this.time = this.live;
     const started = performance.now();
-    this.render();
+    this.show();
     if (this.loaded) {
       const failed = this.panels.find((p) => p.error);
-      this.setState(this.panels.some((p) => p.snap) ? 'ready' : 'loading');
+      this.setState(this.panels.some((p) => p.records.length) ? 'ready' : 'loading');
       this.loaded(failed ? new Error(failed.error) : null);
       this.loaded = null;
       return;
     }
-    if (data.done) return this.finish();
-    if (this.state === 'stepping') this.setState('paused');
     if (this.state === 'running') {
       this.drawTimes.push(performance.now() - started);
       if (this.drawTimes.length > 5000) this.drawTimes.shift();
     }
+    if (this.state === 'stepping') this.settle();
   }
 
-  panel({ planner: id, error, width, height, truth }) {
+  byId(id) {
+    return this.panels.find((p) => p.planner.id === id);
+  }
+
+  /** Adds one step's record to a panel's history; the cells it revealed get this step's number. */
+  keep(panel, record) {
+    const step = panel.records.length;
+    const seen = panel.revealedAt;
+    for (const c of record.revealed) if (seen[c] > step) seen[c] = step;
+    record.revealed = null;
+    panel.records.push(record);
+  }
+
+  /** The state after a step or a seek: finished at the end, paused elsewhere. */
+  settle() {
+    if (this.state === 'running') return;
+    if (this.done && this.time === this.live) this.finish();
+    else this.setState(this.time === 0 && this.live === 0 ? 'ready' : 'paused');
+  }
+
+  panel({ planner: id, error, width, height, truth, goal }) {
     const planner = PLANNERS.find((p) => p.id === id);
     const section = document.createElement('section');
     section.className = 'panel';
@@ -127,6 +165,7 @@ export class Watch {
       canvas: q('canvas'),
       grid: document.createElement('canvas'),
       error: error ?? null,
+      records: [],
       snap: null,
       status: q('.status'),
       steps: q('.steps'),
@@ -135,9 +174,11 @@ export class Watch {
       relative: q('.relative'),
       subgoals: [],
       graph: null,
+      trajectory: new Float32Array(0),
       width,
       height,
       truth,
+      goal,
     };
     if (error) {
       // One planner that cannot run here leaves the others running.
@@ -148,109 +189,269 @@ export class Watch {
       panel.canvas.width = 0;
       return panel;
     }
-    panel.scale = width * height > 150_000 ? 2 : 4;
     panel.grid.width = width;
     panel.grid.height = height;
     panel.image = new ImageData(width, height);
     panel.pixels = new Uint32Array(panel.image.data.buffer);
-    panel.canvas.width = width * panel.scale;
-    panel.canvas.height = height * panel.scale;
-    this.attachHover(panel);
+    panel.revealedAt = new Int32Array(width * height).fill(NEVER);
+    // The colour of each cell once seen (the outside of the building is seen as wall).
+    panel.seen = Uint32Array.from(truth, (code) => SEEN_RGBA[code || WALL]);
+    panel.faint = Uint32Array.from(truth, (code) => FAINT_RGBA[code]);
+    panel.dark = new Uint32Array(width * height).fill(SEEN_RGBA[0]);
+    this.attachPointer(panel);
     return panel;
   }
 
-  attachHover(panel) {
-    const tip = this.el.tooltip;
-    panel.canvas.addEventListener('mousemove', (event) => {
-      const rect = panel.canvas.getBoundingClientRect();
-      const x = ((event.clientX - rect.left) / rect.width) * panel.width;
-      const y = ((event.clientY - rect.top) / rect.height) * panel.height;
-      const near = panel.subgoals.find((s) => Math.hypot(s.x - x, s.y - y) < Math.max(2, 10 / panel.scale));
-      if (!near) {
-        tip.hidden = true;
+  /** Focus: the focused panel large with the explanation under it, the others in a column beside it. */
+  layout() {
+    const main = document.createElement('div');
+    main.className = 'focus-column';
+    const side = document.createElement('div');
+    side.className = 'side-column';
+    for (const p of this.panels) {
+      const focused = p.planner.id === this.focus;
+      p.section.classList.toggle('focused', focused);
+      (focused ? main : side).append(p.section);
+    }
+    main.append(this.el.why);
+    this.el.panels.replaceChildren(main, side);
+    this.el.panels.classList.toggle('solo', this.panels.length === 1);
+    this.render();
+  }
+
+  setFocus(id) {
+    if (id === this.focus || !this.byId(id) || this.byId(id).error) return;
+    this.focus = id;
+    this.layout();
+  }
+
+  // ---- View: one zoom and centre (cell units) for every panel -----------------------------
+
+  /** Scale (device pixels per cell) and offset of a panel's canvas for the shared view. */
+  transform(panel) {
+    const { width: cw, height: ch } = panel.canvas;
+    const fit = Math.min(cw / panel.width, ch / panel.height);
+    const k = fit * this.view.zoom;
+    const cx = this.view.cx ?? panel.width / 2;
+    const cy = this.view.cy ?? panel.height / 2;
+    return { k, ox: cw / 2 - cx * k, oy: ch / 2 - cy * k };
+  }
+
+  /** The cell coordinates under a client (CSS pixel) position on a panel's canvas. */
+  cellAt(panel, clientX, clientY) {
+    const rect = panel.canvas.getBoundingClientRect();
+    const sx = ((clientX - rect.left) / rect.width) * panel.canvas.width;
+    const sy = ((clientY - rect.top) / rect.height) * panel.canvas.height;
+    const { k, ox, oy } = this.transform(panel);
+    return { x: (sx - ox) / k, y: (sy - oy) / k, sx, sy };
+  }
+
+  /** The client (CSS pixel) position of cell coordinates (x, y) on the panel of `id`. */
+  clientPoint(id, x, y) {
+    const panel = this.byId(id);
+    const rect = panel.canvas.getBoundingClientRect();
+    const { k, ox, oy } = this.transform(panel);
+    return {
+      x: rect.left + ((x * k + ox) / panel.canvas.width) * rect.width,
+      y: rect.top + ((y * k + oy) / panel.canvas.height) * rect.height,
+    };
+  }
+
+  /** Zooms by `factor` keeping the cell under (sx, sy) of `panel`'s canvas in place. */
+  zoomAt(panel, sx, sy, factor) {
+    const { k, ox, oy } = this.transform(panel);
+    const x = (sx - ox) / k;
+    const y = (sy - oy) / k;
+    const zoom = Math.min(MAX_ZOOM, Math.max(1, this.view.zoom * factor));
+    const k2 = (k / this.view.zoom) * zoom;
+    this.view.zoom = zoom;
+    this.setCentre(panel, x - (sx - panel.canvas.width / 2) / k2, y - (sy - panel.canvas.height / 2) / k2);
+  }
+
+  /** Moves the view by (dx, dy) device pixels of `panel`'s canvas. */
+  panBy(panel, dx, dy) {
+    const { k } = this.transform(panel);
+    const cx = this.view.cx ?? panel.width / 2;
+    const cy = this.view.cy ?? panel.height / 2;
+    this.setCentre(panel, cx - dx / k, cy - dy / k);
+  }
+
+  setCentre(panel, cx, cy) {
+    this.view.cx = Math.min(panel.width, Math.max(0, cx));
+    this.view.cy = Math.min(panel.height, Math.max(0, cy));
+    if (this.view.zoom === 1) this.view.cx = this.view.cy = null;
+    this.render();
+  }
+
+  resetView() {
+    this.view = { zoom: 1, cx: null, cy: null };
+    this.render();
+  }
+
+  /** Wheel and pinch zoom, drag to pan, click a small panel to focus it, hover a subgoal. */
+  attachPointer(panel) {
+    const canvas = panel.canvas;
+    const pointers = new Map();
+    let moved = 0;
+    let pinch = null;
+    canvas.addEventListener(
+      'wheel',
+      (event) => {
+        event.preventDefault();
+        const { sx, sy } = this.cellAt(panel, event.clientX, event.clientY);
+        this.zoomAt(panel, sx, sy, Math.exp(-event.deltaY * 0.0015));
+      },
+      { passive: false },
+    );
+    canvas.addEventListener('pointerdown', (event) => {
+      try {
+        canvas.setPointerCapture(event.pointerId);
+      } catch {
+        // A synthetic pointer (tests) cannot be captured; the drag still works over the canvas.
+      }
+      pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+      moved = 0;
+      pinch = null;
+    });
+    canvas.addEventListener('pointermove', (event) => {
+      const last = pointers.get(event.pointerId);
+      if (!last) return this.hover(panel, event);
+      const ratio = canvas.width / canvas.getBoundingClientRect().width;
+      if (pointers.size === 2) {
+        pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+        const [a, b] = [...pointers.values()];
+        const distance = Math.hypot(a.x - b.x, a.y - b.y);
+        const mid = this.cellAt(panel, (a.x + b.x) / 2, (a.y + b.y) / 2);
+        if (pinch) this.zoomAt(panel, mid.sx, mid.sy, distance / pinch);
+        pinch = distance;
+        moved += 10;
         return;
       }
-      // The cost of trying this subgoal first (paper Eq. 2, first term): travel there, then
-      // ps × the cost beyond it, else (1 − ps) × the cost of exploring it and coming back.
-      const expected = near.distance + near.ps * near.rs + (1 - near.ps) * near.re;
-      tip.innerHTML = `<b>subgoal ${near.id}</b>${near.order === 0 ? ' (current target)' : ''}<br>
-        ps <b>${near.ps.toFixed(2)}</b> · rs ${near.rs.toFixed(1)} · re ${near.re.toFixed(1)} cells<br>
-        distance ${near.distance.toFixed(1)} cells<br>
-        expected cost if tried first: ${expected.toFixed(1)} cells<br>
-        ${near.order === null ? 'not searched' : `visiting order ${near.order}`}`;
-      tip.hidden = false;
-      tip.style.left = `${event.pageX + 14}px`;
-      tip.style.top = `${event.pageY + 10}px`;
-      tip.dataset.subgoal = String(near.id);
+      const dx = event.clientX - last.x;
+      const dy = event.clientY - last.y;
+      moved += Math.abs(dx) + Math.abs(dy);
+      pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+      if (moved > 3) this.panBy(panel, dx * ratio, dy * ratio);
     });
-    panel.canvas.addEventListener('mouseleave', () => {
-      tip.hidden = true;
+    const up = (event) => {
+      if (!pointers.delete(event.pointerId)) return;
+      if (pointers.size === 0 && moved <= 3) this.setFocus(panel.planner.id);
+      pinch = null;
+    };
+    canvas.addEventListener('pointerup', up);
+    canvas.addEventListener('pointercancel', up);
+    canvas.addEventListener('dblclick', () => this.resetView());
+    canvas.addEventListener('mouseleave', () => {
+      this.el.tooltip.hidden = true;
     });
   }
 
-  drawMap(panel) {
-    const { partial, frontier } = panel.snap;
-    const pixels = panel.pixels;
-    const unseen = this.layers.has('truth') ? FAINT_RGBA : SEEN_RGBA.map(() => SEEN_RGBA[0]);
-    if (this.layers.has('partial')) {
-      for (let i = 0; i < partial.length; i++) {
-        const code = partial[i];
-        pixels[i] = code !== 0 ? SEEN_RGBA[code] : unseen[panel.truth[i]];
-      }
-    } else {
-      for (let i = 0; i < partial.length; i++) pixels[i] = unseen[panel.truth[i]];
+  hover(panel, event) {
+    const tip = this.el.tooltip;
+    const { sx, sy } = this.cellAt(panel, event.clientX, event.clientY);
+    const { k, ox, oy } = this.transform(panel);
+    const reach = 10 * (panel.canvas.width / panel.canvas.getBoundingClientRect().width);
+    const near = panel.subgoals.find((s) => Math.hypot(s.x * k + ox - sx, s.y * k + oy - sy) < reach);
+    if (!near) {
+      tip.hidden = true;
+      return;
     }
-    if (this.layers.has('frontiers')) for (const c of frontier) pixels[c] = FRONTIER_RGBA;
+    // The cost of trying this subgoal first (paper Eq. 2, first term): travel there, then
+    // ps × the cost beyond it, else (1 − ps) × the cost of exploring it and coming back.
+    const expected = near.distance + near.ps * near.rs + (1 - near.ps) * near.re;
+    tip.innerHTML = `<b>subgoal ${near.id}</b>${near.order === 0 ? ' (current target)' : ''}<br>
+      ps <b>${near.ps.toFixed(2)}</b> · rs ${near.rs.toFixed(1)} · re ${near.re.toFixed(1)} cells<br>
+      distance ${near.distance.toFixed(1)} cells<br>
+      expected cost if tried first: ${expected.toFixed(1)} cells<br>
+      ${near.order === null ? 'not searched' : `visiting order ${near.order}`}`;
+    tip.hidden = false;
+    tip.style.left = `${event.pageX + 14}px`;
+    tip.style.top = `${event.pageY + 10}px`;
+    tip.dataset.subgoal = String(near.id);
+  }
+
+  // ---- Drawing ----------------------------------------------------------------------------
+
+  /** Sizes a canvas's backing store to its box (device pixels), the map's shape within limits. */
+  fitCanvas(panel) {
+    const dpr = window.devicePixelRatio || 1;
+    const css = panel.canvas.clientWidth;
+    const limit = panel.section.classList.contains('focused') ? 0.72 * window.innerHeight : 0.4 * window.innerHeight;
+    const cssHeight = Math.max(80, Math.min(limit, css * (panel.height / panel.width)));
+    panel.canvas.style.height = `${Math.round(cssHeight)}px`;
+    const w = Math.max(1, Math.round(css * dpr));
+    const h = Math.max(1, Math.round(cssHeight * dpr));
+    if (panel.canvas.width !== w || panel.canvas.height !== h) {
+      panel.canvas.width = w;
+      panel.canvas.height = h;
+    }
+    return dpr;
+  }
+
+  drawMap(panel, step) {
+    const { pixels, revealedAt, seen } = panel;
+    const unseen = this.layers.has('truth') ? panel.faint : panel.dark;
+    if (this.layers.has('partial')) {
+      for (let i = 0; i < pixels.length; i++) pixels[i] = revealedAt[i] <= step ? seen[i] : unseen[i];
+    } else {
+      pixels.set(unseen);
+    }
+    if (this.layers.has('frontiers')) for (const c of panel.snap.frontier) pixels[c] = FRONTIER_RGBA;
     panel.grid.getContext('2d').putImageData(panel.image, 0, 0);
     const ctx = panel.canvas.getContext('2d');
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.fillStyle = '#18181e';
+    ctx.fillRect(0, 0, panel.canvas.width, panel.canvas.height);
+    const { k, ox, oy } = this.transform(panel);
     ctx.imageSmoothingEnabled = false;
-    ctx.drawImage(panel.grid, 0, 0, panel.canvas.width, panel.canvas.height);
+    ctx.setTransform(k, 0, 0, k, ox, oy);
+    ctx.drawImage(panel.grid, 0, 0);
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
   }
 
-  drawOverlay(panel) {
+  /** Lines and markers in screen pixels, so they stay the same size (visible) at any zoom. */
+  drawOverlay(panel, dpr) {
     const ctx = panel.canvas.getContext('2d');
-    const s = panel.scale;
+    const { k, ox, oy } = this.transform(panel);
+    const at = (p) => [p.x * k + ox, p.y * k + oy];
+    const small = panel.planner.id !== this.focus;
+    const r = (px) => px * dpr * (small ? 0.7 : 1);
     const snap = panel.snap;
     if (this.layers.has('graph') && panel.graph) {
       const graph = panel.graph;
       const goal = graph.nodes.length - 1;
       ctx.strokeStyle = 'rgba(40, 40, 60, 0.7)';
-      ctx.lineWidth = 1.5;
+      ctx.lineWidth = r(1.5);
+      ctx.beginPath();
       for (const [a, b] of graph.edges) {
         if (a === goal || b === goal) continue;
-        ctx.beginPath();
-        ctx.moveTo(graph.nodes[a].x * s, graph.nodes[a].y * s);
-        ctx.lineTo(graph.nodes[b].x * s, graph.nodes[b].y * s);
-        ctx.stroke();
+        ctx.moveTo(...at(graph.nodes[a]));
+        ctx.lineTo(...at(graph.nodes[b]));
       }
-      for (const n of graph.nodes) if (n.kind === 'structural') disc(ctx, n, s, 3.5, '#222');
+      ctx.stroke();
+      for (const n of graph.nodes) if (n.kind === 'structural') disc(ctx, at(n), r(3), '#222');
     }
     if (this.layers.has('route')) {
-      ctx.setLineDash([6, 5]);
-      polyline(ctx, snap.path, s, '#d07a00', 2);
+      ctx.setLineDash([r(6), r(5)]);
+      polyline(ctx, snap.path, snap.path.length / 2, at, '#d07a00', r(2));
       ctx.setLineDash([]);
     }
     if (this.layers.has('subgoals')) {
       for (const g of snap.subgoals) {
-        disc(ctx, g, s, 5, psColour(g.ps));
-        if (g.order === 0) {
-          ctx.strokeStyle = '#111';
-          ctx.lineWidth = 2;
-          ctx.beginPath();
-          ctx.arc(g.x * s, g.y * s, 9, 0, 2 * Math.PI);
-          ctx.stroke();
-        }
+        disc(ctx, at(g), r(5), psColour(g.ps));
+        if (g.order === 0) ring(ctx, at(g), r(9), '#111', r(2));
       }
     }
-    if (this.layers.has('trajectory')) polyline(ctx, snap.trajectory, s, '#148c3c', 3);
-    disc(ctx, snap.goal, s, 7, '#c828c8');
+    if (this.layers.has('trajectory')) polyline(ctx, panel.trajectory, snap.trajectoryLength, at, '#148c3c', r(3));
+    disc(ctx, at(panel.goal), r(7), '#c828c8');
     const robot = snap.robot;
-    disc(ctx, robot, s, 6, '#0b5d2a');
+    const [rx, ry] = at(robot);
+    disc(ctx, [rx, ry], r(6), '#0b5d2a');
     ctx.strokeStyle = '#fff';
-    ctx.lineWidth = 2;
+    ctx.lineWidth = r(2);
     ctx.beginPath();
-    ctx.moveTo(robot.x * s, robot.y * s);
-    ctx.lineTo((robot.x + 2.5 * Math.cos(robot.heading)) * s, (robot.y + 2.5 * Math.sin(robot.heading)) * s);
+    ctx.moveTo(rx, ry);
+    ctx.lineTo(rx + r(9) * Math.cos(robot.heading), ry + r(9) * Math.sin(robot.heading));
     ctx.stroke();
   }
 
@@ -274,17 +475,54 @@ export class Watch {
       st.done && knownCost > 0 ? `${(st.costCells / knownCost).toFixed(2)}× Known` : (st.failure ?? '');
   }
 
-  /** Draws every panel from its last snapshot (layer changes redraw without stepping). */
+  /** Shows step `time` of every trial (a trial that ended earlier shows its last step). */
+  seek(time) {
+    this.time = Math.max(0, Math.min(this.live, Math.round(time)));
+    this.show();
+    this.settle();
+  }
+
+  show() {
+    for (const panel of this.panels) {
+      if (panel.error || panel.records.length === 0) continue;
+      panel.snap = panel.records[Math.min(this.time, panel.records.length - 1)];
+      panel.subgoals = panel.snap.subgoals;
+      panel.graph = panel.snap.graph ?? null;
+    }
+    this.el.timeline.max = String(this.live);
+    this.el.timeline.value = String(this.time);
+    this.el.timeLabel.textContent = `step ${this.time} of ${this.live}${this.done ? '' : '…'}`;
+    this.render();
+  }
+
+  /** Draws every panel at the shown step (layer and view changes redraw without stepping). */
   render() {
-    const known = this.panels.find((p) => p.planner.id === 'known' && p.snap)?.snap.stats;
+    const known = this.byId('known')?.snap?.stats;
     const knownCost = known?.done ? known.costCells : 0;
     for (const panel of this.panels) {
       if (!panel.snap) continue;
-      this.drawMap(panel);
-      this.drawOverlay(panel);
+      const dpr = this.fitCanvas(panel);
+      const step = Math.min(this.time, panel.records.length - 1);
+      this.drawMap(panel, step);
+      this.drawOverlay(panel, dpr);
       this.drawStats(panel, knownCost);
     }
+    this.explainFocus();
   }
+
+  /** The explanation of the focused LSP planner (else LSP-GNN's) at the shown step. */
+  explainFocus() {
+    const lsp = (p) => p?.planner.id.startsWith('lsp') && !p.error && p.snap;
+    const panel = [this.byId(this.focus), this.byId('lsp-gnn')].find(lsp);
+    if (!panel) {
+      this.el.why.replaceChildren();
+      return;
+    }
+    const step = Math.min(this.time, panel.records.length - 1);
+    explain(this.el.why, panel.planner, panel.records[step], step > 0 ? panel.records[step - 1] : null);
+  }
+
+  // ---- Time ---------------------------------------------------------------------------------
 
   /** Asks the worker for `steps` more steps (one request at a time). */
   request(steps) {
@@ -292,24 +530,37 @@ export class Watch {
     this.worker.postMessage({ type: 'step', steps, graph: this.layers.has('graph') });
   }
 
+  /** One step forward: through the kept steps, then new ones. */
   step() {
-    if (this.inFlight || (this.state !== 'ready' && this.state !== 'paused')) return;
+    if (this.inFlight || this.state === 'loading' || this.state === 'running') return;
+    if (this.time < this.live) return this.seek(this.time + 1);
+    if (this.done) return;
     this.setState('stepping');
     this.request(1);
   }
 
+  /** One step back in time. */
+  back() {
+    if (this.state === 'loading') return;
+    this.pause();
+    this.seek(this.time - 1);
+  }
+
   play() {
-    if (this.state === 'running') {
-      this.stop();
-      this.setState('paused');
-      return;
-    }
+    if (this.state === 'running') return this.pause();
     if (this.state !== 'ready' && this.state !== 'paused') return;
     this.setState('running');
     this.runStart = performance.now();
     this.lastTime = 0;
     this.pending = 1;
     this.frameRequest = requestAnimationFrame((t) => this.frame(t));
+  }
+
+  pause() {
+    if (this.state !== 'running') return;
+    this.stop();
+    this.state = 'paused';
+    this.settle();
   }
 
   stop() {
@@ -321,8 +572,7 @@ export class Watch {
 
   /** Steps per second while playing, since the trials were loaded. */
   rate() {
-    const steps = Math.max(0, ...this.panels.map((p) => p.snap?.stats.steps ?? 0));
-    return this.playSeconds() > 0 ? steps / this.playSeconds() : 0;
+    return this.playSeconds() > 0 ? this.live / this.playSeconds() : 0;
   }
 
   /** Seconds spent playing since the trials were loaded. */
@@ -330,14 +580,21 @@ export class Watch {
     return (this.playedMs + (this.runStart ? performance.now() - this.runStart : 0)) / 1000;
   }
 
-  /** One animation frame while playing: owe steps at the chosen speed, ask for them when the worker is free. */
+  /** One animation frame while playing: replay kept steps, then ask the worker for new ones at the chosen speed. */
   frame(time) {
     if (this.state !== 'running') return;
     const started = performance.now();
     const elapsed = Math.min(250, time - (this.lastTime || time));
     this.lastTime = time;
     this.pending = Math.min(this.pending + (elapsed / 1000) * this.speed, 4); // no backlog the worker cannot pay
-    if (!this.inFlight && this.pending >= 1) {
+    if (this.time < this.live && this.pending >= 1) {
+      const steps = Math.floor(this.pending);
+      this.pending -= steps;
+      this.time = Math.min(this.live, this.time + steps);
+      this.show();
+    } else if (this.time === this.live && this.done) {
+      return this.finish();
+    } else if (!this.inFlight && this.pending >= 1) {
       const steps = Math.floor(this.pending);
       this.pending -= steps;
       this.request(steps);
@@ -358,8 +615,8 @@ export class Watch {
   /** The end-of-run table: every planner's cost and its ratio to Known. */
   summary() {
     const rows = this.panels
-      .filter((p) => p.snap)
-      .map((p) => ({ title: p.planner.title, id: p.planner.id, ...p.snap.stats }));
+      .filter((p) => p.records.length)
+      .map((p) => ({ title: p.planner.title, id: p.planner.id, ...p.records[p.records.length - 1].stats }));
     const known = rows.find((r) => r.id === 'known');
     const table = document.createElement('table');
     table.innerHTML = `<caption>Summary</caption><thead><tr><th>planner</th><th>result</th><th>steps</th>
@@ -385,20 +642,29 @@ export function median(values) {
   return sorted[Math.floor(sorted.length / 2)];
 }
 
-function polyline(ctx, flat, scale, colour, width) {
-  if (flat.length < 4) return;
+/** The first `count` points of a flat `[x0, y0, x1, y1, …]` list. */
+function polyline(ctx, flat, count, at, colour, width) {
+  if (count < 2) return;
   ctx.strokeStyle = colour;
   ctx.lineWidth = width;
   ctx.lineJoin = 'round';
   ctx.beginPath();
-  ctx.moveTo(flat[0] * scale, flat[1] * scale);
-  for (let i = 2; i < flat.length; i += 2) ctx.lineTo(flat[i] * scale, flat[i + 1] * scale);
+  ctx.moveTo(...at({ x: flat[0], y: flat[1] }));
+  for (let i = 1; i < count; i++) ctx.lineTo(...at({ x: flat[2 * i], y: flat[2 * i + 1] }));
   ctx.stroke();
 }
 
-function disc(ctx, p, scale, radius, colour) {
+function disc(ctx, [x, y], radius, colour) {
   ctx.fillStyle = colour;
   ctx.beginPath();
-  ctx.arc(p.x * scale, p.y * scale, radius, 0, 2 * Math.PI);
+  ctx.arc(x, y, radius, 0, 2 * Math.PI);
   ctx.fill();
+}
+
+function ring(ctx, [x, y], radius, colour, width) {
+  ctx.strokeStyle = colour;
+  ctx.lineWidth = width;
+  ctx.beginPath();
+  ctx.arc(x, y, radius, 0, 2 * Math.PI);
+  ctx.stroke();
 }

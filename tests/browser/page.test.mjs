@@ -374,10 +374,8 @@ test('subgoals, frontiers and the graph are drawn; hovering a subgoal shows ps, 
   assert.equal(info.graph.nodes[info.graph.nodes.length - 1].kind, 'goal');
   assert.ok(info.graph.nodes.some((n) => n.kind === 'subgoal'));
   const s = info.subgoals[0];
-  await page.mouse.move(
-    info.rect.x + (s.x / info.width) * info.rect.w,
-    info.rect.y + (s.y / info.height) * info.rect.h,
-  );
+  const at = await page.evaluate(({ x, y }) => window.__lsp.watch.clientPoint('lsp-gnn', x, y), s);
+  await page.mouse.move(at.x, at.y);
   const tip = page.locator('#tooltip');
   assert.equal(await tip.isVisible(), true);
   const text = await tip.textContent();
@@ -424,7 +422,7 @@ test('a batch of 5 trials runs in a worker: progress, table, scatter plots, CSV'
     timeout: 120_000,
   });
   assert.equal(await page.locator('#batch-progress').getAttribute('value'), '20');
-  const table = page.locator('#batch-table tbody tr');
+  const table = page.locator('#batch-table > table > tbody > tr');
   assert.equal(await table.count(), 4);
   for (const planner of WATCHED)
     assert.equal(await page.locator(`#batch-table tr[data-planner="${planner}"] .successes`).textContent(), '5');
@@ -450,6 +448,13 @@ test('a batch of 5 trials runs in a worker: progress, table, scatter plots, CSV'
     .map((f) => Number(f[5]));
   const mean = gnn.reduce((a, b) => a + b, 0) / gnn.length;
   assert.equal(await page.locator('#batch-table tr[data-planner="lsp-gnn"] .average').textContent(), mean.toFixed(2));
+  // Every trial links to Watch at its seed.
+  const links = page.locator('#batch-table .batch-trials a.watch-link');
+  assert.equal(await links.count(), 5);
+  assert.match(
+    await links.nth(2).getAttribute('href'),
+    /env=jintersection&seed=12&planners=known%2Coptimistic%2Clsp-local%2Clsp-gnn&tab=watch/,
+  );
   await page.screenshot({ path: `${screenshots}/batch.png`, fullPage: true });
   // A long batch can be cancelled.
   await page.fill('#batch-count', '500');
@@ -460,8 +465,317 @@ test('a batch of 5 trials runs in a worker: progress, table, scatter plots, CSV'
   await page.click('#batch-cancel');
   assert.match(await page.locator('#batch-status').textContent(), /cancelled after \d+ trials/);
   assert.equal(await page.locator('#batch-run').isEnabled(), true);
+  // Following a trial's link opens Watch on that seed.
+  await page.locator('#batch-table .batch-trials summary').click();
+  await page.locator('#batch-table .batch-trials a.watch-link').first().click();
+  await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
+  await page.waitForFunction(() => document.body.dataset.state === 'ready');
+  assert.equal(
+    await page.evaluate(() => [document.body.dataset.tab, document.getElementById('seed').value]).then(String),
+    'watch,10',
+  );
   assert.deepEqual(problems, []);
   await page.close();
+});
+
+/** Presses → `n` times, waiting for each step to arrive. */
+async function stepForward(page, n) {
+  for (let i = 0; i < n; i++) {
+    await page.keyboard.press('ArrowRight');
+    await page.waitForFunction(() => ['paused', 'finished'].includes(document.body.dataset.state));
+  }
+}
+
+/** The colour (r, g, b) of the canvas pixel under a client position. */
+const pixelAt = (page, selector, point) =>
+  page.evaluate(
+    ({ selector, point }) => {
+      const canvas = document.querySelector(selector);
+      const rect = canvas.getBoundingClientRect();
+      const x = Math.floor(((point.x - rect.left) / rect.width) * canvas.width);
+      const y = Math.floor(((point.y - rect.top) / rect.height) * canvas.height);
+      return Array.from(canvas.getContext('2d').getImageData(x, y, 1, 1).data.slice(0, 3));
+    },
+    { selector, point },
+  );
+
+test('zoom with the wheel and by pinching, pan by dragging, in step across panels; markers stay visible; a click swaps the focus', async () => {
+  const { page, problems } = await openPage('?env=university&seed=1&planners=known,optimistic,lsp-local,lsp-gnn', {
+    width: 1440,
+    height: 900,
+  });
+  await page.click('#watch-this');
+  await page.waitForFunction(() => document.body.dataset.state === 'ready', null, { timeout: 60_000 });
+  await stepForward(page, 5);
+  const focused = page.locator('.panel.focused');
+  assert.equal(await focused.getAttribute('data-planner'), 'lsp-gnn', 'LSP-GNN is the focus by default');
+  const big = await focused.locator('canvas').boundingBox();
+  const small = await page.locator('.panel[data-planner="known"] canvas').boundingBox();
+  assert.ok(big.width > 2.5 * small.width, `the focused panel is large (${big.width} vs ${small.width} px)`);
+  // The wheel zooms about the cursor: the cell under it stays under it.
+  const robot = await page.evaluate(() => window.__lsp.watch.byId('lsp-gnn').snap.robot);
+  const start = await page.evaluate((r) => window.__lsp.watch.clientPoint('lsp-gnn', r.x, r.y), robot);
+  const cursor = { x: Math.round(start.x), y: Math.round(start.y) };
+  const cellUnder = () =>
+    page.evaluate((c) => {
+      const w = window.__lsp.watch;
+      const { x, y } = w.cellAt(w.byId('lsp-gnn'), c.x, c.y);
+      return { x, y };
+    }, cursor);
+  const under = await cellUnder();
+  await page.mouse.move(cursor.x, cursor.y);
+  for (let i = 0; i < 6; i++) await page.mouse.wheel(0, -250);
+  await page.waitForFunction(() => window.__lsp.watch.view.zoom > 5);
+  const underAfter = await cellUnder();
+  assert.ok(
+    Math.hypot(underAfter.x - under.x, underAfter.y - under.y) < 0.01,
+    `the cell under the cursor stays under it (${JSON.stringify(under)} → ${JSON.stringify(underAfter)})`,
+  );
+  const after = await page.evaluate((r) => window.__lsp.watch.clientPoint('lsp-gnn', r.x, r.y), robot);
+  // Markers keep their size on screen: just behind the robot's centre (away from its white
+  // heading tick) the pixel is the robot's colour at this zoom.
+  const behind = { x: after.x - 3 * Math.cos(robot.heading), y: after.y - 3 * Math.sin(robot.heading) };
+  assert.deepEqual(await pixelAt(page, '.panel.focused canvas', behind), [0x0b, 0x5d, 0x2a]);
+  // Dragging pans by exactly the distance dragged.
+  const view0 = await page.evaluate(() => ({ ...window.__lsp.watch.view }));
+  await page.mouse.down();
+  await page.mouse.move(cursor.x + 40, cursor.y + 25, { steps: 4 });
+  await page.mouse.up();
+  const moved = await page.evaluate((r) => window.__lsp.watch.clientPoint('lsp-gnn', r.x, r.y), robot);
+  assert.ok(
+    Math.abs(moved.x - after.x - 40) < 2 && Math.abs(moved.y - after.y - 25) < 2,
+    `the map follows the drag: (${after.x}, ${after.y}) → (${moved.x}, ${moved.y})`,
+  );
+  const view1 = await page.evaluate(() => ({ ...window.__lsp.watch.view }));
+  assert.equal(view1.zoom, view0.zoom, 'a drag does not zoom');
+  const knownShift = await page.evaluate(
+    ({ r, v0 }) => {
+      const w = window.__lsp.watch;
+      const now = w.clientPoint('known', r.x, r.y);
+      const view = w.view;
+      w.view = v0;
+      const then = w.clientPoint('known', r.x, r.y);
+      w.view = view;
+      return { dx: now.x - then.x, dy: now.y - then.y, rect: w.byId('known').canvas.getBoundingClientRect().width };
+    },
+    { r: robot, v0: view0 },
+  );
+  const ratio = knownShift.rect / big.width;
+  assert.ok(
+    Math.abs(knownShift.dx - 40 * ratio) < 2 && Math.abs(knownShift.dy - 25 * ratio) < 2,
+    `the small panels pan with it (${knownShift.dx.toFixed(1)}, ${knownShift.dy.toFixed(1)})`,
+  );
+  // Two touch pointers moving apart zoom in about their midpoint.
+  const zoomBefore = view1.zoom;
+  await page.evaluate(() => {
+    const canvas = document.querySelector('.panel.focused canvas');
+    const r = canvas.getBoundingClientRect();
+    const cx = r.left + r.width / 2;
+    const cy = r.top + r.height / 2;
+    const fire = (type, id, x) =>
+      canvas.dispatchEvent(
+        new PointerEvent(type, { pointerId: id, pointerType: 'touch', clientX: x, clientY: cy, bubbles: true }),
+      );
+    fire('pointerdown', 11, cx - 20);
+    fire('pointerdown', 12, cx + 20);
+    for (let d = 20; d <= 60; d += 10) {
+      fire('pointermove', 11, cx - d);
+      fire('pointermove', 12, cx + d);
+    }
+    fire('pointerup', 11, cx - 60);
+    fire('pointerup', 12, cx + 60);
+  });
+  const pinched = await page.evaluate(() => window.__lsp.watch.view.zoom);
+  assert.ok(Math.abs(pinched / zoomBefore - 3) < 0.05, `pinching 40 → 120 px zooms 3× (${zoomBefore} → ${pinched})`);
+  await page.screenshot({ path: `${screenshots}/zoom.png` });
+  // Double-click fits the map again; a click on a small panel makes it the focus.
+  await page.dblclick('.panel.focused canvas');
+  assert.deepEqual(await page.evaluate(() => window.__lsp.watch.view), { zoom: 1, cx: null, cy: null });
+  await page.click('.panel[data-planner="optimistic"] canvas');
+  assert.equal(await page.locator('.panel.focused').getAttribute('data-planner'), 'optimistic');
+  assert.equal(await page.locator('.panel.focused').count(), 1);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('the timeline keeps every step: back, scrub and forward show the trials as they were, in lockstep', async () => {
+  const { page, problems } = await openPage('?env=hallway&seed=5&planners=known,optimistic,lsp-gnn');
+  await page.click('#watch-this');
+  await page.waitForFunction(() => document.body.dataset.state === 'ready');
+  assert.equal(await page.locator('#back').isDisabled(), true, 'nothing to go back to at the start');
+  const atStart = await canvasSummary(page, '[data-planner="lsp-gnn"] canvas');
+  await stepForward(page, 12);
+  assert.equal(await page.locator('#time-label').textContent(), 'step 12 of 12…');
+  const at12 = await canvasSummary(page, '[data-planner="lsp-gnn"] canvas');
+  const stats12 = await page.evaluate(() => window.__lsp.watch.byId('lsp-gnn').snap.stats);
+  // Three steps back: every panel shows step 9, and LSP-GNN's numbers are those of a fresh
+  // trial run for 9 steps.
+  for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.evaluate(() => window.__lsp.watch.time), 9);
+  for (const planner of ['known', 'optimistic', 'lsp-gnn'])
+    assert.equal(await page.locator(`[data-planner="${planner}"] .steps`).textContent(), '9');
+  const fresh = await page.evaluate(async () => {
+    const wasm = await import('./pkg/lsp_gnn.js');
+    const s = new wasm.Session('hallway', 5, 'lsp-gnn', undefined);
+    s.run(9);
+    const out = { stats: s.stats(), robot: s.robot(), explanation: s.explanation(), subgoals: s.subgoals() };
+    s.free();
+    return out;
+  });
+  const shown = await page.evaluate(() => {
+    const snap = window.__lsp.watch.byId('lsp-gnn').snap;
+    return { stats: snap.stats, robot: snap.robot, explanation: snap.explanation, subgoals: snap.subgoals };
+  });
+  assert.equal(shown.stats.costCells, fresh.stats.costCells);
+  assert.deepEqual(shown.robot, fresh.robot);
+  assert.deepEqual(shown.explanation, fresh.explanation);
+  const opinionless = (subgoals) => subgoals.map(({ second, ...rest }) => rest);
+  assert.deepEqual(opinionless(shown.subgoals), opinionless(fresh.subgoals));
+  // Scrub to step 2 with the slider, then forward one step without asking the worker.
+  await page.locator('#timeline').fill('2');
+  assert.equal(await page.locator('[data-planner="lsp-gnn"] .steps').textContent(), '2');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.locator('[data-planner="lsp-gnn"] .steps').textContent(), '3');
+  assert.equal(await page.evaluate(() => window.__lsp.watch.live), 12, 'replaying kept steps runs nothing new');
+  // Step 0 looks as it did at the start, and back at 12 as it did then.
+  await page.locator('#timeline').fill('0');
+  assert.deepEqual(await canvasSummary(page, '[data-planner="lsp-gnn"] canvas'), atStart);
+  await page.locator('#timeline').fill('12');
+  assert.deepEqual(await canvasSummary(page, '[data-planner="lsp-gnn"] canvas'), at12);
+  assert.deepEqual(await page.evaluate(() => window.__lsp.watch.byId('lsp-gnn').snap.stats), stats12);
+  // A step from the end of the kept steps runs a new one.
+  await stepForward(page, 1);
+  assert.equal(await page.evaluate(() => window.__lsp.watch.live), 13);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('the explanation panel shows the chosen order, Eq. 2 costs and both learned predictions, as the planner computed them', async () => {
+  const { page, problems } = await openPage('?env=university&seed=1&planners=lsp-local,lsp-gnn', {
+    width: 1440,
+    height: 900,
+  });
+  await page.click('#watch-this');
+  await page.waitForFunction(() => document.body.dataset.state === 'ready', null, { timeout: 60_000 });
+  await stepForward(page, 8);
+  const record = await page.evaluate(() => window.__lsp.watch.byId('lsp-gnn').snap);
+  const e = record.explanation;
+  assert.ok(e && e.order.length >= 2, 'LSP-GNN has an order of several subgoals');
+  const why = page.locator('#why');
+  assert.equal(await why.getAttribute('data-planner'), 'lsp-gnn');
+  assert.match(await why.locator('h3').textContent(), new RegExp(`heads for subgoal ${e.order[0]}$`));
+  // The rows follow the chosen order, with the planner's own numbers.
+  const rows = why.locator('tbody tr[data-subgoal]');
+  for (let k = 0; k < e.order.length; k++) {
+    const row = rows.nth(k);
+    const s = record.subgoals.find((g) => g.id === e.order[k]);
+    assert.equal(await row.getAttribute('data-subgoal'), String(s.id));
+    assert.equal(await row.locator('.ps').textContent(), s.ps.toFixed(2));
+    assert.equal(await row.locator('.rs').textContent(), s.rs.toFixed(1));
+    assert.equal(await row.locator('.re').textContent(), s.re.toFixed(1));
+    assert.equal(await row.locator('.distance').textContent(), s.distance.toFixed(1));
+    const alt = e.alternatives.find((a) => a.first === s.id);
+    assert.equal(await row.locator('.first-cost').textContent(), alt.expectedCost.toFixed(1));
+    // LSP-Local's opinion on the same subgoal at the same observation.
+    assert.ok(s.second, 'a second opinion for every subgoal');
+    assert.equal(await row.locator('.second-ps').textContent(), s.second.ps.toFixed(2));
+  }
+  // Eq. 2 by hand for the chosen order (the distances between subgoals are the planner's, so
+  // check the terms it gives us: the first term of the order from the robot).
+  const first = record.subgoals.find((g) => g.id === e.order[0]);
+  const firstTerm = first.distance + first.ps * first.rs + (1 - first.ps) * first.re;
+  assert.ok(e.expectedCost >= firstTerm - 1e-6 || first.ps === 1, 'the order costs at least its first term');
+  if (e.reason === 'cheapest') {
+    const best = Math.min(...e.alternatives.map((a) => a.expectedCost ?? Infinity));
+    assert.ok(Math.abs(e.expectedCost - best) < 1e-6, 'the chosen order is the cheapest');
+  }
+  const reason = await why.locator('.why-reason').textContent();
+  assert.match(reason, new RegExp(e.expectedCost.toFixed(1)));
+  // The same numbers from a session the test makes itself.
+  const own = await page.evaluate(async () => {
+    const wasm = await import('./pkg/lsp_gnn.js');
+    const json = window.__lsp.app.loadedJson;
+    const s = wasm.Session.fromMap(json, 'lsp-gnn', undefined, 'university', undefined);
+    s.compareWith('lsp-local');
+    s.run(8);
+    const out = { explanation: s.explanation(), subgoals: s.subgoals() };
+    s.free();
+    return out;
+  });
+  assert.deepEqual(own.explanation, e);
+  assert.deepEqual(own.subgoals, record.subgoals);
+  // Focusing LSP-Local explains LSP-Local, with LSP-GNN's opinion beside it.
+  await page.click('.panel[data-planner="lsp-local"] canvas');
+  assert.equal(await why.getAttribute('data-planner'), 'lsp-local');
+  assert.match(await why.locator('thead').textContent(), /ps \(LSP-GNN\)/);
+  await page.click('.panel[data-planner="lsp-gnn"] canvas');
+  await page.screenshot({ path: `${screenshots}/explanation.png` });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('Copy link puts the drawn map, start, goal and planners in the URL; the link opens the same trial', async () => {
+  const { page, problems } = await openPage();
+  await page.fill('#blank-width', '40');
+  await page.fill('#blank-height', '24');
+  await page.click('#blank');
+  // A wall drawn by touch (pointer events of a finger), with a gap at the bottom.
+  await page.evaluate(() => {
+    const canvas = document.getElementById('editor');
+    const m = window.__lsp.app.map;
+    const r = canvas.getBoundingClientRect();
+    const at = (x, y) => ({
+      clientX: r.left + ((x + 0.5) / m.width) * r.width,
+      clientY: r.top + ((y + 0.5) / m.height) * r.height,
+    });
+    const fire = (type, x, y) =>
+      canvas.dispatchEvent(
+        new PointerEvent(type, { pointerId: 7, pointerType: 'touch', button: 0, bubbles: true, ...at(x, y) }),
+      );
+    fire('pointerdown', 20, 0);
+    for (let y = 1; y <= 18; y++) fire('pointermove', 20, y);
+    fire('pointerup', 20, 18);
+  });
+  const drawn = await mapOf(page);
+  assert.ok(drawn.walls > 2 * 40 + 2 * 22 + 15, `the touch stroke drew a wall (${drawn.walls} wall cells)`);
+  await page.click('#watch-this');
+  await page.waitForFunction(() => document.body.dataset.state === 'ready');
+  for (const box of await page.locator('#planner-toggles input').all()) await box.uncheck();
+  await page.check('#planner-toggles input[value=optimistic]');
+  await page.check('#planner-toggles input[value=lsp-gnn]');
+  await page.waitForFunction(
+    () => document.body.dataset.state === 'ready' && document.querySelectorAll('.panel').length === 2,
+  );
+  await stepForward(page, 3);
+  await page.click('#share');
+  await page.waitForFunction(() => document.getElementById('share-url').value !== '');
+  const link = await page.locator('#share-url').inputValue();
+  assert.match(link, /#share=[A-Za-z0-9_-]+$/);
+  const cost = await page.locator('[data-planner="lsp-gnn"] .cost').textContent();
+  await page.close();
+  // Another visitor opens the link: same map, same planners, the same trial.
+  const other = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const errors = [];
+  other.on('pageerror', (e) => errors.push(e.message));
+  await other.goto(link);
+  await other.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
+  await other.waitForFunction(() => document.body.dataset.state === 'ready');
+  assert.equal(await other.evaluate(() => document.body.dataset.tab), 'watch');
+  assert.deepEqual(await mapOf(other), drawn);
+  const panels = await other.evaluate(() =>
+    [...document.querySelectorAll('.panel')].map((p) => p.dataset.planner).sort(),
+  );
+  assert.deepEqual(panels, ['lsp-gnn', 'optimistic']);
+  await stepForward(other, 3);
+  assert.equal(await other.locator('[data-planner="lsp-gnn"] .cost').textContent(), cost);
+  // A link cut short says so.
+  await other.goto(`${link.slice(0, link.length - 40)}`);
+  await other.reload();
+  await other.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 60_000 });
+  assert.match(await other.locator('#message').textContent(), /the link is damaged/);
+  assert.deepEqual(errors, []);
+  assert.deepEqual(problems, []);
+  await other.close();
 });
 
 test('a narrow window still shows the controls and the panels one above the other', async () => {
