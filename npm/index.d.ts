@@ -178,6 +178,30 @@ export interface Subgoal extends Point {
   cells: number;
   /** Travel distance from the robot through known space, cells. */
   distance: number;
+  /** The other learned model's `{ ps, rs, re }` at the same observation, after `compareWith`. */
+  second: { ps: number; rs: number; re: number } | null;
+}
+
+/** The best visiting order that starts with one subgoal. */
+export interface Alternative {
+  first: number;
+  /** Paper Eq. 2, cells; null when infinite. */
+  expectedCost: number | null;
+  /** Subgoal ids in visiting order. */
+  order: number[];
+}
+
+/** Why an LSP planner heads for its target (paper Eq. 2). */
+export interface Explanation {
+  /** The chosen visiting order, subgoal ids; the first is the target. */
+  order: number[];
+  /** Eq. 2 for that order, cells; null when infinite. */
+  expectedCost: number | null;
+  reason: 'cheapest' | 'kept-nothing-new' | 'kept-within-margin' | 'nearest-fallback';
+  /** How much expected cost a switch of target must save, cells. */
+  switchMargin: number;
+  /** One per searched subgoal, cheapest first. */
+  alternatives: Alternative[];
 }
 
 /** A node of the skeleton graph. */
@@ -244,8 +268,14 @@ export declare class Trial {
   plannedPath(): Point[];
   /** Subgoals of the last plan. */
   subgoals(): Subgoal[];
-  /** The skeleton graph of the current observation. */
+  /** The skeleton graph: for LSP-GNN the one its model read at the last plan, else the current observation's. */
   graph(): Graph;
+  /** Why the LSP planner chose its current target; null for the other planners and without subgoals. */
+  explanation(): Explanation | null;
+  /** From the next step on, the embedded model of `planner` also predicts this planner's subgoals (`Subgoal.second`). */
+  compareWith(planner: 'lsp-gnn' | 'lsp-local'): void;
+  /** Row-major indices of the cells the last observation revealed. */
+  revealedCells(): Uint32Array;
   /** Frees the wasm memory; the trial cannot be used afterwards. */
   free(): void;
   [Symbol.dispose](): void;

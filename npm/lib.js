@@ -344,11 +344,27 @@ export class Trial {
     const s = this.#live();
     return guard(() => s.subgoals());
   }
-  /** The skeleton graph of the current observation (what LSP-GNN reads). */
+  /** The skeleton graph: for LSP-GNN the one its model read at the last plan, else the current observation's. */
   graph() {
     const s = this.#live();
     const g = guard(() => s.graph());
     return { nodes: g.nodes, edges: g.edges.map(([a, b, length]) => ({ a, b, length })) };
+  }
+
+  /** Why the LSP planner chose its current target (paper Eq. 2); null for the other planners. */
+  explanation() {
+    const s = this.#live();
+    return guard(() => s.explanation());
+  }
+  /** From the next step on, the embedded model of `planner` also predicts this planner's subgoals. */
+  compareWith(planner) {
+    const s = this.#live();
+    guard(() => s.compareWith(planner));
+  }
+  /** Row-major indices of the cells the last observation revealed. */
+  revealedCells() {
+    const s = this.#live();
+    return guard(() => s.revealedCells());
   }
 
   /** Frees the wasm memory; the trial cannot be used afterwards. */

@@ -188,6 +188,11 @@ impl Trial {
     pub fn subgoals(&self) -> &[crate::plan::SubgoalView] {
         self.planner.subgoals()
     }
+    /// The graph the planner's estimator read at its last plan (LSP-GNN; none for the others).
+    pub fn planner_graph(&self) -> Option<&crate::graph::Graph> {
+        self.planner.graph()
+    }
+
     /// Why the planner chose its last target (LSP planners; none for the others).
     pub fn explanation(&self) -> Option<crate::plan::Explanation> {
         self.planner.explanation()

@@ -3,6 +3,8 @@
 //   in:  { type: 'init', module }           the compiled wasm module (shared with the page)
 //        { type: 'load', json, like, planners, graph }
 //        { type: 'step', steps, graph }     up to `steps` steps of every running trial
+//        { type: 'compare', planner }       from now on, the other learned model predicts the
+//                                           subgoals of `planner` too (for the explanation)
 //   out: { type: 'loaded', panels: [{ planner, error } | { planner, width, height, truth, goal }] }
 //        { type: 'steps', steps: [[record]], trajectories: { planner: Float32Array }, done }
 //            after every load (one step: the start) and every step request; a record per
@@ -68,7 +70,8 @@ self.onmessage = async ({ data }) => {
       for (const planner of data.planners) {
         try {
           const session = Session.fromMap(data.json, planner, undefined, data.like, undefined);
-          compare(planner, session);
+          // LSP-Local's model is cheap beside LSP-GNN's; the reverse is asked for on demand.
+          if (planner === 'lsp-gnn') compare(planner, session);
           sessions.push({ planner, session });
           panels.push({
             planner,
@@ -83,6 +86,9 @@ self.onmessage = async ({ data }) => {
       }
       self.postMessage({ type: 'loaded', panels });
       send([sessions.map((s) => record(s, data.graph))]);
+    } else if (data.type === 'compare') {
+      const found = sessions.find((s) => s.planner === data.planner);
+      if (found) compare(found.planner, found.session);
     } else if (data.type === 'step') {
       const steps = [];
       for (let k = 0; k < data.steps; k++) {

@@ -136,7 +136,6 @@ export class Watch {
     const step = panel.records.length;
     const seen = panel.revealedAt;
     for (const c of record.revealed) if (seen[c] > step) seen[c] = step;
-    record.revealed = null;
     panel.records.push(record);
   }
 
@@ -222,6 +221,8 @@ export class Watch {
   setFocus(id) {
     if (id === this.focus || !this.byId(id) || this.byId(id).error) return;
     this.focus = id;
+    // LSP-GNN's opinion on LSP-Local's subgoals costs a GNN inference per step: only once asked.
+    if (id === 'lsp-local') this.worker.postMessage({ type: 'compare', planner: id });
     this.layout();
   }
 
@@ -388,16 +389,50 @@ export class Watch {
     return dpr;
   }
 
-  drawMap(panel, step) {
-    const { pixels, revealedAt, seen } = panel;
+  /**
+   * The map image at `step`. The image kept from the last draw is moved there cell by cell —
+   * the cells first seen between the two steps and the two frontiers — so a step costs what it
+   * revealed, not the size of the floor; a change of layers repaints everything.
+   */
+  paintGrid(panel, step) {
+    const { pixels, revealedAt, seen, width } = panel;
+    const key = ['truth', 'partial', 'frontiers'].map((l) => this.layers.has(l)).join();
     const unseen = this.layers.has('truth') ? panel.faint : panel.dark;
-    if (this.layers.has('partial')) {
-      for (let i = 0; i < pixels.length; i++) pixels[i] = revealedAt[i] <= step ? seen[i] : unseen[i];
-    } else {
-      pixels.set(unseen);
+    const partial = this.layers.has('partial');
+    const colour = (c) => (partial && revealedAt[c] <= step ? seen[c] : unseen[c]);
+    const frontier = this.layers.has('frontiers') ? panel.snap.frontier : [];
+    const last = panel.painted;
+    if (!last || last.key !== key) {
+      for (let i = 0; i < pixels.length; i++) pixels[i] = colour(i);
+      for (const c of frontier) pixels[c] = FRONTIER_RGBA;
+      panel.painted = { key, step, frontier };
+      panel.grid.getContext('2d').putImageData(panel.image, 0, 0);
+      return;
     }
-    if (this.layers.has('frontiers')) for (const c of panel.snap.frontier) pixels[c] = FRONTIER_RGBA;
-    panel.grid.getContext('2d').putImageData(panel.image, 0, 0);
+    let [x0, y0, x1, y1] = [Infinity, Infinity, -1, -1];
+    const paint = (c, rgba) => {
+      pixels[c] = rgba;
+      const x = c % width;
+      const y = (c - x) / width;
+      if (x < x0) x0 = x;
+      if (x > x1) x1 = x;
+      if (y < y0) y0 = y;
+      if (y > y1) y1 = y;
+    };
+    if (partial) {
+      const [from, to] = step >= last.step ? [last.step, step] : [step, last.step];
+      for (let t = from + 1; t <= to; t++) {
+        for (const c of panel.records[t].revealed) if (revealedAt[c] === t) paint(c, colour(c));
+      }
+    }
+    for (const c of last.frontier) paint(c, colour(c));
+    for (const c of frontier) paint(c, FRONTIER_RGBA);
+    panel.painted = { key, step, frontier };
+    if (x1 >= 0) panel.grid.getContext('2d').putImageData(panel.image, 0, 0, x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  }
+
+  drawMap(panel, step) {
+    this.paintGrid(panel, step);
     const ctx = panel.canvas.getContext('2d');
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.fillStyle = '#18181e';

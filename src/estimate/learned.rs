@@ -52,6 +52,8 @@ pub struct LearnedEstimator {
     model: OnnxModel,
     times: StageTimes,
     last: Option<LastEstimate>,
+    /// The graph the model read at its last estimate.
+    last_graph: Option<graph::Graph>,
     /// The goal-distance field and thinning of the last graph, repaired as the map changes.
     kept_graph: graph::KeptGraph,
     /// Platt scaling of the ps logit, `[a, b]`: `ps = sigmoid(a · logit + b)`.
@@ -113,6 +115,7 @@ impl LearnedEstimator {
             model,
             times: StageTimes::default(),
             last: None,
+            last_graph: None,
             kept_graph: graph::KeptGraph::new(),
             platt: [1.0, 0.0],
         })
@@ -361,7 +364,12 @@ impl SubgoalEstimator for LearnedEstimator {
                 .collect(),
             properties: properties.clone(),
         });
+        self.last_graph = Some(graph);
         properties
+    }
+
+    fn last_graph(&self) -> Option<&graph::Graph> {
+        self.last_graph.as_ref()
     }
 }
 

@@ -95,6 +95,10 @@ pub trait SubgoalEstimator: Send {
     fn stage_times(&self) -> crate::timing::StageTimes {
         crate::timing::StageTimes::default()
     }
+    /// The graph the estimator read at its last estimate, if it reads one.
+    fn last_graph(&self) -> Option<&crate::graph::Graph> {
+        None
+    }
 }
 
 /// Checks estimates before they reach the search: the count must match and every value must be

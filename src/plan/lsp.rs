@@ -181,6 +181,10 @@ impl Planner for LspPlanner {
         &self.view
     }
 
+    fn graph(&self) -> Option<&crate::graph::Graph> {
+        self.estimator.last_graph()
+    }
+
     fn explanation(&self) -> Option<Explanation> {
         let last = self.last_choice.as_ref()?;
         let ids = |order: &[usize]| order.iter().map(|&k| last.ids[k]).collect::<Vec<u32>>();

@@ -183,6 +183,10 @@ pub trait Planner: Send {
     fn estimate_error(&self) -> Option<&str> {
         None
     }
+    /// The graph the planner's estimator read at the last plan (LSP-GNN).
+    fn graph(&self) -> Option<&crate::graph::Graph> {
+        None
+    }
     /// Why the last plan chose its target (planners that order subgoals).
     fn explanation(&self) -> Option<Explanation> {
         None

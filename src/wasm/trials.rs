@@ -427,17 +427,27 @@ impl Session {
             .collect()
     }
 
-    /// The skeleton graph of the current observation: `{ nodes: [{ x, y, kind, class, degree,
-    /// subgoalId, goalDistance }], edges: [[a, b, length]] }` (goal edges included; kind is
-    /// "structural", "subgoal" or "goal"; lengths in cells).
+    /// The skeleton graph: for LSP-GNN the one its model read at the last plan (free: kept from
+    /// the estimate), for the other planners the graph of the current observation (computed):
+    /// `{ nodes: [{ x, y, kind, class, degree, subgoalId, goalDistance }], edges: [[a, b,
+    /// length]] }` (goal edges included; kind is "structural", "subgoal" or "goal"; lengths in
+    /// cells).
     pub fn graph(&self) -> Result<JsValue, JsError> {
         let radius = self.trial.config().inflation_m / self.trial.world().resolution;
-        let (_, g) = crate::graph::observe(
-            &self.trial.partial().grid,
-            self.trial.pose().position,
-            self.trial.world().goal,
-            radius,
-        );
+        let observed;
+        let g = match self.trial.planner_graph() {
+            Some(g) => g,
+            None => {
+                observed = crate::graph::observe(
+                    &self.trial.partial().grid,
+                    self.trial.pose().position,
+                    self.trial.world().goal,
+                    radius,
+                )
+                .1;
+                &observed
+            }
+        };
         let degrees = g.degrees();
         let nodes: Vec<GraphNode> = g
             .nodes

@@ -704,12 +704,13 @@ test('the explanation panel shows the chosen order, Eq. 2 costs and both learned
   });
   assert.deepEqual(own.explanation, e);
   assert.deepEqual(own.subgoals, record.subgoals);
-  // Focusing LSP-Local explains LSP-Local, with LSP-GNN's opinion beside it.
+  // Focusing LSP-Local explains LSP-Local, with LSP-GNN's opinion beside it from the next step.
   await page.click('.panel[data-planner="lsp-local"] canvas');
   assert.equal(await why.getAttribute('data-planner'), 'lsp-local');
+  await stepForward(page, 1);
   assert.match(await why.locator('thead').textContent(), /ps \(LSP-GNN\)/);
   await page.click('.panel[data-planner="lsp-gnn"] canvas');
-  await page.screenshot({ path: `${screenshots}/explanation.png` });
+  await page.locator('.focus-column').screenshot({ path: `${screenshots}/explanation.png` });
   assert.deepEqual(problems, []);
   await page.close();
 });
@@ -776,6 +777,32 @@ test('Copy link puts the drawn map, start, goal and planners in the URL; the lin
   assert.deepEqual(errors, []);
   assert.deepEqual(problems, []);
   await other.close();
+});
+
+test('speed on the largest floor: four planners playing, steps per second and drawing time (reported)', async () => {
+  const { page, problems } = await openPage('?env=university&floor=GHC2&seed=2&speed=60', { width: 1440, height: 900 });
+  await page.click('#watch-this');
+  await page.waitForFunction(() => document.body.dataset.state === 'ready', null, { timeout: 60_000 });
+  const size = await page.evaluate(() => {
+    const p = window.__lsp.watch.byId('lsp-gnn');
+    return `${p.width} × ${p.height}`;
+  });
+  await page.keyboard.press('Space');
+  await page
+    .waitForFunction(() => document.body.dataset.state === 'finished', null, { timeout: 15_000 })
+    .catch(() => page.keyboard.press('Space'));
+  const t = await page.evaluate(() => ({
+    draws: window.__lsp.watch.drawTimes,
+    seconds: window.__lsp.watch.playSeconds(),
+    steps: window.__lsp.watch.live,
+  }));
+  assert.ok(t.steps > 0 && t.draws.length > 0, 'the trials advanced while playing');
+  const sorted = [...t.draws].sort((a, b) => a - b);
+  console.log(
+    `GHC2 (${size} cells), 4 planners, 60 steps/s asked: ${t.steps} steps in ${t.seconds.toFixed(1)} s (${(t.steps / t.seconds).toFixed(1)} steps/s of all four); drawing per update median ${sorted[sorted.length >> 1].toFixed(2)} / p90 ${sorted[Math.floor(0.9 * sorted.length)].toFixed(2)} ms over ${sorted.length} updates`,
+  );
+  assert.deepEqual(problems, []);
+  await page.close();
 });
 
 test('a narrow window still shows the controls and the panels one above the other', async () => {

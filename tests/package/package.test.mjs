@@ -139,6 +139,43 @@ test('steps(), run({ maxSteps, onStep }) and the views agree', () => {
   assert.throws(() => trial.stats(), /freed/);
 });
 
+test('explanation(): Eq. 2 costs consistent with symmetric distances; compareWith adds the other model', () => {
+  // At J-Intersection's fork there are two subgoals A and B. Eq. 2 for "A then B" is
+  // D_A + ps_A·rs_A + (1 − ps_A)·(re_A + D_AB + ps_B·rs_B + (1 − ps_B)·re_B); solving both
+  // alternatives for the distance between the two subgoals must give the same D_AB = D_BA.
+  const trial = new Trial(World.generate('jintersection', 0), { planner: 'lsp-gnn' });
+  trial.compareWith('lsp-local');
+  let e = null;
+  for (let i = 0; i < 60 && !trial.stats().done; i++) {
+    trial.step();
+    const now = trial.explanation();
+    if (now?.alternatives.length === 2) {
+      e = now;
+      break;
+    }
+  }
+  assert.ok(e, 'the fork: two subgoals');
+  const byId = new Map(trial.subgoals().map((s) => [s.id, s]));
+  const term = (s) => s.ps * s.rs + (1 - s.ps) * s.re;
+  const between = ({ first, order, expectedCost }) => {
+    const [a, b] = [byId.get(first), byId.get(order[1])];
+    return (expectedCost - a.distance - a.ps * a.rs) / (1 - a.ps) - a.re - term(b);
+  };
+  const [x, y] = e.alternatives;
+  assert.ok(Math.abs(between(x) - between(y)) < 1e-3 * Math.max(1, between(x)), `${between(x)} vs ${between(y)}`);
+  assert.ok(between(x) > 0, 'the subgoals are apart');
+  assert.equal(e.order[0], trial.subgoals().find((s) => s.order === 0).id);
+  assert.ok(x.expectedCost <= y.expectedCost);
+  for (const s of trial.subgoals()) assert.ok(s.second && s.second.ps >= 0 && s.second.ps <= 1, 'LSP-Local answered');
+  assert.ok(trial.revealedCells().every((c) => c < trial.width * trial.height));
+  assert.throws(() => trial.compareWith('known'), /learned planner/);
+  trial.free();
+  const known = new Trial(World.generate('jintersection', 0), { planner: 'known' });
+  known.step();
+  assert.equal(known.explanation(), null);
+  known.free();
+});
+
 test('Symbol.dispose frees a trial', () => {
   const trial = new Trial(World.generate('jintersection', 1), { planner: 'optimistic' });
   trial[Symbol.dispose]();
