@@ -10,6 +10,16 @@ import { shareLink, sharedTrial } from './share.js';
 
 const $ = (id) => document.getElementById(id);
 
+async function compileWasm(url) {
+  const response = fetch(url);
+  try {
+    return await WebAssembly.compileStreaming(response);
+  } catch {
+    // A server that sends another content type: compile from the bytes.
+    return WebAssembly.compile(await (await fetch(url)).arrayBuffer());
+  }
+}
+
 // The environment lists and planner check boxes, written once here for every view.
 const ENVIRONMENTS = [
   ['jintersection', 'J-Intersection'],
@@ -212,10 +222,9 @@ $('export-ros').addEventListener('click', () => {
 
 // ---- Watch view -------------------------------------------------------------------------------
 
-// One compile of the wasm module, shared with the workers (instantiating a compiled module is quick).
-const module = await WebAssembly.compile(
-  await (await fetch(new URL('./pkg/lsp_gnn_bg.wasm', import.meta.url))).arrayBuffer(),
-);
+// One compile of the wasm module, shared with the workers (instantiating a compiled module is
+// quick); compiled while it downloads where the server sends it as application/wasm.
+const module = await compileWasm(new URL('./pkg/lsp_gnn_bg.wasm', import.meta.url));
 await init({ module_or_path: module });
 for (const name of wasm.universityFloors()) ui.floor.append(new Option(name, name));
 

@@ -25,7 +25,11 @@ before(async () => {
     `no Chromium at ${executablePath}: apt-get install chromium, or set CHROMIUM_PATH`,
   );
   mkdirSync(screenshots, { recursive: true });
-  server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, strictPort: false } });
+  server = await createServer({
+    configFile: fileURLToPath(new URL('../../vite.config.mjs', import.meta.url)),
+    logLevel: 'error',
+    server: { host: '127.0.0.1', port: 0, strictPort: false },
+  });
   await server.listen();
   base = server.resolvedUrls.local[0];
   browser = await chromium.launch({
@@ -803,6 +807,48 @@ test('speed on the largest floor: four planners playing, steps per second and dr
   );
   assert.deepEqual(problems, []);
   await page.close();
+});
+
+test('the page loads compressed: wasm sent gzip; time to interactive locally and on a throttled 20 Mbit/s, 40 ms link (reported)', async () => {
+  const times = {};
+  // The server compresses a file once per version: the first request pays that, not the page.
+  await (await fetch(`${base}pkg/lsp_gnn_bg.wasm`, { headers: { 'accept-encoding': 'gzip' } })).arrayBuffer();
+  // And Vite transforms each page module on its first request: load the page once first.
+  const warm = await browser.newPage();
+  await warm.goto(base);
+  await warm.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 120_000 });
+  await warm.close();
+  for (const [name, throttle] of [
+    ['local', null],
+    ['20 Mbit/s, 40 ms', { latency: 40, downloadThroughput: 20e6 / 8, uploadThroughput: 20e6 / 8 }],
+  ]) {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Network.enable');
+    await cdp.send('Network.setCacheDisabled', { cacheDisabled: true });
+    if (throttle) await cdp.send('Network.emulateNetworkConditions', { offline: false, ...throttle });
+    let wasm = null;
+    const sizes = new Map();
+    cdp.on('Network.responseReceived', ({ requestId, response }) => {
+      if (response.url.endsWith('/pkg/lsp_gnn_bg.wasm'))
+        wasm = { requestId, encoding: response.headers['Content-Encoding'] };
+    });
+    cdp.on('Network.loadingFinished', ({ requestId, encodedDataLength }) => sizes.set(requestId, encodedDataLength));
+    const started = Date.now();
+    await page.goto(base);
+    await page.waitForFunction(() => document.body.dataset.ready === 'true', null, { timeout: 120_000 });
+    times[name] = (Date.now() - started) / 1000;
+    assert.ok(wasm, 'the wasm module was fetched');
+    assert.equal(wasm.encoding, 'gzip', 'the wasm module is sent compressed');
+    const transferred = sizes.get(wasm.requestId);
+    const raw = readFileSync(`${root}/pkg/lsp_gnn_bg.wasm`).length;
+    assert.ok(transferred < raw / 2, `compressed on the wire: ${transferred} of ${raw} bytes`);
+    times[`${name} wasm bytes`] = transferred;
+    await page.close();
+  }
+  console.log(
+    `time to interactive: local ${times.local.toFixed(2)} s, throttled to 20 Mbit/s and 40 ms ${times['20 Mbit/s, 40 ms'].toFixed(2)} s; wasm ${(times['local wasm bytes'] / 1e6).toFixed(2)} MB on the wire`,
+  );
 });
 
 test('a narrow window still shows the controls and the panels one above the other', async () => {
