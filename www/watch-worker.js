@@ -1,5 +1,7 @@
 // The watched trials, off the main thread: the sessions step here and every step's record goes to
 // the page, which keeps them all (the timeline), so a slow planning step never blocks the page.
+// The page runs one such worker per planner, so the planners step in parallel; every reply
+// carries the `generation` of the load it answers, so the page can drop replies to an old load.
 //   in:  { type: 'init', module }           the compiled wasm module (shared with the page)
 //        { type: 'load', json, like, planners, graph }
 //        { type: 'step', steps, graph }     up to `steps` steps of every running trial
@@ -14,6 +16,7 @@ import init, { Session } from './pkg/lsp_gnn.js';
 
 let ready = null;
 let sessions = [];
+let generation = 0;
 
 /** What the page needs of one trial after one step; `revealed` lists the cells first seen then. */
 function record({ planner, session }, graph) {
@@ -42,7 +45,7 @@ function send(steps) {
     records.flatMap((r) => [r.revealed.buffer, r.frontier.buffer, r.path.buffer]),
   );
   buffers.push(...Object.values(trajectories).map((t) => t.buffer));
-  self.postMessage({ type: 'steps', steps, trajectories, done }, buffers);
+  self.postMessage({ type: 'steps', generation, steps, trajectories, done }, buffers);
 }
 
 /** The other learned planner's model predicts the same subgoals, for the explanation panel. */
@@ -64,6 +67,7 @@ self.onmessage = async ({ data }) => {
     }
     await ready;
     if (data.type === 'load') {
+      generation = data.generation;
       for (const s of sessions) s.session.free();
       sessions = [];
       const panels = [];
@@ -84,7 +88,7 @@ self.onmessage = async ({ data }) => {
           panels.push({ planner, error: error.message });
         }
       }
-      self.postMessage({ type: 'loaded', panels });
+      self.postMessage({ type: 'loaded', generation, panels });
       send([sessions.map((s) => record(s, data.graph))]);
     } else if (data.type === 'compare') {
       const found = sessions.find((s) => s.planner === data.planner);
@@ -100,6 +104,6 @@ self.onmessage = async ({ data }) => {
       send(steps);
     }
   } catch (error) {
-    self.postMessage({ type: 'error', message: error instanceof Error ? error.message : String(error) });
+    self.postMessage({ type: 'error', generation, message: error instanceof Error ? error.message : String(error) });
   }
 };

@@ -45,11 +45,11 @@ export class Watch {
     this.live = 0;
     this.focus = null;
     this.view = { zoom: 1, cx: null, cy: null };
-    this.worker = new Worker(new URL('./watch-worker.js', import.meta.url), { type: 'module' });
-    this.worker.postMessage({ type: 'init', module });
-    this.worker.onmessage = ({ data }) => this.receive(data);
-    this.worker.onerror = (event) =>
-      this.fail(new Error(`the simulation worker failed: ${event.message ?? 'unknown error'}`));
+    this.module = module;
+    this.workers = new Map(); // planner id → its worker, kept across loads
+    this.generation = 0;
+    this.team = [];
+    this.replies = { loaded: [], steps: [] };
     this.inFlight = false;
     this.onError = () => {};
     this.el.timeline.addEventListener('input', () => {
@@ -86,15 +86,68 @@ export class Watch {
     this.setState('loading');
     this.inFlight = true;
     const wanted = PLANNERS.filter((p) => planners.includes(p.id)).map((p) => p.id);
-    this.worker.postMessage({ type: 'load', json, like, planners: wanted, graph: this.layers.has('graph') });
+    this.generation++;
+    this.team = wanted;
+    this.replies = { loaded: [], steps: [] };
+    for (const id of wanted) {
+      this.workerFor(id).postMessage({
+        type: 'load',
+        generation: this.generation,
+        json,
+        like,
+        planners: [id],
+        graph: this.layers.has('graph'),
+      });
+    }
     return new Promise((resolve) => {
       this.loaded = resolve;
     });
   }
 
-  receive(data) {
+  /** The worker that runs `id`'s trial (one per planner, so they step in parallel). */
+  workerFor(id) {
+    if (!this.workers.has(id)) {
+      const worker = new Worker(new URL('./watch-worker.js', import.meta.url), { type: 'module' });
+      worker.postMessage({ type: 'init', module: this.module });
+      worker.onmessage = ({ data }) => this.collect(data);
+      worker.onerror = (event) =>
+        this.fail(new Error(`the simulation worker failed: ${event.message ?? 'unknown error'}`));
+      this.workers.set(id, worker);
+    }
+    return this.workers.get(id);
+  }
+
+  /** Sends a message to every worker of the current load. */
+  broadcast(message) {
+    for (const id of this.team) this.workerFor(id).postMessage({ ...message, generation: this.generation });
+  }
+
+  /** Gathers one reply of each worker, then handles them as one (steps merged by step number). */
+  collect(data) {
+    if (data.generation !== this.generation) return; // an answer to an earlier load
     if (data.type === 'error') return this.fail(new Error(data.message));
+    // Workers answer in any order: a fast one's steps may come before a slow one's 'loaded'.
+    const waiting = this.replies[data.type];
+    waiting.push(data);
+    if (waiting.length < this.team.length) return;
+    const replies = waiting.splice(0);
+    if (data.type === 'loaded') return this.receive({ type: 'loaded', panels: replies.flatMap((r) => r.panels) });
+    const steps = [];
+    for (const r of replies) {
+      for (const [k, records] of r.steps.entries()) steps[k] = [...(steps[k] ?? []), ...records];
+    }
+    this.receive({
+      type: 'steps',
+      steps,
+      trajectories: Object.assign({}, ...replies.map((r) => r.trajectories)),
+      done: replies.every((r) => r.done),
+    });
+  }
+
+  receive(data) {
     if (data.type === 'loaded') {
+      const order = PLANNERS.map((p) => p.id);
+      data.panels.sort((a, b) => order.indexOf(a.planner) - order.indexOf(b.planner));
       this.panels = data.panels.map((p) => this.panel(p));
       const ids = this.panels.filter((p) => !p.error).map((p) => p.planner.id);
       if (!ids.includes(this.focus)) this.focus = ids.includes('lsp-gnn') ? 'lsp-gnn' : (ids[0] ?? null);
@@ -222,7 +275,7 @@ export class Watch {
     if (id === this.focus || !this.byId(id) || this.byId(id).error) return;
     this.focus = id;
     // LSP-GNN's opinion on LSP-Local's subgoals costs a GNN inference per step: only once asked.
-    if (id === 'lsp-local') this.worker.postMessage({ type: 'compare', planner: id });
+    if (id === 'lsp-local') this.workerFor(id).postMessage({ type: 'compare', planner: id });
     this.layout();
   }
 
@@ -374,12 +427,13 @@ export class Watch {
   // ---- Drawing ----------------------------------------------------------------------------
 
   /** Sizes a canvas's backing store to its box (device pixels), the map's shape within limits. */
-  fitCanvas(panel) {
+  fitCanvas(panel, css) {
     const dpr = window.devicePixelRatio || 1;
-    const css = panel.canvas.clientWidth;
     const limit = panel.section.classList.contains('focused') ? 0.72 * window.innerHeight : 0.4 * window.innerHeight;
     const cssHeight = Math.max(80, Math.min(limit, css * (panel.height / panel.width)));
-    panel.canvas.style.height = `${Math.round(cssHeight)}px`;
+    const style = `${Math.round(cssHeight)}px`;
+    // Written only when it changes: a style write makes the next size read lay the page out.
+    if (panel.canvas.style.height !== style) panel.canvas.style.height = style;
     const w = Math.max(1, Math.round(css * dpr));
     const h = Math.max(1, Math.round(cssHeight * dpr));
     if (panel.canvas.width !== w || panel.canvas.height !== h) {
@@ -464,7 +518,15 @@ export class Watch {
         ctx.lineTo(...at(graph.nodes[b]));
       }
       ctx.stroke();
-      for (const n of graph.nodes) if (n.kind === 'structural') disc(ctx, at(n), r(3), '#222');
+      ctx.fillStyle = '#222';
+      ctx.beginPath();
+      for (const n of graph.nodes) {
+        if (n.kind !== 'structural') continue;
+        const [x, y] = at(n);
+        ctx.moveTo(x + r(3), y);
+        ctx.arc(x, y, r(3), 0, 2 * Math.PI);
+      }
+      ctx.fill();
     }
     if (this.layers.has('route')) {
       ctx.setLineDash([r(6), r(5)]);
@@ -534,9 +596,10 @@ export class Watch {
   render() {
     const known = this.byId('known')?.snap?.stats;
     const knownCost = known?.done ? known.costCells : 0;
-    for (const panel of this.panels) {
-      if (!panel.snap) continue;
-      const dpr = this.fitCanvas(panel);
+    const shown = this.panels.filter((p) => p.snap);
+    const widths = shown.map((p) => p.canvas.clientWidth); // one layout for all panels
+    for (const [i, panel] of shown.entries()) {
+      const dpr = this.fitCanvas(panel, widths[i]);
       const step = Math.min(this.time, panel.records.length - 1);
       this.drawMap(panel, step);
       this.drawOverlay(panel, dpr);
@@ -562,7 +625,7 @@ export class Watch {
   /** Asks the worker for `steps` more steps (one request at a time). */
   request(steps) {
     this.inFlight = true;
-    this.worker.postMessage({ type: 'step', steps, graph: this.layers.has('graph') });
+    this.broadcast({ type: 'step', steps, graph: this.layers.has('graph') });
   }
 
   /** One step forward: through the kept steps, then new ones. */
@@ -677,15 +740,22 @@ export function median(values) {
   return sorted[Math.floor(sorted.length / 2)];
 }
 
-/** The first `count` points of a flat `[x0, y0, x1, y1, …]` list. */
+/** The first `count` points of a flat `[x0, y0, x1, y1, …]` list, leaving out points within a
+ * pixel of the last one drawn (a long trajectory has many per screen pixel). */
 function polyline(ctx, flat, count, at, colour, width) {
   if (count < 2) return;
   ctx.strokeStyle = colour;
   ctx.lineWidth = width;
   ctx.lineJoin = 'round';
   ctx.beginPath();
-  ctx.moveTo(...at({ x: flat[0], y: flat[1] }));
-  for (let i = 1; i < count; i++) ctx.lineTo(...at({ x: flat[2 * i], y: flat[2 * i + 1] }));
+  let [lx, ly] = at({ x: flat[0], y: flat[1] });
+  ctx.moveTo(lx, ly);
+  for (let i = 1; i < count; i++) {
+    const [x, y] = at({ x: flat[2 * i], y: flat[2 * i + 1] });
+    if (i < count - 1 && Math.abs(x - lx) + Math.abs(y - ly) < 1.5) continue;
+    ctx.lineTo(x, y);
+    [lx, ly] = [x, y];
+  }
   ctx.stroke();
 }
 
