@@ -191,6 +191,13 @@ export interface Alternative {
   order: number[];
 }
 
+/** A picture's layers and pixels per cell (1–32, default 2). */
+export interface DrawOptions {
+  scale?: number;
+  /** Default: all. */
+  layers?: Array<'truth' | 'partial' | 'frontiers' | 'subgoals' | 'graph' | 'route' | 'trajectory'>;
+}
+
 /** Why an LSP planner heads for its target (paper Eq. 2). */
 export interface Explanation {
   /** The chosen visiting order, subgoal ids; the first is the target. */
@@ -276,6 +283,10 @@ export declare class Trial {
   compareWith(planner: 'lsp-gnn' | 'lsp-local'): void;
   /** Row-major indices of the cells the last observation revealed. */
   revealedCells(): Uint32Array;
+  /** The trial drawn by the library's renderer: RGBA bytes, `width · scale` × `height · scale` pixels. */
+  render(options?: DrawOptions): Uint8Array;
+  /** Draws the trial into a canvas or OffscreenCanvas, sizing it to fit. */
+  draw(canvas: HTMLCanvasElement | OffscreenCanvas, options?: DrawOptions): void;
   /** Frees the wasm memory; the trial cannot be used afterwards. */
   free(): void;
   [Symbol.dispose](): void;

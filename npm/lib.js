@@ -361,6 +361,25 @@ export class Trial {
     const s = this.#live();
     guard(() => s.compareWith(planner));
   }
+  /**
+   * The trial drawn by the library's own renderer (the CLI's pictures): RGBA bytes of
+   * `width · scale` × `height · scale` pixels. `layers`: names among truth, partial, frontiers,
+   * subgoals, graph, route, trajectory (default: all).
+   */
+  render({ scale = 2, layers } = {}) {
+    const s = this.#live();
+    return guard(() => s.render(scale, layers));
+  }
+  /** Draws the trial into a canvas or OffscreenCanvas (sized to fit), as `render` pictures it. */
+  draw(canvas, { scale = 2, layers } = {}) {
+    const s = this.#live();
+    const [width, height] = [this.width * scale, this.height * scale];
+    if (canvas.width !== width) canvas.width = width;
+    if (canvas.height !== height) canvas.height = height;
+    const context = canvas.getContext('2d');
+    if (!context) throw new LspGnnError('draw: the canvas has no 2D context');
+    guard(() => s.draw(context, scale, layers));
+  }
   /** Row-major indices of the cells the last observation revealed. */
   revealedCells() {
     const s = this.#live();

@@ -167,10 +167,255 @@ pub fn draw_graph(image: &mut Image, graph: &crate::graph::Graph, scale: usize) 
     }
 }
 
+/// The layers of a trial's picture, as the page names them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layers {
+    /// The true map, faint where the robot has not looked (else unknown is dark).
+    pub truth: bool,
+    /// The robot's partial map in full colour.
+    pub partial: bool,
+    /// The frontier cells behind the last plan's subgoals.
+    pub frontiers: bool,
+    /// The subgoals, coloured by predicted `ps` (red 0 … green 1), the target larger.
+    pub subgoals: bool,
+    /// The skeleton graph (LSP-GNN's own, else the current observation's).
+    pub graph: bool,
+    /// The last plan's route.
+    pub route: bool,
+    /// Where the robot has been.
+    pub trajectory: bool,
+}
+
+impl Layers {
+    /// Every layer.
+    pub const ALL: Layers = Layers {
+        truth: true,
+        partial: true,
+        frontiers: true,
+        subgoals: true,
+        graph: true,
+        route: true,
+        trajectory: true,
+    };
+    /// The layer names.
+    pub const NAMES: [&'static str; 7] = [
+        "truth",
+        "partial",
+        "frontiers",
+        "subgoals",
+        "graph",
+        "route",
+        "trajectory",
+    ];
+
+    /// The layers named in `names` (an error naming an unknown one).
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Layers, String> {
+        let mut layers = Layers {
+            truth: false,
+            partial: false,
+            frontiers: false,
+            subgoals: false,
+            graph: false,
+            route: false,
+            trajectory: false,
+        };
+        for name in names {
+            let flag = match name {
+                "truth" => &mut layers.truth,
+                "partial" => &mut layers.partial,
+                "frontiers" => &mut layers.frontiers,
+                "subgoals" => &mut layers.subgoals,
+                "graph" => &mut layers.graph,
+                "route" => &mut layers.route,
+                "trajectory" => &mut layers.trajectory,
+                other => {
+                    return Err(format!(
+                        "unknown layer \"{other}\" (layers: {})",
+                        Layers::NAMES.join(", ")
+                    ))
+                }
+            };
+            *flag = true;
+        }
+        Ok(layers)
+    }
+}
+
+/// The colour of a subgoal with success probability `ps`: red (0) … green (1), as on the page.
+pub fn ps_colour(ps: f32) -> [u8; 3] {
+    let ps = ps.clamp(0.0, 1.0);
+    [
+        (220.0 * (1.0 - ps)).round() as u8,
+        (60.0 + 140.0 * ps).round() as u8,
+        60,
+    ]
+}
+
+/// Frontier cells on the page and in pictures.
+pub const FRONTIER_COLOUR: [u8; 3] = [255, 150, 0];
+/// The robot.
+pub const ROBOT_COLOUR: [u8; 3] = [11, 93, 42];
+/// The goal.
+pub const GOAL_COLOUR: [u8; 3] = [200, 40, 200];
+
+/// A trial as the page shows it, `scale` pixels per cell, with the chosen `layers`: the map, the
+/// frontier, the route, the trajectory, the graph, the subgoals, the goal and the robot, in that
+/// order (later ones on top).
+pub fn render_layers(trial: &crate::trial::Trial, scale: usize, layers: &Layers) -> Image {
+    let scale = scale.clamp(1, 32);
+    let world = trial.world();
+    let partial = &trial.partial().grid;
+    let (w, h) = (world.grid.width() * scale, world.grid.height() * scale);
+    let mut image = Image {
+        width: w,
+        height: h,
+        rgba: vec![0; 4 * w * h],
+    };
+    let unknown = cell_colour(Cell::Unknown);
+    let fill = |image: &mut Image, i: usize, rgb: [u8; 3]| {
+        let (x, y) = world.grid.coords(i);
+        for py in 0..scale {
+            for px in 0..scale {
+                image.put((x * scale + px) as i64, (y * scale + py) as i64, rgb);
+            }
+        }
+    };
+    for i in 0..world.grid.len() {
+        let rgb = if layers.partial && partial[i].is_known() {
+            cell_colour(partial[i])
+        } else if layers.truth {
+            faint(cell_colour(world.grid[i]))
+        } else {
+            unknown
+        };
+        fill(&mut image, i, rgb);
+    }
+    if layers.frontiers {
+        for view in trial.subgoals() {
+            for &c in &view.subgoal.cells {
+                fill(&mut image, c, FRONTIER_COLOUR);
+            }
+        }
+    }
+    let s = scale as f32;
+    let line = |image: &mut Image, points: &[Vec2], radius: f32, rgb: [u8; 3]| {
+        for pair in points.windows(2) {
+            let (a, b) = (pair[0] * s, pair[1] * s);
+            let n = (a.distance(b).ceil() as usize).max(1);
+            for k in 0..=n {
+                image.disc(a + (b - a) * (k as f32 / n as f32), radius, rgb);
+            }
+        }
+    };
+    if layers.route {
+        let route: Vec<Vec2> = trial
+            .last_plan()
+            .path
+            .iter()
+            .map(|&c| world.grid.center(c))
+            .collect();
+        line(&mut image, &route, (s * 0.25).max(0.5), [208, 122, 0]);
+    }
+    if layers.trajectory {
+        line(&mut image, trial.trajectory(), s * 0.35, [20, 140, 60]);
+    }
+    if layers.graph {
+        match trial.planner_graph() {
+            Some(g) => draw_graph(&mut image, g, scale),
+            None => {
+                let radius = trial.config().inflation_m / world.resolution;
+                let (_, g) =
+                    crate::graph::observe(partial, trial.pose().position, world.goal, radius);
+                draw_graph(&mut image, &g, scale);
+            }
+        }
+    }
+    if layers.subgoals {
+        for view in trial.subgoals() {
+            let centre = view.subgoal.point * s;
+            if view.order == Some(0) {
+                image.disc(centre, s * 1.6, [17, 17, 17]);
+            }
+            image.disc(centre, s * 1.1, ps_colour(view.properties.ps));
+        }
+    }
+    image.disc(world.goal * s, s * 1.2, GOAL_COLOUR);
+    image.disc(trial.pose().position * s, s * 1.1, ROBOT_COLOUR);
+    image
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::env::EnvKind;
+
+    #[test]
+    fn each_layer_paints_what_it_names_and_nothing_when_off() {
+        use crate::plan::PlannerKind;
+        use crate::trial::Trial;
+        let world = EnvKind::ParallelHallway.generate(3).unwrap();
+        let config = EnvKind::ParallelHallway.sim_config();
+        let mut trial = Trial::in_env(
+            world,
+            PlannerKind::LspGnn,
+            config,
+            Some(EnvKind::ParallelHallway),
+        )
+        .unwrap();
+        for _ in 0..12 {
+            trial.step();
+        }
+        let scale = 3;
+        let pixel = |image: &Image, cell: usize| {
+            let (x, y) = trial.world().grid.coords(cell);
+            let i = 4 * ((y * scale + 1) * image.width + x * scale + 1);
+            [image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]]
+        };
+        let map_only = Layers::from_names(["truth", "partial"]).unwrap();
+        let with_frontiers = Layers::from_names(["truth", "partial", "frontiers"]).unwrap();
+        let (plain, frontiers) = (
+            render_layers(&trial, scale, &map_only),
+            render_layers(&trial, scale, &with_frontiers),
+        );
+        assert_eq!(plain.width, trial.world().grid.width() * scale);
+        let partial = &trial.partial().grid;
+        let cells: Vec<usize> = trial
+            .subgoals()
+            .iter()
+            .flat_map(|v| v.subgoal.cells.iter().copied())
+            .collect();
+        assert!(!cells.is_empty(), "frontiers after 12 steps");
+        for &c in &cells {
+            assert_eq!(pixel(&frontiers, c), FRONTIER_COLOUR, "frontier cell {c}");
+            let under = if partial[c].is_known() {
+                cell_colour(partial[c])
+            } else {
+                faint(cell_colour(trial.world().grid[c]))
+            };
+            assert_eq!(pixel(&plain, c), under, "cell {c} without the layer");
+        }
+        // A cell never seen: faint truth with the truth layer, dark without it.
+        let unseen = (0..partial.len())
+            .find(|&i| !partial[i].is_known() && trial.world().grid[i].is_free())
+            .unwrap();
+        assert_eq!(
+            pixel(&plain, unseen),
+            faint(cell_colour(trial.world().grid[unseen]))
+        );
+        let dark = render_layers(&trial, scale, &Layers::from_names(["partial"]).unwrap());
+        assert_eq!(pixel(&dark, unseen), cell_colour(Cell::Unknown));
+        // The robot is on top of everything.
+        let all = render_layers(&trial, scale, &Layers::ALL);
+        let robot = trial
+            .world()
+            .grid
+            .index_of_point(trial.pose().position)
+            .unwrap();
+        assert_eq!(pixel(&all, robot), ROBOT_COLOUR);
+        assert!(Layers::from_names(["truth", "fog"])
+            .unwrap_err()
+            .contains("unknown layer \"fog\""));
+    }
 
     #[test]
     fn observed_cells_are_full_colour_and_png_decodes() {

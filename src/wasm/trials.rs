@@ -129,6 +129,24 @@ impl From<crate::plan::Explanation> for ExplanationView {
     }
 }
 
+/// `scale` (a whole number 1–32) and `layers` (an array of layer names, or undefined for all).
+fn render_options(scale: f64, layers: JsValue) -> Result<(usize, crate::render::Layers), JsError> {
+    if !(scale.fract() == 0.0 && (1.0..=32.0).contains(&scale)) {
+        return Err(JsError::new(&format!(
+            "scale {scale} is not a whole number from 1 to 32"
+        )));
+    }
+    let layers = if layers.is_undefined() || layers.is_null() {
+        crate::render::Layers::ALL
+    } else {
+        let names: Vec<String> = serde_wasm_bindgen::from_value(layers)
+            .map_err(|_| JsError::new("layers must be an array of layer names"))?;
+        crate::render::Layers::from_names(names.iter().map(String::as_str))
+            .map_err(|e| JsError::new(&e))?
+    };
+    Ok((scale as usize, layers))
+}
+
 #[derive(Serialize)]
 struct GraphView {
     nodes: Vec<GraphNode>,
@@ -515,6 +533,51 @@ impl Session {
         self.trial
             .set_second_opinion(Box::new(estimator))
             .map_err(|e| JsError::new(&e))
+    }
+
+    /// The trial drawn by the library's renderer (`render::render_layers`, the CLI's), `scale`
+    /// pixels per cell (1–32), with `layers` (names: truth, partial, frontiers, subgoals, graph,
+    /// route, trajectory; undefined: all): RGBA bytes, `width · scale` pixels per row.
+    pub fn render(
+        &self,
+        scale: f64,
+        #[wasm_bindgen(unchecked_param_type = "string[] | undefined")] layers: JsValue,
+    ) -> Result<Vec<u8>, JsError> {
+        let (scale, layers) = render_options(scale, layers)?;
+        Ok(crate::render::render_layers(&self.trial, scale, &layers).rgba)
+    }
+
+    /// Draws the trial as [`Session::render`] does into a 2D context (a canvas's or an
+    /// `OffscreenCanvas`'s) at its top-left corner; the canvas should be `width · scale` by
+    /// `height · scale` pixels.
+    pub fn draw(
+        &self,
+        #[wasm_bindgen(
+            unchecked_param_type = "CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D"
+        )]
+        context: JsValue,
+        scale: f64,
+        #[wasm_bindgen(unchecked_param_type = "string[] | undefined")] layers: JsValue,
+    ) -> Result<(), JsError> {
+        use wasm_bindgen::JsCast;
+        let (scale, layers) = render_options(scale, layers)?;
+        let image = crate::render::render_layers(&self.trial, scale, &layers);
+        let data = web_sys::ImageData::new_with_u8_clamped_array_and_sh(
+            wasm_bindgen::Clamped(&image.rgba),
+            image.width as u32,
+            image.height as u32,
+        )
+        .map_err(|_| JsError::new("the picture could not become an ImageData"))?;
+        let put = if let Some(c) = context.dyn_ref::<web_sys::CanvasRenderingContext2d>() {
+            c.put_image_data(&data, 0.0, 0.0)
+        } else if let Some(c) = context.dyn_ref::<web_sys::OffscreenCanvasRenderingContext2d>() {
+            c.put_image_data(&data, 0.0, 0.0)
+        } else {
+            return Err(JsError::new(
+                "draw needs a 2D context: canvas.getContext('2d') of a canvas or an OffscreenCanvas",
+            ));
+        };
+        put.map_err(|_| JsError::new("the canvas refused the picture"))
     }
 
     /// The world in the JSON map format.

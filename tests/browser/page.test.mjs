@@ -851,6 +851,42 @@ test('the page loads compressed: wasm sent gzip; time to interactive locally and
   );
 });
 
+test('Session.draw puts the library picture into a canvas and an OffscreenCanvas, pixel for pixel', async () => {
+  const { page, problems } = await openPage();
+  const out = await page.evaluate(async () => {
+    const wasm = await import('./pkg/lsp_gnn.js');
+    const s = new wasm.Session('hallway', 3, 'lsp-gnn', undefined);
+    s.run(10);
+    const scale = 2;
+    const [w, h] = [s.width * scale, s.height * scale];
+    const expected = s.render(scale, undefined);
+    const same = (context) => {
+      s.draw(context, scale, undefined);
+      const got = context.getImageData(0, 0, w, h).data;
+      let differ = 0;
+      for (let i = 0; i < got.length; i++) if (got[i] !== expected[i]) differ++;
+      return differ;
+    };
+    const canvas = Object.assign(document.createElement('canvas'), { width: w, height: h });
+    const onCanvas = same(canvas.getContext('2d', { willReadFrequently: true }));
+    const onOffscreen = same(new OffscreenCanvas(w, h).getContext('2d', { willReadFrequently: true }));
+    let refused = '';
+    try {
+      s.draw({}, scale, undefined);
+    } catch (e) {
+      refused = e.message;
+    }
+    s.free();
+    return { onCanvas, onOffscreen, refused, bytes: expected.length, pixels: w * h };
+  });
+  assert.equal(out.bytes, 4 * out.pixels);
+  assert.equal(out.onCanvas, 0, 'canvas pixels equal render()');
+  assert.equal(out.onOffscreen, 0, 'OffscreenCanvas pixels equal render()');
+  assert.match(out.refused, /draw needs a 2D context/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a narrow window still shows the controls and the panels one above the other', async () => {
   const { page, problems } = await openPage('?env=jintersection&seed=1', { width: 420, height: 800 });
   await page.click('#watch-this');

@@ -176,6 +176,34 @@ test('explanation(): Eq. 2 costs consistent with symmetric distances; compareWit
   known.free();
 });
 
+test('render(): the library picture, layer by layer; bad options are errors', () => {
+  const trial = new Trial(World.generate('hallway', 3), { planner: 'lsp-gnn' });
+  trial.run({ maxSteps: 10 });
+  const scale = 2;
+  const all = trial.render({ scale });
+  assert.equal(all.length, 4 * trial.width * scale * trial.height * scale);
+  const at = (image, cell) => {
+    const [x, y] = [cell % trial.width, Math.floor(cell / trial.width)];
+    const i = 4 * (y * scale * trial.width * scale + x * scale);
+    return Array.from(image.slice(i, i + 3));
+  };
+  const frontier = trial.subgoals().length ? trial.render({ scale, layers: ['partial', 'frontiers'] }) : null;
+  const plain = trial.render({ scale, layers: ['partial'] });
+  assert.ok(frontier, 'frontiers after 10 steps');
+  let orange = 0;
+  for (let c = 0; c < trial.width * trial.height; c++) {
+    const a = at(frontier, c);
+    if (a.join() === '255,150,0') {
+      orange++;
+      assert.notDeepEqual(at(plain, c), [255, 150, 0], 'the orange comes from the frontier layer');
+    }
+  }
+  assert.ok(orange > 0, 'frontier cells are painted');
+  assert.throws(() => trial.render({ scale: 0 }), /scale 0/);
+  assert.throws(() => trial.render({ layers: ['fog'] }), /unknown layer "fog"/);
+  trial.free();
+});
+
 test('Symbol.dispose frees a trial', () => {
   const trial = new Trial(World.generate('jintersection', 1), { planner: 'optimistic' });
   trial[Symbol.dispose]();
