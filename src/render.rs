@@ -1,7 +1,9 @@
-//! Pictures of trials: the true map in its semantic colours (faint where the robot never looked),
-//! what the robot observed, its trajectory, start and goal — as RGBA pixels or a PNG file.
+//! Pictures of trials, the one renderer behind the CLI's PNGs, `Session.render` / `draw` and the
+//! package's `trial.draw(canvas)`: the page's layers (the true map faint where the robot never
+//! looked, what it observed, frontiers, subgoals by ps, the graph, the route, the trajectory,
+//! goal and robot) as RGBA pixels or a PNG file.
 
-use crate::env::{Cell, SemanticClass, World};
+use crate::env::{Cell, SemanticClass};
 use crate::grid::Grid;
 use glam::Vec2;
 
@@ -90,51 +92,6 @@ impl Image {
 
 fn faint(rgb: [u8; 3]) -> [u8; 3] {
     rgb.map(|c| ((c as u16 + 2 * 150) / 3) as u8)
-}
-
-/// Draws `world` at `scale` pixels per cell: observed cells (those known in `partial`) in full
-/// colour, the rest faint; then the `trajectory` (cell units), the start and the goal.
-pub fn render_trial(
-    world: &World,
-    partial: &Grid<Cell>,
-    trajectory: &[Vec2],
-    scale: usize,
-) -> Image {
-    let scale = scale.clamp(1, 32);
-    let (w, h) = (world.grid.width() * scale, world.grid.height() * scale);
-    let mut image = Image {
-        width: w,
-        height: h,
-        rgba: vec![0; 4 * w * h],
-    };
-    for y in 0..world.grid.height() {
-        for x in 0..world.grid.width() {
-            let i = y * world.grid.width() + x;
-            let truth = cell_colour(world.grid[i]);
-            let rgb = if partial.cells().get(i).is_some_and(|c| c.is_known()) {
-                truth
-            } else {
-                faint(truth)
-            };
-            for py in 0..scale {
-                for px in 0..scale {
-                    image.put((x * scale + px) as i64, (y * scale + py) as i64, rgb);
-                }
-            }
-        }
-    }
-    let s = scale as f32;
-    let path_colour = [20, 140, 60];
-    for pair in trajectory.windows(2) {
-        let (a, b) = (pair[0] * s, pair[1] * s);
-        let n = (a.distance(b).ceil() as usize).max(1);
-        for k in 0..=n {
-            image.disc(a + (b - a) * (k as f32 / n as f32), s * 0.35, path_colour);
-        }
-    }
-    image.disc(world.start.position * s, s * 1.2, [30, 170, 80]);
-    image.disc(world.goal * s, s * 1.2, [200, 40, 200]);
-    image
 }
 
 /// Draws `graph` over an image of scale `scale`: edges grey (goal edges left out), structural
@@ -418,24 +375,28 @@ mod tests {
     }
 
     #[test]
-    fn observed_cells_are_full_colour_and_png_decodes() {
+    fn observed_cells_are_full_colour_the_rest_faint_and_png_decodes() {
+        use crate::plan::PlannerKind;
+        use crate::trial::Trial;
         let world = EnvKind::JIntersection.generate(0).unwrap();
-        let mut partial = Grid::new(world.grid.width(), world.grid.height(), Cell::Unknown);
-        let (x, y) = (20usize, 10usize); // a corridor cell
-        partial[y * world.grid.width() + x] = world.grid[y * world.grid.width() + x];
-        let image = render_trial(&world, &partial, &[], 2);
-        let pixel = |px: usize, py: usize| {
-            let i = 4 * (py * image.width + px);
-            [image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]]
+        let trial = Trial::new(
+            world,
+            PlannerKind::Optimistic,
+            EnvKind::JIntersection.sim_config(),
+        )
+        .unwrap();
+        let layers = Layers::from_names(["truth", "partial"]).unwrap();
+        let image = render_layers(&trial, 2, &layers);
+        let (grid, partial) = (&trial.world().grid, &trial.partial().grid);
+        let pixel = |i: usize| {
+            let (x, y) = grid.coords(i);
+            let k = 4 * (2 * y * image.width + 2 * x);
+            [image.rgba[k], image.rgba[k + 1], image.rgba[k + 2]]
         };
-        assert_eq!(
-            pixel(2 * x, 2 * y),
-            cell_colour(world.grid[y * world.grid.width() + x])
-        );
-        assert_eq!(
-            pixel(2 * (x + 1), 2 * y),
-            faint(cell_colour(world.grid[y * world.grid.width() + x + 1]))
-        );
+        let seen = (0..grid.len()).find(|&i| partial[i].is_known()).unwrap();
+        let unseen = (0..grid.len()).find(|&i| !partial[i].is_known()).unwrap();
+        assert_eq!(pixel(seen), cell_colour(partial[seen]));
+        assert_eq!(pixel(unseen), faint(cell_colour(grid[unseen])));
         let png = image.to_png().unwrap();
         let decoder = png::Decoder::new(std::io::Cursor::new(png));
         let reader = decoder.read_info().unwrap();

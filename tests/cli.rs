@@ -236,6 +236,17 @@ fn map_and_render_write_files() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    let out = cli(&[
+        "render",
+        "--map",
+        map.to_str().unwrap(),
+        "--layers",
+        "truth,fog",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown layer \"fog\""));
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -7,7 +7,6 @@ use lsp_gnn::env::map_json::{self, Encoding};
 use lsp_gnn::env::EnvKind;
 use lsp_gnn::eval::{run_seed, summarise, summarise_by_floor, TrialRecord, WorldSource};
 use lsp_gnn::plan::{Models, PlannerKind};
-use lsp_gnn::render::render_trial;
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
 use rayon::prelude::*;
@@ -52,7 +51,7 @@ enum Command {
         #[command(flatten)]
         models: ModelArgs,
     },
-    /// Draw one trial: the true map, what the robot observed, its trajectory.
+    /// Draw one trial with the page's layers (the library's one renderer).
     Render {
         #[command(flatten)]
         world: WorldArgs,
@@ -65,6 +64,9 @@ enum Command {
         /// Pixels per cell.
         #[arg(long, default_value_t = 4)]
         scale: usize,
+        /// Layers, comma-separated: truth, partial, frontiers, subgoals, graph, route, trajectory.
+        #[arg(long, default_value = "truth,partial,trajectory")]
+        layers: String,
         /// Also draw the skeleton graph (at `--step`, or at the end of the trial).
         #[arg(long)]
         graph: bool,
@@ -954,11 +956,15 @@ fn main() -> Result<()> {
             seed,
             planner,
             scale,
+            layers,
             graph,
             step,
             out,
             models,
         } => {
+            let mut layers = lsp_gnn::render::Layers::from_names(layers.split(',').map(str::trim))
+                .map_err(anyhow::Error::msg)?;
+            layers.graph |= graph;
             let (_, source, config) = world.source()?;
             let planner = PlannerKind::parse(&planner).map_err(anyhow::Error::msg)?;
             let mut trial = Trial::with_models(
@@ -972,23 +978,7 @@ fn main() -> Result<()> {
                 trial.step();
             }
             let stats = trial.stats();
-            let mut image = render_trial(
-                trial.world(),
-                &trial.partial().grid,
-                trial.trajectory(),
-                scale,
-            );
-            if graph {
-                let radius = config.inflation_m / trial.world().resolution;
-                let (_, g) = lsp_gnn::graph::observe(
-                    &trial.partial().grid,
-                    trial.pose().position,
-                    trial.world().goal,
-                    radius,
-                );
-                lsp_gnn::render::draw_graph(&mut image, &g, scale);
-                eprintln!("graph: {} nodes, {} edges", g.nodes.len(), g.edges.len());
-            }
+            let image = lsp_gnn::render::render_layers(&trial, scale, &layers);
             std::fs::write(&out, image.to_png()?)
                 .with_context(|| format!("writing {}", out.display()))?;
             eprintln!(
