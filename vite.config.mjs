@@ -6,7 +6,10 @@ import { extname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gzipSync } from 'node:zlib';
 
+const repo = fileURLToPath(new URL('.', import.meta.url));
 const root = fileURLToPath(new URL('./www', import.meta.url));
+// The page is built on the npm package (npm/, its wasm in npm/wasm from `npm run build:package`).
+const wasmDir = fileURLToPath(new URL('./npm/wasm/', import.meta.url));
 const TYPES = { '.wasm': 'application/wasm', '.js': 'text/javascript', '.css': 'text/css' };
 const compressed = new Map();
 
@@ -25,13 +28,15 @@ function compressStatic() {
     name: 'lsp-gnn-compress-static',
     configureServer(server) {
       server.middlewares.use((req, res, next) => {
-        const path = decodeURIComponent((req.url ?? '').split('?')[0]);
+        // `…wasm?url` and other queries are Vite's module requests, not the file.
+        if ((req.url ?? '').includes('?')) return next();
+        const path = decodeURIComponent(req.url ?? '');
         const type = TYPES[extname(path)];
         const accepts = /\bgzip\b/.test(req.headers['accept-encoding'] ?? '');
-        // Only the built package: page modules go through Vite's own transforms.
-        if (!type || !accepts || !path.startsWith('/pkg/')) return next();
-        const file = join(root, path);
-        if (!file.startsWith(root)) return next();
+        // Only the built wasm package (served from outside the root as /@fs/…): page modules
+        // go through Vite's own transforms.
+        const file = path.startsWith('/@fs/') ? path.slice('/@fs'.length) : join(root, path);
+        if (!type || !accepts || !file.startsWith(wasmDir)) return next();
         let bytes;
         try {
           bytes = gzipped(file);
@@ -51,5 +56,7 @@ function compressStatic() {
 export default {
   root,
   plugins: [compressStatic()],
-  server: { host: '127.0.0.1' },
+  resolve: { alias: { 'lsp-gnn': join(repo, 'npm/index.js') } },
+  server: { host: '127.0.0.1', fs: { allow: [repo] } },
+  worker: { format: 'es' },
 };

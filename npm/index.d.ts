@@ -39,6 +39,8 @@ export declare function environments(): Environment[];
 export declare function universityFloors(): string[];
 /** Names of the planners. */
 export declare function planners(): Planner[];
+/** The cells of a JSON map, row-major codes, without checking that it can be run (for editors). */
+export declare function mapCells(text: string): Uint8Array;
 
 /** A position in cell units (x right, y down). */
 export interface Point {
@@ -283,6 +285,8 @@ export declare class Trial {
   compareWith(planner: 'lsp-gnn' | 'lsp-local'): void;
   /** Row-major indices of the cells the last observation revealed. */
   revealedCells(): Uint32Array;
+  /** Row-major indices of the frontier cells behind the last plan's subgoals. */
+  frontierCells(): Uint32Array;
   /** The trial drawn by the library's renderer: RGBA bytes, `width · scale` × `height · scale` pixels. */
   render(options?: DrawOptions): Uint8Array;
   /** Draws the trial into a canvas or OffscreenCanvas, sizing it to fit. */

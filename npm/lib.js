@@ -71,6 +71,15 @@ export function planners() {
   return wasm().planners();
 }
 
+/**
+ * The cells of a map in the JSON map format, one code per cell row-major (see `CellCode`), without
+ * checking that the map can be run (an editor loads maps whose start is still in a wall).
+ */
+export function mapCells(text) {
+  checkText(text, 'map');
+  return guard(() => wasm().mapCells(text));
+}
+
 /** Cell codes of `World.cells()` and `Trial.partialMap()`. */
 export const CellCode = Object.freeze({ unknown: 0, wall: 1, hallway: 2, room: 3, red: 4, blue: 5, door: 6 });
 
@@ -373,12 +382,19 @@ export class Trial {
   /** Draws the trial into a canvas or OffscreenCanvas (sized to fit), as `render` pictures it. */
   draw(canvas, { scale = 2, layers } = {}) {
     const s = this.#live();
+    if (typeof canvas?.getContext !== 'function')
+      throw new LspGnnError('draw needs a canvas or an OffscreenCanvas (got something without getContext)');
     const [width, height] = [this.width * scale, this.height * scale];
     if (canvas.width !== width) canvas.width = width;
     if (canvas.height !== height) canvas.height = height;
     const context = canvas.getContext('2d');
     if (!context) throw new LspGnnError('draw: the canvas has no 2D context');
     guard(() => s.draw(context, scale, layers));
+  }
+  /** Row-major indices of the frontier cells behind the last plan's subgoals. */
+  frontierCells() {
+    const s = this.#live();
+    return guard(() => s.frontierCells());
   }
   /** Row-major indices of the cells the last observation revealed. */
   revealedCells() {

@@ -1,11 +1,11 @@
 // Runs batch trials off the main thread: { module, env, planners, first, count } in (`module`: the
 // page's compiled wasm), one message per finished trial out (a seed whose world cannot be built is
 // a failed trial, `not run: …`), then { type: 'done' }. Cancelling terminates the worker.
-import init, { Session } from './pkg/lsp_gnn.js';
+import { init, Trial, World } from 'lsp-gnn';
 
 self.onmessage = async ({ data }) => {
   try {
-    await init({ module_or_path: data.module });
+    await init(data.module);
     const { env, planners, first, count } = data;
     const total = count * planners.length;
     let finished = 0;
@@ -14,7 +14,7 @@ self.onmessage = async ({ data }) => {
         // A seed whose world cannot be built is that trial's failure; the batch carries on.
         let session;
         try {
-          session = new Session(env, seed, planner, undefined);
+          session = new Trial(World.generate(env, seed), { planner });
         } catch (error) {
           finished++;
           self.postMessage({
@@ -35,7 +35,7 @@ self.onmessage = async ({ data }) => {
           continue;
         }
         try {
-          const s = session.run(undefined);
+          const s = session.run();
           finished++;
           self.postMessage({
             type: 'trial',

@@ -1,5 +1,5 @@
 // Map files in and out: the JSON map format, PNG floor plans, ROS map_server PGM + YAML and amrl
-// vector maps go in (floor plans through the wasm importers, as the University Building
+// vector maps go in (floor plans through the package's importers, as the University Building
 // environment reads them); JSON, PNG and PGM + YAML come out.
 import { MapModel, CODES } from './map.js';
 
@@ -9,7 +9,7 @@ const extension = (name) => name.toLowerCase().split('.').pop();
  * The map in `files` (a FileList or array of File). `seed` draws the start, goal and clutter of
  * imported floor plans; `pixelM` is the PNG scale. Throws an Error naming the problem.
  */
-export async function importFiles(files, wasm, { seed = 0, pixelM = 0.05 } = {}) {
+export async function importFiles(files, lsp, { seed = 0, pixelM = 0.05 } = {}) {
   const list = [...files];
   if (list.length === 0) throw new Error('no file was given');
   const byType = (...types) => list.find((f) => types.includes(extension(f.name)));
@@ -18,23 +18,17 @@ export async function importFiles(files, wasm, { seed = 0, pixelM = 0.05 } = {})
   if (pgm || yaml) {
     if (!pgm) throw new Error(`${yaml.name}: a ROS map needs its PGM image too — drop or choose both files together`);
     if (!yaml) throw new Error(`${pgm.name}: a ROS map needs its YAML file too — drop or choose both files together`);
-    const json = floor(
-      wasm,
-      'ros',
-      pgm.name,
-      new Uint8Array(await pgm.arrayBuffer()),
-      await yaml.text(),
-      undefined,
-      seed,
-    );
-    return MapModel.fromJson(json, wasm, 'university');
+    const [bytes, text] = [new Uint8Array(await pgm.arrayBuffer()), await yaml.text()];
+    const json = floor(pgm.name, () => lsp.World.fromRos(bytes, text, { seed }));
+    return MapModel.fromJson(json, lsp, 'university');
   }
   if (list.length > 1) throw new Error(`give one map file (or a PGM with its YAML), not ${list.length} files`);
   const file = list[0];
   const type = extension(file.name);
   if (type === 'png') {
-    const json = floor(wasm, 'png', file.name, new Uint8Array(await file.arrayBuffer()), undefined, pixelM, seed);
-    return MapModel.fromJson(json, wasm, 'university');
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    const json = floor(file.name, () => lsp.World.fromPng(bytes, { seed, pixelM }));
+    return MapModel.fromJson(json, lsp, 'university');
   }
   if (type === 'json') {
     const text = await file.text();
@@ -46,20 +40,21 @@ export async function importFiles(files, wasm, { seed = 0, pixelM = 0.05 } = {})
     }
     if (doc && typeof doc === 'object' && !Array.isArray(doc) && ('rows' in doc || doc.format === 'lsp-gnn-map')) {
       try {
-        return MapModel.fromJson(text, wasm, 'hallway');
+        return MapModel.fromJson(text, lsp, 'hallway');
       } catch (error) {
         throw new Error(`${file.name}: ${error.message}`);
       }
     }
-    const json = floor(wasm, 'vectormap', file.name, new TextEncoder().encode(text), undefined, undefined, seed);
-    return MapModel.fromJson(json, wasm, 'university');
+    const json = floor(file.name, () => lsp.World.fromVectorMap(text, { seed }));
+    return MapModel.fromJson(json, lsp, 'university');
   }
   throw new Error(`${file.name}: unsupported file type .${type} (use .json, .png, or .pgm with .yaml)`);
 }
 
-function floor(wasm, format, name, bytes, yaml, pixelM, seed) {
+/** The JSON map of the floor plan world `read()` makes, errors named after the file. */
+function floor(name, read) {
   try {
-    return wasm.floorMap(format, bytes, yaml, pixelM, seed);
+    return read().toJson();
   } catch (error) {
     throw new Error(`${name}: ${error.message}`);
   }

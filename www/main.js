@@ -1,6 +1,8 @@
 // The page: three views over one map. Map (generate, draw, import, export) → Watch (the planners
 // side by side, stepped together) and Batch (many seeds in a worker, table and plots).
-import init, * as wasm from './pkg/lsp_gnn.js';
+// Built on the npm package's public API (npm/, aliased as 'lsp-gnn' by vite.config.mjs).
+import * as lsp from 'lsp-gnn';
+import wasmUrl from '../npm/wasm/lsp_gnn_bg.wasm?url';
 import { MapModel } from './map.js';
 import { Editor } from './editor.js';
 import { importFiles, download, mapPng } from './files.js';
@@ -106,7 +108,7 @@ function describeMap() {
   const map = app.map;
   const size = `${map.width} × ${map.height} cells at ${map.resolution} m`;
   try {
-    const info = wasm.mapInfo(map.toJson(), wasm.robotConfig(ui.like.value).inflation_m);
+    const info = lsp.World.fromJson(map.toJson(), { like: ui.like.value });
     ui.mapInfo.textContent = `${size}; shortest path start → goal ${(info.shortestPathCells * map.resolution).toFixed(1)} m`;
     ui.mapInfo.className = 'ok';
     return true;
@@ -124,8 +126,10 @@ function generate() {
   ui.floorChoice.hidden = !university;
   try {
     const json =
-      university && ui.floor.value ? wasm.floorWorldMap(ui.floor.value, seed) : wasm.generateMap(ui.env.value, seed);
-    setMap(MapModel.fromJson(json, wasm, ui.env.value));
+      university && ui.floor.value
+        ? lsp.World.onFloor(ui.floor.value, seed).toJson()
+        : lsp.World.generate(ui.env.value, seed).toJson();
+    setMap(MapModel.fromJson(json, lsp, ui.env.value));
     ui.batchEnv.value = ui.env.value;
     ui.batchFirst.value = String(seed);
   } catch (error) {
@@ -136,7 +140,7 @@ function generate() {
 async function load(files) {
   clearMessage();
   try {
-    setMap(await importFiles(files, wasm, { seed: Number(ui.seed.value) || 0, pixelM: Number(ui.pixelM.value) }));
+    setMap(await importFiles(files, lsp, { seed: Number(ui.seed.value) || 0, pixelM: Number(ui.pixelM.value) }));
   } catch (error) {
     showError(error);
   }
@@ -224,9 +228,9 @@ $('export-ros').addEventListener('click', () => {
 
 // One compile of the wasm module, shared with the workers (instantiating a compiled module is
 // quick); compiled while it downloads where the server sends it as application/wasm.
-const module = await compileWasm(new URL('./pkg/lsp_gnn_bg.wasm', import.meta.url));
-await init({ module_or_path: module });
-for (const name of wasm.universityFloors()) ui.floor.append(new Option(name, name));
+const module = await compileWasm(new URL(wasmUrl, import.meta.url));
+await lsp.init(module);
+for (const name of lsp.universityFloors()) ui.floor.append(new Option(name, name));
 
 const watch = new Watch(
   module,
@@ -409,7 +413,7 @@ let startTab = params.get('tab') ?? 'map';
 try {
   const shared = await sharedTrial(location.hash);
   if (shared) {
-    setMap(MapModel.fromJson(shared.map, wasm, shared.like));
+    setMap(MapModel.fromJson(shared.map, lsp, shared.like));
     for (const box of $('planner-toggles').querySelectorAll('input')) box.checked = shared.planners.includes(box.value);
     startTab = 'watch';
   }
@@ -419,4 +423,4 @@ try {
 showTab(startTab);
 document.body.dataset.ready = 'true';
 // For tests and the console.
-window.__lsp = { app, watch, batch, editor };
+window.__lsp = { app, watch, batch, editor, lib: lsp };

@@ -1,5 +1,5 @@
-// The map being edited: cells (codes as the wasm API's partialMap), start, goal, resolution, and
-// an undo history. Parsing and validation are the wasm module's; this file only holds and writes.
+// The map being edited: cells (codes as the package's CellCode), start, goal, resolution, and
+// an undo history. Parsing and validation are the package's; this file only holds and writes.
 
 /** Cell codes (as `CellCode` of the npm package) and their characters in the JSON map format. */
 export const CODES = { unknown: 0, wall: 1, hallway: 2, room: 3, red: 4, blue: 5 };
@@ -53,8 +53,8 @@ export class MapModel {
     });
   }
 
-  /** A map in the JSON map format; `wasm` parses the cells (so every encoding the format allows works). */
-  static fromJson(text, wasm, like) {
+  /** A map in the JSON map format; `lsp` (the package) parses the cells (so every encoding the format allows works). */
+  static fromJson(text, lsp, like) {
     let doc;
     try {
       doc = JSON.parse(text);
@@ -64,7 +64,7 @@ export class MapModel {
     if (doc === null || typeof doc !== 'object' || !Array.isArray(doc.rows)) {
       throw new Error('the file is not an lsp-gnn map: it has no "rows" list (see docs/formats.md)');
     }
-    const cells = wasm.mapCells(text);
+    const cells = lsp.mapCells(text);
     const height = doc.rows.length;
     const width = cells.length / height;
     return new MapModel({

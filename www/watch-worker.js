@@ -12,11 +12,14 @@
 //            after every load (one step: the start) and every step request; a record per
 //            running trial per step, see `record`
 //        { type: 'error', message }
-import init, { Session } from './pkg/lsp_gnn.js';
+import { init, Trial, World } from 'lsp-gnn';
 
 let ready = null;
 let sessions = [];
 let generation = 0;
+
+/** `[{ x, y }, …]` as `[x0, y0, x1, y1, …]`, for transfer. */
+const flat = (points) => Float32Array.from(points.flatMap((p) => [p.x, p.y]));
 
 /** What the page needs of one trial after one step; `revealed` lists the cells first seen then. */
 function record({ planner, session }, graph) {
@@ -28,18 +31,18 @@ function record({ planner, session }, graph) {
     frontier: session.frontierCells(),
     subgoals: session.subgoals(),
     explanation: session.explanation(),
-    path: session.plannedPath(),
+    path: flat(session.plannedPath()),
     robot: session.robot(),
     stats: session.stats(),
-    trajectoryLength: session.trajectory().length / 2,
+    trajectoryLength: session.trajectory().length,
   };
-  // The skeleton graph is what LSP-GNN reads; it costs a skeletonisation, so only when drawn.
+  // The skeleton graph LSP-GNN's model read (kept by the planner); sent only when drawn.
   if (graph && planner === 'lsp-gnn') out.graph = session.graph();
   return out;
 }
 
 function send(steps) {
-  const trajectories = Object.fromEntries(sessions.map((s) => [s.planner, s.session.trajectory()]));
+  const trajectories = Object.fromEntries(sessions.map((s) => [s.planner, flat(s.session.trajectory())]));
   const done = sessions.every((s) => s.session.stats().done);
   const buffers = steps.flatMap((records) =>
     records.flatMap((r) => [r.revealed.buffer, r.frontier.buffer, r.path.buffer]),
@@ -62,7 +65,7 @@ function compare(planner, session) {
 self.onmessage = async ({ data }) => {
   try {
     if (data.type === 'init') {
-      ready = init({ module_or_path: data.module });
+      ready = init(data.module);
       return;
     }
     await ready;
@@ -73,7 +76,7 @@ self.onmessage = async ({ data }) => {
       const panels = [];
       for (const planner of data.planners) {
         try {
-          const session = Session.fromMap(data.json, planner, undefined, data.like, undefined);
+          const session = new Trial(World.fromJson(data.json, { like: data.like }), { planner });
           // LSP-Local's model is cheap beside LSP-GNN's; the reverse is asked for on demand.
           if (planner === 'lsp-gnn') compare(planner, session);
           sessions.push({ planner, session });

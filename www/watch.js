@@ -512,7 +512,7 @@ export class Watch {
       ctx.strokeStyle = 'rgba(40, 40, 60, 0.7)';
       ctx.lineWidth = r(1.5);
       ctx.beginPath();
-      for (const [a, b] of graph.edges) {
+      for (const { a, b } of graph.edges) {
         if (a === goal || b === goal) continue;
         ctx.moveTo(...at(graph.nodes[a]));
         ctx.lineTo(...at(graph.nodes[b]));

@@ -1,4 +1,4 @@
-// The page in headless Chromium (needs `npm run build:web` first): the map editor draws, undoes
+// The page in headless Chromium (needs `npm run build:package` first: the page is built on the npm package): the map editor draws, undoes
 // and imports; every planner drives to the goal and the summary appears; subgoals show their
 // properties on hover; a 5-trial batch fills the table, the plots and the CSV; bad files and
 // unrunnable maps give readable messages; keys work; a narrow window still lays out. Screenshots
@@ -12,14 +12,14 @@ import { join } from 'node:path';
 import { createServer } from 'vite';
 import { chromium } from 'playwright-core';
 
-const root = fileURLToPath(new URL('../../www', import.meta.url));
+const wasmFile = fileURLToPath(new URL('../../npm/wasm/lsp_gnn_bg.wasm', import.meta.url));
 const screenshots = fileURLToPath(new URL('./screenshots', import.meta.url));
 const executablePath = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 const WATCHED = ['known', 'optimistic', 'lsp-local', 'lsp-gnn'];
 let server, browser, base;
 
 before(async () => {
-  assert.ok(existsSync(`${root}/pkg/lsp_gnn.js`), 'www/pkg is missing: run `npm run build:web` first');
+  assert.ok(existsSync(wasmFile), 'npm/wasm is missing: run `npm run build:package` first');
   assert.ok(
     existsSync(executablePath),
     `no Chromium at ${executablePath}: apt-get install chromium, or set CHROMIUM_PATH`,
@@ -116,9 +116,8 @@ test('a generated map loads into the editor; drawing a wall with the mouse chang
   await page.click('#generate');
   const generated = await mapOf(page);
   const expected = await page.evaluate(async () => {
-    const wasm = await import('./pkg/lsp_gnn.js');
-    const json = wasm.generateMap('hallway', 3);
-    return { rows: JSON.parse(json).rows.length, cells: Array.from(wasm.mapCells(json)) };
+    const world = window.__lsp.lib.World.generate('hallway', 3);
+    return { rows: world.height, cells: Array.from(world.cells()) };
   });
   assert.equal(generated.height, expected.rows);
   assert.deepEqual(generated.cells, expected.cells, 'the editor holds the generated map cell for cell');
@@ -189,8 +188,7 @@ test('the University Building lists the embedded floors; an MIT floor loads with
   await page.selectOption('#floor', 'MIT-10-0');
   const map = await mapOf(page);
   const expected = await page.evaluate(async () => {
-    const wasm = await import('./pkg/lsp_gnn.js');
-    return Array.from(wasm.mapCells(wasm.floorWorldMap('MIT-10-0', 4)));
+    return Array.from(window.__lsp.lib.World.onFloor('MIT-10-0', 4).cells());
   });
   assert.deepEqual(map.cells, expected, 'the editor holds that floor, cell for cell');
   assert.ok(map.cells.includes(6), 'doors keep their class (6)');
@@ -339,9 +337,9 @@ test('all four planners drive to the goal side by side and the summary appears',
     );
   // The page's costs are the wasm trials' own (same map, same planner).
   const direct = await page.evaluate(async () => {
-    const wasm = await import('./pkg/lsp_gnn.js');
-    const s = new wasm.Session('hallway', 3, 'lsp-gnn', undefined);
-    const stats = s.run(undefined);
+    const { World, Trial } = window.__lsp.lib;
+    const s = new Trial(World.generate('hallway', 3), { planner: 'lsp-gnn' });
+    const stats = s.run();
     s.free();
     return stats.costCells;
   });
@@ -619,9 +617,9 @@ test('the timeline keeps every step: back, scrub and forward show the trials as 
   for (const planner of ['known', 'optimistic', 'lsp-gnn'])
     assert.equal(await page.locator(`[data-planner="${planner}"] .steps`).textContent(), '9');
   const fresh = await page.evaluate(async () => {
-    const wasm = await import('./pkg/lsp_gnn.js');
-    const s = new wasm.Session('hallway', 5, 'lsp-gnn', undefined);
-    s.run(9);
+    const { World, Trial } = window.__lsp.lib;
+    const s = new Trial(World.generate('hallway', 5), { planner: 'lsp-gnn' });
+    s.run({ maxSteps: 9 });
     const out = { stats: s.stats(), robot: s.robot(), explanation: s.explanation(), subgoals: s.subgoals() };
     s.free();
     return out;
@@ -697,11 +695,11 @@ test('the explanation panel shows the chosen order, Eq. 2 costs and both learned
   assert.match(reason, new RegExp(e.expectedCost.toFixed(1)));
   // The same numbers from a session the test makes itself.
   const own = await page.evaluate(async () => {
-    const wasm = await import('./pkg/lsp_gnn.js');
+    const { World, Trial } = window.__lsp.lib;
     const json = window.__lsp.app.loadedJson;
-    const s = wasm.Session.fromMap(json, 'lsp-gnn', undefined, 'university', undefined);
+    const s = new Trial(World.fromJson(json, { like: 'university' }), { planner: 'lsp-gnn' });
     s.compareWith('lsp-local');
-    s.run(8);
+    s.run({ maxSteps: 8 });
     const out = { explanation: s.explanation(), subgoals: s.subgoals() };
     s.free();
     return out;
@@ -812,7 +810,7 @@ test('speed on the largest floor: four planners playing, steps per second and dr
 test('the page loads compressed: wasm sent gzip; time to interactive locally and on a throttled 20 Mbit/s, 40 ms link (reported)', async () => {
   const times = {};
   // The server compresses a file once per version: the first request pays that, not the page.
-  await (await fetch(`${base}pkg/lsp_gnn_bg.wasm`, { headers: { 'accept-encoding': 'gzip' } })).arrayBuffer();
+  await (await fetch(`${base}@fs${wasmFile}`, { headers: { 'accept-encoding': 'gzip' } })).arrayBuffer();
   // And Vite transforms each page module on its first request: load the page once first.
   const warm = await browser.newPage();
   await warm.goto(base);
@@ -830,7 +828,7 @@ test('the page loads compressed: wasm sent gzip; time to interactive locally and
     let wasm = null;
     const sizes = new Map();
     cdp.on('Network.responseReceived', ({ requestId, response }) => {
-      if (response.url.endsWith('/pkg/lsp_gnn_bg.wasm'))
+      if (response.url.endsWith('/npm/wasm/lsp_gnn_bg.wasm'))
         wasm = { requestId, encoding: response.headers['Content-Encoding'] };
     });
     cdp.on('Network.loadingFinished', ({ requestId, encodedDataLength }) => sizes.set(requestId, encodedDataLength));
@@ -841,7 +839,7 @@ test('the page loads compressed: wasm sent gzip; time to interactive locally and
     assert.ok(wasm, 'the wasm module was fetched');
     assert.equal(wasm.encoding, 'gzip', 'the wasm module is sent compressed');
     const transferred = sizes.get(wasm.requestId);
-    const raw = readFileSync(`${root}/pkg/lsp_gnn_bg.wasm`).length;
+    const raw = readFileSync(wasmFile).length;
     assert.ok(transferred < raw / 2, `compressed on the wire: ${transferred} of ${raw} bytes`);
     times[`${name} wasm bytes`] = transferred;
     await page.close();
@@ -851,38 +849,44 @@ test('the page loads compressed: wasm sent gzip; time to interactive locally and
   );
 });
 
-test('Session.draw puts the library picture into a canvas and an OffscreenCanvas, pixel for pixel', async () => {
+test('trial.draw puts the library picture into a canvas and an OffscreenCanvas, pixel for pixel', async () => {
   const { page, problems } = await openPage();
   const out = await page.evaluate(async () => {
-    const wasm = await import('./pkg/lsp_gnn.js');
-    const s = new wasm.Session('hallway', 3, 'lsp-gnn', undefined);
-    s.run(10);
+    const { World, Trial } = window.__lsp.lib;
+    const s = new Trial(World.generate('hallway', 3), { planner: 'lsp-gnn' });
+    s.run({ maxSteps: 10 });
     const scale = 2;
     const [w, h] = [s.width * scale, s.height * scale];
-    const expected = s.render(scale, undefined);
-    const same = (context) => {
-      s.draw(context, scale, undefined);
+    const expected = s.render({ scale });
+    const same = (canvas) => {
+      const context = canvas.getContext('2d', { willReadFrequently: true });
+      s.draw(canvas, { scale });
       const got = context.getImageData(0, 0, w, h).data;
       let differ = 0;
       for (let i = 0; i < got.length; i++) if (got[i] !== expected[i]) differ++;
       return differ;
     };
-    const canvas = Object.assign(document.createElement('canvas'), { width: w, height: h });
-    const onCanvas = same(canvas.getContext('2d', { willReadFrequently: true }));
-    const onOffscreen = same(new OffscreenCanvas(w, h).getContext('2d', { willReadFrequently: true }));
-    let refused = '';
-    try {
-      s.draw({}, scale, undefined);
-    } catch (e) {
-      refused = e.message;
-    }
+    const onCanvas = same(Object.assign(document.createElement('canvas'), { width: w, height: h }));
+    const onOffscreen = same(new OffscreenCanvas(w, h));
+    const refusal = (canvas) => {
+      try {
+        s.draw(canvas, { scale });
+      } catch (e) {
+        return `${e.name}: ${e.message}`;
+      }
+      return 'drawn';
+    };
+    const gl = document.createElement('canvas');
+    gl.getContext('bitmaprenderer');
+    const refused = [refusal({}), refusal(gl)];
     s.free();
     return { onCanvas, onOffscreen, refused, bytes: expected.length, pixels: w * h };
   });
   assert.equal(out.bytes, 4 * out.pixels);
   assert.equal(out.onCanvas, 0, 'canvas pixels equal render()');
   assert.equal(out.onOffscreen, 0, 'OffscreenCanvas pixels equal render()');
-  assert.match(out.refused, /draw needs a 2D context/);
+  assert.match(out.refused[0], /^LspGnnError: draw needs a canvas or an OffscreenCanvas/);
+  assert.match(out.refused[1], /^LspGnnError: draw: the canvas has no 2D context/);
   assert.deepEqual(problems, []);
   await page.close();
 });
