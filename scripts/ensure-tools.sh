@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs what building and testing need, skipping whatever is already there:
-# the wasm32 target, wasm-pack and wasm-bindgen-cli (from crates.io, pinned to the crate's
-# wasm-bindgen so wasm-pack downloads nothing), ruff (PyPI), node packages, and Debian's
-# Chromium (tests).
+# the wasm32 target, wasm-bindgen-cli (from crates.io, pinned to the crate's wasm-bindgen; with
+# cargo it is all scripts/wasm.mjs needs), ruff (PyPI), node packages, and Debian's Chromium
+# (tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,9 +10,6 @@ WASM_BINDGEN_VERSION=0.2.130
 
 if ! rustup target list --installed | grep -q '^wasm32-unknown-unknown$'; then
   rustup target add wasm32-unknown-unknown
-fi
-if ! command -v wasm-pack >/dev/null; then
-  cargo install wasm-pack --locked
 fi
 if ! command -v wasm-bindgen >/dev/null || [[ "$(wasm-bindgen --version)" != "wasm-bindgen $WASM_BINDGEN_VERSION" ]]; then
   # Not --locked: its lockfile wants a webpki-roots version the registry mirror lacks.
