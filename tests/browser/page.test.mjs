@@ -706,6 +706,40 @@ test('the explanation panel shows the chosen order, Eq. 2 costs and both learned
   });
   assert.deepEqual(own.explanation, e);
   assert.deepEqual(own.subgoals, record.subgoals);
+  // When the target changes, the panel says from which to which and what the robot saw since.
+  let change = null;
+  for (let k = 0; k < 60 && !change; k++) {
+    await stepForward(page, 1);
+    change = await page.evaluate(() => {
+      const records = window.__lsp.watch.byId('lsp-gnn').records;
+      const t = records.length - 1;
+      const [now, before] = [records[t].explanation?.order[0], records[t - 1].explanation?.order[0]];
+      return now !== undefined && before !== undefined && now !== before
+        ? { t, now, before, seen: records[t - 1].revealedCount }
+        : null;
+    });
+  }
+  assert.ok(change, 'the target changed within 60 steps');
+  assert.equal(
+    await why
+      .locator('.why-change')
+      .textContent()
+      .then((t) => t.split(':')[0]),
+    `The target changed from subgoal ${change.before} to ${change.now}`,
+  );
+  assert.match(
+    await why.locator('.why-change').textContent(),
+    new RegExp(`: ${change.seen} cells seen since the last plan`),
+  );
+  // A step earlier there is a change line only if the target changed then too.
+  await page.locator('#timeline').fill(String(change.t - 1));
+  const changedBefore = await page.evaluate((t) => {
+    const r = window.__lsp.watch.byId('lsp-gnn').records;
+    const [a, b] = [r[t - 1].explanation?.order[0], r[t - 2]?.explanation?.order[0]];
+    return a !== undefined && b !== undefined && a !== b;
+  }, change.t);
+  assert.equal(await why.locator('.why-change').count(), changedBefore ? 1 : 0);
+  await page.locator('#timeline').fill(String(change.t));
   // Focusing LSP-Local explains LSP-Local, with LSP-GNN's opinion beside it from the next step.
   await page.click('.panel[data-planner="lsp-local"] canvas');
   assert.equal(await why.getAttribute('data-planner'), 'lsp-local');
