@@ -16,7 +16,9 @@ use super::{
     Alternative, ChoiceReason, Explanation, Observation, Plan, PlanError, Planner, SubgoalView,
 };
 use crate::env::{Cell, World};
-use crate::estimate::{validate, EstimatorInput, SubgoalEstimator, SubgoalProperties};
+use crate::estimate::{
+    validate, EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties,
+};
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
@@ -378,20 +380,12 @@ impl LspPlanner {
         observation: &Observation,
         subgoals: &[Subgoal],
     ) -> Vec<SubgoalProperties> {
-        let input = EstimatorInput {
-            partial: &observation.partial.grid,
-            robot: observation.robot,
-            goal: observation.goal,
+        match ask(
+            self.estimator.as_mut(),
+            observation,
             subgoals,
-            resolution: observation.resolution,
-            frontier: Some(self.frontier.cells()),
-        };
-        let name = self.estimator.name();
-        match self
-            .estimator
-            .estimate(&input)
-            .and_then(|e| validate(name, subgoals, e))
-        {
+            &self.frontier,
+        ) {
             Ok(p) => {
                 self.last_estimate_error = None;
                 p
@@ -536,19 +530,7 @@ impl LspPlanner {
         let Some(estimator) = self.second_opinion.as_mut() else {
             return;
         };
-        let input = EstimatorInput {
-            partial: &observation.partial.grid,
-            robot: observation.robot,
-            goal: observation.goal,
-            subgoals,
-            resolution: observation.resolution,
-            frontier: Some(self.frontier.cells()),
-        };
-        let name = estimator.name();
-        if let Ok(second) = estimator
-            .estimate(&input)
-            .and_then(|e| validate(name, subgoals, e))
-        {
+        if let Ok(second) = ask(estimator.as_mut(), observation, subgoals, &self.frontier) {
             for (view, p) in self.view.iter_mut().zip(second) {
                 view.second_opinion = Some(p);
             }
@@ -632,6 +614,25 @@ impl LspPlanner {
             y: p.y,
         })
     }
+}
+
+/// One estimator's validated `ps, rs, re` for the subgoals seen in this observation.
+fn ask(
+    estimator: &mut dyn SubgoalEstimator,
+    observation: &Observation,
+    subgoals: &[Subgoal],
+    frontier: &FrontierSet,
+) -> Result<Vec<SubgoalProperties>, EstimateError> {
+    let input = EstimatorInput {
+        partial: &observation.partial.grid,
+        robot: observation.robot,
+        goal: observation.goal,
+        subgoals,
+        resolution: observation.resolution,
+        frontier: Some(frontier.cells()),
+    };
+    let estimates = estimator.estimate(&input)?;
+    validate(estimator.name(), subgoals, estimates)
 }
 
 /// `properties` as the search uses them: when every `ps` is 0, each gets [`FLOOR_PS`], so the
