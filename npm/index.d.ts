@@ -296,6 +296,29 @@ export declare class Trial {
   [Symbol.dispose](): void;
 }
 
+/**
+ * The map layers (truth, partial, frontiers) of one trial at any step, one pixel per cell, drawn by
+ * the library's renderer and kept between paints (the page's panels and timeline draw with it).
+ */
+export declare class MapImage {
+  /** `cells`: the true map's cell codes (`trial.trueMap()`), `width` cells a row. */
+  constructor(cells: Uint8Array, width: number);
+  readonly width: number;
+  readonly height: number;
+  /** Steps recorded. */
+  readonly steps: number;
+  /** Records the next step (step 0 first): the cells its observation revealed. */
+  record(revealed: ArrayLike<number>): void;
+  /** Paints recorded `step`; true if a pixel changed. Layers other than truth, partial and frontiers are ignored. */
+  paint(step: number, options?: { layers?: DrawOptions['layers']; frontier?: ArrayLike<number> }): boolean;
+  /** Puts the pixels changed since the last `put` into a canvas (sized to the map) or its 2D context. */
+  put(target: HTMLCanvasElement | OffscreenCanvas | CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D): void;
+  /** RGBA bytes of the whole image. */
+  rgba(): Uint8Array;
+  free(): void;
+  [Symbol.dispose](): void;
+}
+
 /** One finished trial of a batch. */
 export interface BatchTrial {
   seed: number;

@@ -415,6 +415,87 @@ export class Trial {
   }
 }
 
+/** Cell indices as a Float64Array: each must be a whole number ≥ 0 (the wasm side checks). */
+function cellList(value, what) {
+  if (!(Array.isArray(value) || ArrayBuffer.isView(value)))
+    throw new LspGnnError(`${what} must be an array of cell indices (got ${value === null ? 'null' : typeof value})`);
+  return Float64Array.from(value);
+}
+
+/**
+ * The map layers (truth, partial, frontiers) of one trial at any step, one pixel per cell, drawn
+ * by the library's renderer and kept between paints: moving to another step repaints only the
+ * cells seen in between and the two frontiers. What the page's panels and timeline draw with.
+ */
+export class MapImage {
+  #image;
+
+  /** `cells`: the true map's cell codes (`trial.trueMap()`), `width` cells a row. */
+  constructor(cells, width) {
+    checkBytes(cells, 'cells');
+    if (!Number.isSafeInteger(width) || width <= 0) throw new LspGnnError(`width ${width} is not a whole number > 0`);
+    this.#image = guard(() => new (wasm().MapImage)(cells, width));
+    this.width = width;
+    this.height = cells.length / width;
+  }
+
+  #live() {
+    if (!this.#image) throw new LspGnnError('this map image was freed');
+    return this.#image;
+  }
+
+  /** Records the next step (step 0 first): the cells its observation revealed. */
+  record(revealed) {
+    const image = this.#live();
+    const cells = cellList(revealed, 'revealed');
+    guard(() => image.record(cells));
+  }
+
+  /** Steps recorded. */
+  get steps() {
+    return this.#live().steps;
+  }
+
+  /** Paints recorded `step` with `layers` and that step's `frontier` cells; true if a pixel changed. */
+  paint(step, { layers, frontier = [] } = {}) {
+    const image = this.#live();
+    if (!Number.isSafeInteger(step) || step < 0) throw new LspGnnError(`step ${step} is not a whole number ≥ 0`);
+    const cells = cellList(frontier, 'frontier');
+    return guard(() => image.paint(step, layers, cells));
+  }
+
+  /** Puts the pixels changed since the last `put` into a canvas (sized to the map) or its 2D context. */
+  put(target) {
+    const image = this.#live();
+    let context = target;
+    if (typeof target?.getContext === 'function') {
+      if (target.width !== this.width) target.width = this.width;
+      if (target.height !== this.height) target.height = this.height;
+      context = target.getContext('2d');
+    }
+    if (!context || typeof context.putImageData !== 'function')
+      throw new LspGnnError('put needs a canvas, an OffscreenCanvas or a 2D context');
+    guard(() => image.put(context));
+  }
+
+  /** RGBA bytes of the whole image. */
+  rgba() {
+    return guard(() => this.#live().rgba());
+  }
+
+  /** Frees the wasm memory; the image cannot be used afterwards. */
+  free() {
+    if (this.#image) {
+      this.#image.free();
+      this.#image = null;
+    }
+  }
+
+  [Symbol.dispose]() {
+    this.free();
+  }
+}
+
 /**
  * Runs every planner on the worlds of seeds `[from, to)` of an environment, one trial at a time,
  * yielding to the event loop between trials so pages stay responsive.

@@ -228,7 +228,6 @@ pub fn render_layers(trial: &crate::trial::Trial, scale: usize, layers: &Layers)
         height: h,
         rgba: vec![0; 4 * w * h],
     };
-    let unknown = cell_colour(Cell::Unknown);
     let fill = |image: &mut Image, i: usize, rgb: [u8; 3]| {
         let (x, y) = world.grid.coords(i);
         for py in 0..scale {
@@ -238,14 +237,8 @@ pub fn render_layers(trial: &crate::trial::Trial, scale: usize, layers: &Layers)
         }
     };
     for i in 0..world.grid.len() {
-        let rgb = if layers.partial && partial[i].is_known() {
-            cell_colour(partial[i])
-        } else if layers.truth {
-            faint(cell_colour(world.grid[i]))
-        } else {
-            unknown
-        };
-        fill(&mut image, i, rgb);
+        let seen = partial[i].is_known().then_some(partial[i]);
+        fill(&mut image, i, map_colour(seen, world.grid[i], layers));
     }
     if layers.frontiers {
         for view in trial.subgoals() {
@@ -301,10 +294,318 @@ pub fn render_layers(trial: &crate::trial::Trial, scale: usize, layers: &Layers)
     image
 }
 
+/// A map cell's colour: as observed (`seen`) with the partial layer, else the true map washed
+/// out with the truth layer, else unknown.
+fn map_colour(seen: Option<Cell>, truth: Cell, layers: &Layers) -> [u8; 3] {
+    match seen {
+        Some(cell) if layers.partial => cell_colour(cell),
+        _ if layers.truth => faint(cell_colour(truth)),
+        _ => cell_colour(Cell::Unknown),
+    }
+}
+
+/// Step numbers of cells never revealed.
+const NEVER: u32 = u32::MAX;
+
+/// The map layers (truth, partial, frontiers) of a trial at any recorded step, one pixel per
+/// cell, kept between paints: going from one step to another repaints only the cells first seen
+/// between them and the two frontiers, so a step costs what it revealed, not the floor's size.
+/// The page's panels and timeline draw with it; the pixels equal [`render_layers`]' map at
+/// scale 1.
+pub struct MapImage {
+    width: usize,
+    truth: Vec<Cell>,
+    /// The step at which each cell was first revealed ([`NEVER`] if not yet).
+    revealed_at: Vec<u32>,
+    /// Per recorded step, the cells first revealed at it.
+    first_seen: Vec<Vec<u32>>,
+    rgba: Vec<u8>,
+    /// Whether each cell is in the frontier of the last paint.
+    in_frontier: Vec<bool>,
+    painted: Option<Painted>,
+}
+
+struct Painted {
+    layers: (bool, bool, bool),
+    step: usize,
+    frontier: Vec<usize>,
+}
+
+/// The pixels a paint changed: `x, y, width, height`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rect {
+    /// Left column.
+    pub x: usize,
+    /// Top row.
+    pub y: usize,
+    /// Columns.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+}
+
+impl MapImage {
+    /// The image of `truth` before any step is recorded.
+    pub fn new(truth: &Grid<Cell>) -> Self {
+        let n = truth.len();
+        Self {
+            width: truth.width(),
+            truth: truth.cells().to_vec(),
+            revealed_at: vec![NEVER; n],
+            first_seen: Vec::new(),
+            rgba: vec![0; 4 * n],
+            in_frontier: vec![false; n],
+            painted: None,
+        }
+    }
+
+    /// Pixels per row.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Rows.
+    pub fn height(&self) -> usize {
+        self.truth.len() / self.width.max(1)
+    }
+
+    /// Steps recorded so far.
+    pub fn steps(&self) -> usize {
+        self.first_seen.len()
+    }
+
+    /// Records the next step (number [`MapImage::steps`]): the cells its observation revealed.
+    pub fn record(&mut self, revealed: &[usize]) -> Result<(), String> {
+        let n = self.truth.len();
+        if let Some(&bad) = revealed.iter().find(|&&c| c >= n) {
+            return Err(format!("revealed cell {bad} is outside the {n}-cell map"));
+        }
+        let step = self.first_seen.len() as u32;
+        let mut first = Vec::new();
+        for &c in revealed {
+            if self.revealed_at[c] == NEVER {
+                self.revealed_at[c] = step;
+                first.push(c as u32);
+            }
+        }
+        self.first_seen.push(first);
+        Ok(())
+    }
+
+    /// Paints the map at recorded `step` with `layers` and the `frontier` cells of that step;
+    /// returns the bounding box of the pixels that changed (none: nothing did).
+    pub fn paint(
+        &mut self,
+        step: usize,
+        layers: &Layers,
+        frontier: &[usize],
+    ) -> Result<Option<Rect>, String> {
+        let n = self.truth.len();
+        if step >= self.first_seen.len() {
+            return Err(format!(
+                "step {step} is not recorded ({} steps are)",
+                self.first_seen.len()
+            ));
+        }
+        if let Some(&bad) = frontier.iter().find(|&&c| c >= n) {
+            return Err(format!("frontier cell {bad} is outside the {n}-cell map"));
+        }
+        let key = (layers.truth, layers.partial, layers.frontiers);
+        let frontier: Vec<usize> = if layers.frontiers {
+            frontier.to_vec()
+        } else {
+            Vec::new()
+        };
+        let last = self.painted.take();
+        if let Some(last) = &last {
+            for &c in &last.frontier {
+                self.in_frontier[c] = false;
+            }
+        }
+        for &c in &frontier {
+            self.in_frontier[c] = true;
+        }
+        let mut changed = Changed::default();
+        match last {
+            Some(last) if last.layers == key => {
+                if layers.partial {
+                    let (from, to) = (last.step.min(step), last.step.max(step));
+                    for t in from + 1..=to {
+                        for k in 0..self.first_seen[t].len() {
+                            let c = self.first_seen[t][k] as usize;
+                            self.paint_cell(c, step, layers, &mut changed);
+                        }
+                    }
+                }
+                for &c in &last.frontier {
+                    self.paint_cell(c, step, layers, &mut changed);
+                }
+                for &c in &frontier {
+                    self.paint_cell(c, step, layers, &mut changed);
+                }
+            }
+            _ => {
+                for c in 0..n {
+                    self.paint_cell(c, step, layers, &mut changed);
+                }
+            }
+        }
+        self.painted = Some(Painted {
+            layers: key,
+            step,
+            frontier,
+        });
+        Ok(changed.rect())
+    }
+
+    /// RGBA bytes, row-major, one pixel per cell.
+    pub fn rgba(&self) -> &[u8] {
+        &self.rgba
+    }
+
+    fn paint_cell(&mut self, c: usize, step: usize, layers: &Layers, changed: &mut Changed) {
+        let rgb = if self.in_frontier[c] {
+            FRONTIER_COLOUR
+        } else {
+            let truth = self.truth[c];
+            let seen = (self.revealed_at[c] as usize <= step && truth.is_known()).then_some(truth);
+            map_colour(seen, truth, layers)
+        };
+        self.put(c, rgb, changed);
+    }
+
+    fn put(&mut self, c: usize, rgb: [u8; 3], changed: &mut Changed) {
+        let pixel = [rgb[0], rgb[1], rgb[2], 255];
+        if self.rgba[4 * c..4 * c + 4] != pixel {
+            self.rgba[4 * c..4 * c + 4].copy_from_slice(&pixel);
+            changed.include(c % self.width, c / self.width);
+        }
+    }
+}
+
+/// The bounding box of the pixels painted.
+#[derive(Default)]
+struct Changed {
+    bounds: Option<(usize, usize, usize, usize)>,
+}
+
+impl Changed {
+    fn include(&mut self, x: usize, y: usize) {
+        self.bounds = Some(match self.bounds {
+            None => (x, y, x, y),
+            Some((x0, y0, x1, y1)) => (x0.min(x), y0.min(y), x1.max(x), y1.max(y)),
+        });
+    }
+
+    fn rect(&self) -> Option<Rect> {
+        self.bounds.map(|(x0, y0, x1, y1)| Rect {
+            x: x0,
+            y: y0,
+            width: x1 - x0 + 1,
+            height: y1 - y0 + 1,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::env::EnvKind;
+
+    #[test]
+    fn the_kept_map_image_equals_a_fresh_paint_and_the_renderer_at_every_step() {
+        use crate::plan::PlannerKind;
+        use crate::trial::Trial;
+        let env = EnvKind::ParallelHallway;
+        let mut trial = Trial::in_env(
+            env.generate(5).unwrap(),
+            PlannerKind::LspGnn,
+            env.sim_config(),
+            Some(env),
+        )
+        .unwrap();
+        let known: Vec<usize> = (0..trial.partial().grid.len())
+            .filter(|&c| trial.partial().grid[c].is_known())
+            .collect();
+        let mut revealed = vec![known];
+        let mut frontiers = vec![Vec::new()];
+        let mut renders = vec![render_layers(&trial, 1, &MAP_ONLY)];
+        let mut near = vec![vec![trial.pose().position]];
+        for _ in 0..40 {
+            trial.step();
+            revealed.push(trial.partial().newly_revealed.clone());
+            let frontier = trial
+                .subgoals()
+                .iter()
+                .flat_map(|v| v.subgoal.cells.clone())
+                .collect();
+            frontiers.push(frontier);
+            renders.push(render_layers(&trial, 1, &MAP_ONLY));
+            near.push(vec![trial.pose().position]);
+        }
+        let goal = trial.world().goal;
+        let mut kept = MapImage::new(&trial.world().grid);
+        for r in &revealed {
+            kept.record(r).unwrap();
+        }
+        // Forward, then jumps back and forth, as the page's timeline does.
+        let visits = (0..revealed.len()).chain([3, 37, 0, 20, 19, 40, 1]);
+        for step in visits {
+            kept.paint(step, &MAP_ONLY, &frontiers[step]).unwrap();
+            let mut fresh = MapImage::new(&trial.world().grid);
+            for r in &revealed {
+                fresh.record(r).unwrap();
+            }
+            fresh.paint(step, &MAP_ONLY, &frontiers[step]).unwrap();
+            assert!(
+                kept.rgba() == fresh.rgba(),
+                "step {step}: kept image differs from a fresh paint"
+            );
+            // The renderer's picture of the same step, but for the goal and robot markers on top.
+            let width = kept.width();
+            for c in 0..trial.world().grid.len() {
+                let p = Vec2::new((c % width) as f32 + 0.5, (c / width) as f32 + 0.5);
+                if p.distance(goal) < 3.0 || near[step].iter().any(|&r| p.distance(r) < 3.0) {
+                    continue;
+                }
+                assert_eq!(
+                    kept.rgba()[4 * c..4 * c + 4],
+                    renders[step].rgba[4 * c..4 * c + 4],
+                    "step {step}, cell {c}"
+                );
+            }
+        }
+        assert_eq!(
+            kept.paint(1, &MAP_ONLY, &frontiers[1]).unwrap(),
+            None,
+            "a repaint changes nothing"
+        );
+        // A change of layers repaints everything; bad input is an error.
+        let without_truth = Layers {
+            truth: false,
+            ..MAP_ONLY
+        };
+        let all = kept
+            .paint(5, &without_truth, &frontiers[5])
+            .unwrap()
+            .unwrap();
+        assert_eq!((all.width, all.height), (kept.width(), kept.height()));
+        assert!(kept
+            .paint(41, &MAP_ONLY, &[])
+            .unwrap_err()
+            .contains("step 41"));
+        assert!(kept.record(&[usize::MAX]).unwrap_err().contains("outside"));
+    }
+
+    const MAP_ONLY: Layers = Layers {
+        truth: true,
+        partial: true,
+        frontiers: true,
+        subgoals: false,
+        graph: false,
+        route: false,
+        trajectory: false,
+    };
 
     #[test]
     fn each_layer_paints_what_it_names_and_nothing_when_off() {

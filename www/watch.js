@@ -3,7 +3,7 @@
 // of every trial is kept, so the timeline can show any of them; one panel is large (the focus)
 // and the others small, all sharing one zoom and pan; the explanation panel says why the focused
 // LSP planner chose its target.
-import { PALETTE } from './editor.js';
+import { MapImage } from 'lsp-gnn';
 import { explain } from './why.js';
 
 export const PLANNERS = [
@@ -14,14 +14,6 @@ export const PLANNERS = [
   { id: 'lsp-oracle', title: 'LSP, oracle predictions' },
 ];
 export const LAYERS = ['truth', 'partial', 'frontiers', 'subgoals', 'graph', 'route', 'trajectory'];
-const faint = (rgb) => rgb.map((c) => Math.round((c + 3 * 140) / 4)); // washed out towards grey
-// Opaque pixels as one 32-bit word each (ImageData bytes are R, G, B, A; words little-endian).
-const rgba = ([r, g, b]) => ((255 << 24) | (b << 16) | (g << 8) | r) >>> 0;
-const SEEN_RGBA = PALETTE.map(rgba);
-const FAINT_RGBA = PALETTE.map((c) => rgba(faint(c)));
-const FRONTIER_RGBA = rgba([255, 150, 0]);
-const NEVER = 0x7fffffff;
-const WALL = 1;
 const MAX_ZOOM = 64;
 // ps in [0, 1] → red (0) … green (1).
 export const psColour = (ps) => `rgb(${Math.round(220 * (1 - ps))}, ${Math.round(60 + 140 * ps)}, 60)`;
@@ -77,6 +69,7 @@ export class Watch {
     this.el.panels.replaceChildren();
     this.el.summary.replaceChildren();
     this.el.why.replaceChildren();
+    for (const panel of this.panels) panel.map?.free();
     this.frameTimes = [];
     this.playedMs = 0;
     this.drawTimes = [];
@@ -186,9 +179,7 @@ export class Watch {
 
   /** Adds one step's record to a panel's history; the cells it revealed get this step's number. */
   keep(panel, record) {
-    const step = panel.records.length;
-    const seen = panel.revealedAt;
-    for (const c of record.revealed) if (seen[c] > step) seen[c] = step;
+    panel.map.record(record.revealed);
     panel.records.push(record);
   }
 
@@ -243,13 +234,8 @@ export class Watch {
     }
     panel.grid.width = width;
     panel.grid.height = height;
-    panel.image = new ImageData(width, height);
-    panel.pixels = new Uint32Array(panel.image.data.buffer);
-    panel.revealedAt = new Int32Array(width * height).fill(NEVER);
-    // The colour of each cell once seen (the outside of the building is seen as wall).
-    panel.seen = Uint32Array.from(truth, (code) => SEEN_RGBA[code || WALL]);
-    panel.faint = Uint32Array.from(truth, (code) => FAINT_RGBA[code]);
-    panel.dark = new Uint32Array(width * height).fill(SEEN_RGBA[0]);
+    // The map layers, drawn by the library's renderer and kept between steps.
+    panel.map = new MapImage(truth, width);
     this.attachPointer(panel);
     return panel;
   }
@@ -443,46 +429,10 @@ export class Watch {
     return dpr;
   }
 
-  /**
-   * The map image at `step`. The image kept from the last draw is moved there cell by cell —
-   * the cells first seen between the two steps and the two frontiers — so a step costs what it
-   * revealed, not the size of the floor; a change of layers repaints everything.
-   */
+  /** The map image at `step` (the library repaints only what changed since the last paint). */
   paintGrid(panel, step) {
-    const { pixels, revealedAt, seen, width } = panel;
-    const key = ['truth', 'partial', 'frontiers'].map((l) => this.layers.has(l)).join();
-    const unseen = this.layers.has('truth') ? panel.faint : panel.dark;
-    const partial = this.layers.has('partial');
-    const colour = (c) => (partial && revealedAt[c] <= step ? seen[c] : unseen[c]);
-    const frontier = this.layers.has('frontiers') ? panel.snap.frontier : [];
-    const last = panel.painted;
-    if (!last || last.key !== key) {
-      for (let i = 0; i < pixels.length; i++) pixels[i] = colour(i);
-      for (const c of frontier) pixels[c] = FRONTIER_RGBA;
-      panel.painted = { key, step, frontier };
-      panel.grid.getContext('2d').putImageData(panel.image, 0, 0);
-      return;
-    }
-    let [x0, y0, x1, y1] = [Infinity, Infinity, -1, -1];
-    const paint = (c, rgba) => {
-      pixels[c] = rgba;
-      const x = c % width;
-      const y = (c - x) / width;
-      if (x < x0) x0 = x;
-      if (x > x1) x1 = x;
-      if (y < y0) y0 = y;
-      if (y > y1) y1 = y;
-    };
-    if (partial) {
-      const [from, to] = step >= last.step ? [last.step, step] : [step, last.step];
-      for (let t = from + 1; t <= to; t++) {
-        for (const c of panel.records[t].revealed) if (revealedAt[c] === t) paint(c, colour(c));
-      }
-    }
-    for (const c of last.frontier) paint(c, colour(c));
-    for (const c of frontier) paint(c, FRONTIER_RGBA);
-    panel.painted = { key, step, frontier };
-    if (x1 >= 0) panel.grid.getContext('2d').putImageData(panel.image, 0, 0, x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+    panel.map.paint(step, { layers: [...this.layers], frontier: panel.snap.frontier });
+    panel.map.put(panel.grid);
   }
 
   drawMap(panel, step) {

@@ -103,3 +103,17 @@ pub(super) fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| JsError::new(&e.to_string()))
 }
+
+/// Cell indices given as numbers: each a whole number from 0 to 2³² − 1, else an error naming it.
+pub(super) fn indices(values: &[f64], what: &str) -> Result<Vec<usize>, JsError> {
+    values
+        .iter()
+        .map(|&v| {
+            if v.fract() == 0.0 && (0.0..=u32::MAX as f64).contains(&v) {
+                Ok(v as usize)
+            } else {
+                Err(JsError::new(&format!("{what} {v} is not a cell index")))
+            }
+        })
+        .collect()
+}

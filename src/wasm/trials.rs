@@ -130,7 +130,10 @@ impl From<crate::plan::Explanation> for ExplanationView {
 }
 
 /// `scale` (a whole number 1–32) and `layers` (an array of layer names, or undefined for all).
-fn render_options(scale: f64, layers: JsValue) -> Result<(usize, crate::render::Layers), JsError> {
+pub(super) fn render_options(
+    scale: f64,
+    layers: JsValue,
+) -> Result<(usize, crate::render::Layers), JsError> {
     if !(scale.fract() == 0.0 && (1.0..=32.0).contains(&scale)) {
         return Err(JsError::new(&format!(
             "scale {scale} is not a whole number from 1 to 32"
@@ -559,25 +562,9 @@ impl Session {
         scale: f64,
         #[wasm_bindgen(unchecked_param_type = "string[] | undefined")] layers: JsValue,
     ) -> Result<(), JsError> {
-        use wasm_bindgen::JsCast;
         let (scale, layers) = render_options(scale, layers)?;
         let image = crate::render::render_layers(&self.trial, scale, &layers);
-        let data = web_sys::ImageData::new_with_u8_clamped_array_and_sh(
-            wasm_bindgen::Clamped(&image.rgba),
-            image.width as u32,
-            image.height as u32,
-        )
-        .map_err(|_| JsError::new("the picture could not become an ImageData"))?;
-        let put = if let Some(c) = context.dyn_ref::<web_sys::CanvasRenderingContext2d>() {
-            c.put_image_data(&data, 0.0, 0.0)
-        } else if let Some(c) = context.dyn_ref::<web_sys::OffscreenCanvasRenderingContext2d>() {
-            c.put_image_data(&data, 0.0, 0.0)
-        } else {
-            return Err(JsError::new(
-                "draw needs a 2D context: canvas.getContext('2d') of a canvas or an OffscreenCanvas",
-            ));
-        };
-        put.map_err(|_| JsError::new("the canvas refused the picture"))
+        super::images::put_pixels(&context, &image.rgba, image.width, None)
     }
 
     /// The world in the JSON map format.

@@ -5,7 +5,18 @@
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { init, environments, planners, universityFloors, World, Trial, runBatch, CellCode, LspGnnError } from 'lsp-gnn';
+import {
+  init,
+  environments,
+  planners,
+  universityFloors,
+  World,
+  Trial,
+  MapImage,
+  runBatch,
+  CellCode,
+  LspGnnError,
+} from 'lsp-gnn';
 
 const SHARED_MAPS = process.env.LSP_GNN_SHARED_MAPS;
 
@@ -201,6 +212,52 @@ test('render(): the library picture, layer by layer; bad options are errors', ()
   assert.ok(orange > 0, 'frontier cells are painted');
   assert.throws(() => trial.render({ scale: 0 }), /scale 0/);
   assert.throws(() => trial.render({ layers: ['fog'] }), /unknown layer "fog"/);
+  trial.free();
+});
+
+test("MapImage: the kept map at every step, back and forth, is the renderer's map; bad input is an error", () => {
+  const trial = new Trial(World.generate('hallway', 4), { planner: 'lsp-gnn' });
+  const layers = ['truth', 'partial', 'frontiers'];
+  const image = new MapImage(trial.trueMap(), trial.width);
+  const renders = [];
+  const markers = [];
+  const frontiers = [];
+  const keep = () => {
+    image.record(trial.revealedCells());
+    frontiers.push(trial.frontierCells());
+    renders.push(trial.render({ scale: 1, layers }));
+    markers.push([trial.robot(), trial.goal()]);
+  };
+  keep();
+  for (let k = 0; k < 30; k++) {
+    trial.step();
+    keep();
+  }
+  assert.equal(image.steps, 31);
+  const compare = (step) => {
+    image.paint(step, { layers, frontier: frontiers[step] });
+    const got = image.rgba();
+    let compared = 0;
+    for (let c = 0; c < trial.width * trial.height; c++) {
+      const [x, y] = [(c % trial.width) + 0.5, Math.floor(c / trial.width) + 0.5];
+      // The renderer draws the robot and the goal on top; MapImage holds the map layers only.
+      if (markers[step].some((p) => Math.hypot(p.x - x, p.y - y) < 3)) continue;
+      for (let b = 0; b < 4; b++) assert.equal(got[4 * c + b], renders[step][4 * c + b], `step ${step}, cell ${c}`);
+      compared++;
+    }
+    assert.ok(compared > 0.9 * trial.width * trial.height);
+  };
+  for (const step of [0, 1, 2, 10, 30, 7, 0, 29, 15]) compare(step);
+  assert.equal(image.paint(15, { layers, frontier: frontiers[15] }), false, 'nothing changes on a repaint');
+  assert.throws(() => image.paint(31, { layers }), /step 31 is not recorded/);
+  assert.throws(() => image.paint(0, { layers: ['fog'] }), /unknown layer "fog"/);
+  assert.throws(() => image.record([trial.width * trial.height]), /outside/);
+  assert.throws(() => image.record([-1]), /-1 is not a cell index/);
+  assert.throws(() => image.put({}), /canvas/);
+  assert.throws(() => new MapImage(new Uint8Array(10), 3), /do not make rows of 3/);
+  assert.throws(() => new MapImage(Uint8Array.of(9), 1), /cell code 9/);
+  image.free();
+  assert.throws(() => image.steps, /freed/);
   trial.free();
 });
 
