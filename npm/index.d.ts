@@ -296,6 +296,13 @@ export declare class Trial {
   [Symbol.dispose](): void;
 }
 
+/** Draws map cells (codes as `mapCells` gives them, `width` a row) in the library's colours, one pixel per cell. */
+export declare function drawCells(
+  target: HTMLCanvasElement | OffscreenCanvas | CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D,
+  cells: Uint8Array,
+  width: number,
+): void;
+
 /**
  * The map layers (truth, partial, frontiers) of one trial at any step, one pixel per cell, drawn by
  * the library's renderer and kept between paints (the page's panels and timeline draw with it).

@@ -422,6 +422,30 @@ function cellList(value, what) {
   return Float64Array.from(value);
 }
 
+/** The 2D context of a canvas or OffscreenCanvas (resized to `width × height`), or a context itself. */
+function contextOf(target, width, height, what) {
+  let context = target;
+  if (typeof target?.getContext === 'function') {
+    if (target.width !== width) target.width = width;
+    if (target.height !== height) target.height = height;
+    context = target.getContext('2d');
+  }
+  if (!context || typeof context.putImageData !== 'function')
+    throw new LspGnnError(`${what} needs a canvas, an OffscreenCanvas or a 2D context`);
+  return context;
+}
+
+/**
+ * Draws map cells (codes as `mapCells` gives them, `width` a row) in the library's colours, one
+ * pixel per cell, into a canvas (resized to the map) or a 2D context.
+ */
+export function drawCells(target, cells, width) {
+  checkBytes(cells, 'cells');
+  if (!Number.isSafeInteger(width) || width <= 0) throw new LspGnnError(`width ${width} is not a whole number > 0`);
+  const context = contextOf(target, width, Math.ceil(cells.length / width), 'drawCells');
+  guard(() => wasm().drawCells(context, cells, width));
+}
+
 /**
  * The map layers (truth, partial, frontiers) of one trial at any step, one pixel per cell, drawn
  * by the library's renderer and kept between paints: moving to another step repaints only the
@@ -467,14 +491,7 @@ export class MapImage {
   /** Puts the pixels changed since the last `put` into a canvas (sized to the map) or its 2D context. */
   put(target) {
     const image = this.#live();
-    let context = target;
-    if (typeof target?.getContext === 'function') {
-      if (target.width !== this.width) target.width = this.width;
-      if (target.height !== this.height) target.height = this.height;
-      context = target.getContext('2d');
-    }
-    if (!context || typeof context.putImageData !== 'function')
-      throw new LspGnnError('put needs a canvas, an OffscreenCanvas or a 2D context');
+    const context = contextOf(target, this.width, this.height, 'put');
     guard(() => image.put(context));
   }
 

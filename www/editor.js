@@ -1,17 +1,9 @@
 // The map editor: one canvas, a tool, the mouse. Brush tools paint cells while the button is
 // down; line and rectangle draw walls from press to release; start and goal follow the mouse.
 // Pressing on the start or the goal marker drags it whatever the tool.
+import { drawCells } from 'lsp-gnn';
 import { CODES } from './map.js';
 
-export const PALETTE = [
-  [24, 24, 30],
-  [60, 60, 70],
-  [236, 236, 228],
-  [214, 200, 160],
-  [226, 92, 80],
-  [82, 128, 226],
-  [196, 120, 60],
-];
 const BRUSHES = {
   wall: CODES.wall,
   hallway: CODES.hallway,
@@ -30,7 +22,6 @@ export class Editor {
     this.tool = 'wall';
     this.brush = 1;
     this.drag = null;
-    this.image = null;
     this.pixels = document.createElement('canvas');
     canvas.addEventListener('pointerdown', (e) => this.down(e));
     canvas.addEventListener('pointermove', (e) => this.move(e));
@@ -45,7 +36,6 @@ export class Editor {
     this.canvas.height = map.height * this.scale;
     this.pixels.width = map.width;
     this.pixels.height = map.height;
-    this.image = new ImageData(map.width, map.height);
     this.draw();
   }
 
@@ -104,15 +94,7 @@ export class Editor {
   draw() {
     const map = this.map;
     if (!map) return;
-    const data = this.image.data;
-    for (let i = 0; i < map.cells.length; i++) {
-      const rgb = PALETTE[map.cells[i]];
-      data[4 * i] = rgb[0];
-      data[4 * i + 1] = rgb[1];
-      data[4 * i + 2] = rgb[2];
-      data[4 * i + 3] = 255;
-    }
-    this.pixels.getContext('2d').putImageData(this.image, 0, 0);
+    drawCells(this.pixels, map.cells, map.width);
     const ctx = this.canvas.getContext('2d');
     ctx.imageSmoothingEnabled = false;
     ctx.drawImage(this.pixels, 0, 0, this.canvas.width, this.canvas.height);

@@ -85,22 +85,7 @@ impl MapImage {
     /// The image of a true map given as cell codes (`Session.trueMap()`), `width` cells a row.
     #[wasm_bindgen(constructor)]
     pub fn new(cells: Vec<u8>, width: u32) -> Result<MapImage, JsError> {
-        let width = width as usize;
-        if width == 0 || cells.is_empty() || !cells.len().is_multiple_of(width) {
-            return Err(JsError::new(&format!(
-                "{} cells do not make rows of {width}",
-                cells.len()
-            )));
-        }
-        let mut decoded = Vec::with_capacity(cells.len());
-        for (i, &code) in cells.iter().enumerate() {
-            decoded.push(
-                Cell::from_code(code)
-                    .ok_or_else(|| JsError::new(&format!("cell {i} has no cell code {code}")))?,
-            );
-        }
-        let grid = Grid::from_cells(width, cells.len() / width, decoded)
-            .ok_or_else(|| JsError::new("the cells do not make a grid"))?;
+        let grid = grid_from_codes(&cells, width)?;
         Ok(MapImage {
             image: crate::render::MapImage::new(&grid),
             dirty: None,
@@ -159,6 +144,42 @@ impl MapImage {
     pub fn rgba(&self) -> Vec<u8> {
         self.image.rgba().to_vec()
     }
+}
+
+/// Draws map cells (codes as in `mapCells`, `width` a row) in the renderer's colours, one pixel
+/// per cell, into a 2D context (the page's map editor).
+#[wasm_bindgen(js_name = drawCells)]
+pub fn draw_cells(
+    #[wasm_bindgen(
+        unchecked_param_type = "CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D"
+    )]
+    context: JsValue,
+    cells: Vec<u8>,
+    width: u32,
+) -> Result<(), JsError> {
+    let grid = grid_from_codes(&cells, width)?;
+    let image = crate::render::render_grid(&grid, 1);
+    put_pixels(&context, &image.rgba, image.width, None)
+}
+
+/// A grid of cells from their codes, `width` a row; an error names a bad length or code.
+fn grid_from_codes(cells: &[u8], width: u32) -> Result<Grid<Cell>, JsError> {
+    let width = width as usize;
+    if width == 0 || cells.is_empty() || !cells.len().is_multiple_of(width) {
+        return Err(JsError::new(&format!(
+            "{} cells do not make rows of {width}",
+            cells.len()
+        )));
+    }
+    let mut decoded = Vec::with_capacity(cells.len());
+    for (i, &code) in cells.iter().enumerate() {
+        decoded.push(
+            Cell::from_code(code)
+                .ok_or_else(|| JsError::new(&format!("cell {i} has no cell code {code}")))?,
+        );
+    }
+    Grid::from_cells(width, cells.len() / width, decoded)
+        .ok_or_else(|| JsError::new("the cells do not make a grid"))
 }
 
 fn union(a: Rect, b: Rect) -> Rect {

@@ -12,7 +12,7 @@ pub mod trials;
 pub mod worlds;
 
 pub use batches::{bench, memory_bytes};
-pub use images::MapImage;
+pub use images::{draw_cells, MapImage};
 pub use trials::Session;
 pub use worlds::{
     environments, floor_map, floor_world_map, generate_map, map_cells, map_info, planners,

@@ -141,6 +141,24 @@ test('a generated map loads into the editor; drawing a wall with the mouse chang
   const drawn = await mapOf(page);
   assert.equal(drawn.walls, blank.walls + 11, 'cells 5..15 of row 10 became walls');
   for (let x = 5; x <= 15; x++) assert.equal(drawn.cells[10 * 30 + x], 1);
+  // The editor's picture comes from the library's renderer: a wall cell in its wall colour, a
+  // hallway cell in its hallway colour (src/render.rs, cell_colour).
+  const colourAt = (x, y) =>
+    page.evaluate(
+      ([x, y]) => {
+        const canvas = document.querySelector('#editor');
+        const s = canvas.width / 30;
+        return Array.from(
+          canvas
+            .getContext('2d')
+            .getImageData(Math.floor((x + 0.5) * s), Math.floor((y + 0.5) * s), 1, 1)
+            .data.slice(0, 3),
+        );
+      },
+      [x, y],
+    );
+  assert.deepEqual(await colourAt(10, 10), [60, 60, 70], 'a drawn wall cell');
+  assert.deepEqual(await colourAt(10, 14), [236, 236, 228], 'a hallway cell');
   // A wall rectangle from (20, 3) to (24, 7): a 5 × 5 outline of 16 cells.
   await page.check('input[name=tool][value=rect]');
   const a = await cellPoint(page, 20, 3),

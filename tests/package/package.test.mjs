@@ -13,6 +13,7 @@ import {
   World,
   Trial,
   MapImage,
+  drawCells,
   runBatch,
   CellCode,
   LspGnnError,
@@ -256,6 +257,8 @@ test("MapImage: the kept map at every step, back and forth, is the renderer's ma
   assert.throws(() => image.put({}), /canvas/);
   assert.throws(() => new MapImage(new Uint8Array(10), 3), /do not make rows of 3/);
   assert.throws(() => new MapImage(Uint8Array.of(9), 1), /cell code 9/);
+  assert.throws(() => drawCells({}, trial.trueMap(), trial.width), /drawCells needs a canvas/);
+  assert.throws(() => drawCells(null, new Uint8Array(5), 0), /width 0/);
   image.free();
   assert.throws(() => image.steps, /freed/);
   trial.free();
