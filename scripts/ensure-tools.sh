@@ -13,8 +13,8 @@ if ! rustup target list --installed | grep -q '^wasm32-unknown-unknown$'; then
 fi
 if ! command -v wasm-bindgen >/dev/null || [[ "$(wasm-bindgen --version)" != "wasm-bindgen $WASM_BINDGEN_VERSION" ]]; then
   # Not --locked: its lockfile wants a webpki-roots version the registry mirror lacks. Without
-  # TLS (the test runner only talks to Node) and at opt-level 1: 1 min 50 s instead of 6 min 24 s
-  # on this 2-core machine, and the bindings it writes do not depend on how it was compiled.
+  # TLS (the test runner only talks to Node) and at opt-level 1 it builds in about two thirds of
+  # the time (docs/testing.md) and writes byte-identical bindings.
   CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false \
     cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --no-default-features --force
 fi
