@@ -344,6 +344,21 @@ pub struct Rect {
     pub height: usize,
 }
 
+impl Rect {
+    /// The smallest rectangle holding both.
+    pub fn union(self, other: Rect) -> Rect {
+        let (x0, y0) = (self.x.min(other.x), self.y.min(other.y));
+        let x1 = (self.x + self.width).max(other.x + other.width);
+        let y1 = (self.y + self.height).max(other.y + other.height);
+        Rect {
+            x: x0,
+            y: y0,
+            width: x1 - x0,
+            height: y1 - y0,
+        }
+    }
+}
+
 impl MapImage {
     /// The image of `truth` before any step is recorded.
     pub fn new(truth: &Grid<Cell>) -> Self {
@@ -579,6 +594,27 @@ mod tests {
             kept.paint(1, &MAP_ONLY, &frontiers[1]).unwrap(),
             None,
             "a repaint changes nothing"
+        );
+        let a = Rect {
+            x: 2,
+            y: 5,
+            width: 3,
+            height: 1,
+        };
+        let b = Rect {
+            x: 0,
+            y: 6,
+            width: 1,
+            height: 4,
+        };
+        assert_eq!(
+            a.union(b),
+            Rect {
+                x: 0,
+                y: 5,
+                width: 5,
+                height: 5
+            }
         );
         // A change of layers repaints everything; bad input is an error.
         let without_truth = Layers {

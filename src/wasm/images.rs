@@ -46,23 +46,22 @@ pub(super) fn put_pixels(
         h as u32,
     )
     .map_err(|_| JsError::new("the picture could not become an ImageData"))?;
-    let (x, y, dw, dh) = (r.x as f64, r.y as f64, r.width as f64, r.height as f64);
+    // Where the ImageData goes, and which part of it is put.
+    let (at, from) = if small {
+        ((r.x, r.y), (0, 0))
+    } else {
+        ((0, 0), (r.x, r.y))
+    };
+    let [ax, ay, fx, fy, fw, fh] =
+        [at.0, at.1, from.0, from.1, r.width, r.height].map(|v| v as f64);
     let put = if let Some(c) = context.dyn_ref::<web_sys::CanvasRenderingContext2d>() {
-        if small {
-            c.put_image_data(&data, x, y)
-        } else {
-            c.put_image_data_with_dirty_x_and_dirty_y_and_dirty_width_and_dirty_height(
-                &data, 0.0, 0.0, x, y, dw, dh,
-            )
-        }
+        c.put_image_data_with_dirty_x_and_dirty_y_and_dirty_width_and_dirty_height(
+            &data, ax, ay, fx, fy, fw, fh,
+        )
     } else if let Some(c) = context.dyn_ref::<web_sys::OffscreenCanvasRenderingContext2d>() {
-        if small {
-            c.put_image_data(&data, x, y)
-        } else {
-            c.put_image_data_with_dirty_x_and_dirty_y_and_dirty_width_and_dirty_height(
-                &data, 0.0, 0.0, x, y, dw, dh,
-            )
-        }
+        c.put_image_data_with_dirty_x_and_dirty_y_and_dirty_width_and_dirty_height(
+            &data, ax, ay, fx, fy, fw, fh,
+        )
     } else {
         return Err(JsError::new(
             "draw needs a 2D context: canvas.getContext('2d') of a canvas or an OffscreenCanvas",
@@ -119,7 +118,7 @@ impl MapImage {
             .paint(step as usize, &layers, &cells)
             .map_err(|e| JsError::new(&e))?;
         self.dirty = match (self.dirty, changed) {
-            (Some(a), Some(b)) => Some(union(a, b)),
+            (Some(a), Some(b)) => Some(a.union(b)),
             (a, b) => a.or(b),
         };
         Ok(changed.is_some())
@@ -180,18 +179,4 @@ fn grid_from_codes(cells: &[u8], width: u32) -> Result<Grid<Cell>, JsError> {
     }
     Grid::from_cells(width, cells.len() / width, decoded)
         .ok_or_else(|| JsError::new("the cells do not make a grid"))
-}
-
-fn union(a: Rect, b: Rect) -> Rect {
-    let (x0, y0) = (a.x.min(b.x), a.y.min(b.y));
-    let (x1, y1) = (
-        (a.x + a.width).max(b.x + b.width),
-        (a.y + a.height).max(b.y + b.height),
-    );
-    Rect {
-        x: x0,
-        y: y0,
-        width: x1 - x0,
-        height: y1 - y0,
-    }
 }
