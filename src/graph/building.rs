@@ -1,7 +1,8 @@
 //! Steps 1–5 of the module documentation of [`super`]: the thinned skeleton of observed space,
 //! its structural nodes and edges, the subgoal nodes and the goal node.
 
-use super::{skeleton, Edge, Graph, Node, NodeKind, MARGIN};
+use super::skeleton::BitImage;
+use super::{Edge, Graph, Node, NodeKind, MARGIN};
 use crate::env::{Cell, SemanticClass};
 use crate::frontier::Subgoal;
 use crate::grid::distance::{to_cells, MOVES, UNREACHABLE};
@@ -133,28 +134,23 @@ fn skeleton_of(
     };
     let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
     mark_frontier(is_frontier, subgoals, frontier);
-    let mut mask = vec![false; ww * wh];
-    for y in 0..wh {
-        for x in 0..ww {
-            let i = (y + y0) * w + x + x0;
-            mask[y * ww + x] = partial[i] != Cell::Wall && !is_frontier[i];
-        }
-    }
+    let mut mask = BitImage::from_fn(ww, wh, |x, y| {
+        let i = (y + y0) * w + x + x0;
+        partial[i] != Cell::Wall && !is_frontier[i]
+    });
     for &c in frontier {
         if let Some(f) = is_frontier.get_mut(c) {
             *f = false;
         }
     }
-    skeleton::thin(&mut mask, ww, wh);
+    mask.thin();
     let mut pixels = Vec::new();
-    for y in 0..wh {
-        for x in 0..ww {
-            let i = (y + y0) * w + x + x0;
-            if mask[y * ww + x] && partial[i].is_free() {
-                pixels.push(i);
-            }
+    mask.for_each_set(|x, y| {
+        let i = (y + y0) * w + x + x0;
+        if partial[i].is_free() {
+            pixels.push(i);
         }
-    }
+    });
     pixels
 }
 

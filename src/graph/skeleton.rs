@@ -15,146 +15,246 @@
 /// assert!(!rows.is_empty() && rows.iter().all(|&r| r == 2));
 /// ```
 pub fn thin(mask: &mut [bool], width: usize, height: usize) {
-    if width < 3 || height < 3 {
-        mask.iter_mut().for_each(|m| *m = false);
-        return;
-    }
-    for x in 0..width {
-        mask[x] = false;
-        mask[(height - 1) * width + x] = false;
-    }
+    let mut image = BitImage::from_fn(width, height, |x, y| mask[y * width + x]);
+    image.thin();
     for y in 0..height {
-        mask[y * width] = false;
-        mask[y * width + width - 1] = false;
+        for x in 0..width {
+            mask[y * width + x] = image.get(x, y);
+        }
     }
-    // Only a foreground pixel with a background 8-neighbour can be deletable (the test needs at
-    // most 6 foreground neighbours), and a pixel's answer in a sub-iteration changes only when
-    // its neighbourhood does. So each sub-iteration keeps its own list of pixels to test: the
-    // boundary at the start, then the foreground neighbours of every pixel removed since the
-    // list was last tested. Same result as testing every pixel, in time proportional to the
-    // pixels removed rather than the area per iteration.
-    let neighbours = |i: usize| {
-        [
-            i - width - 1,
-            i - width,
-            i - width + 1,
-            i - 1,
-            i + 1,
-            i + width - 1,
-            i + width,
-            i + width + 1,
-        ]
-    };
-    let mut boundary = Vec::new();
-    for y in 1..height - 1 {
-        for i in y * width + 1..(y + 1) * width - 1 {
-            if mask[i] && neighbours(i).iter().any(|&n| !mask[n]) {
-                boundary.push(i);
+}
+
+/// A binary image packed 64 pixels to a word (bit `k` of word `j` is pixel `64 j + k`), with a
+/// zero word before and after each row and a zero row above and below, so that every pixel's
+/// 8 neighbours can be read as whole words.
+#[derive(Clone, Debug)]
+pub struct BitImage {
+    width: usize,
+    height: usize,
+    /// Words per row, the two padding words included.
+    stride: usize,
+    words: Vec<u64>,
+}
+
+impl BitImage {
+    /// The `width × height` image with pixel `(x, y)` set where `set(x, y)` holds.
+    pub fn from_fn(width: usize, height: usize, set: impl Fn(usize, usize) -> bool) -> Self {
+        let stride = width.div_ceil(64) + 2;
+        let mut words = vec![0u64; stride * (height + 2)];
+        for y in 0..height {
+            let row = &mut words[(y + 1) * stride..(y + 2) * stride];
+            for x in 0..width {
+                row[1 + x / 64] |= (set(x, y) as u64) << (x % 64);
+            }
+        }
+        Self {
+            width,
+            height,
+            stride,
+            words,
+        }
+    }
+
+    /// Whether pixel `(x, y)` is set (`false` outside the image).
+    pub fn get(&self, x: usize, y: usize) -> bool {
+        x < self.width
+            && y < self.height
+            && self.words[(y + 1) * self.stride + 1 + x / 64] >> (x % 64) & 1 == 1
+    }
+
+    /// Calls `visit(x, y)` for every set pixel, in row-major order.
+    pub fn for_each_set(&self, mut visit: impl FnMut(usize, usize)) {
+        for y in 0..self.height {
+            let row = &self.words[(y + 1) * self.stride + 1..(y + 2) * self.stride - 1];
+            for (j, &word) in row.iter().enumerate() {
+                let mut bits = word;
+                while bits != 0 {
+                    visit(64 * j + bits.trailing_zeros() as usize, y);
+                    bits &= bits - 1;
+                }
             }
         }
     }
-    let mut listed = [vec![false; mask.len()], vec![false; mask.len()]];
-    for &i in &boundary {
-        listed[0][i] = true;
-        listed[1][i] = true;
-    }
-    let mut to_test = [boundary.clone(), boundary];
-    let mut remove = Vec::new();
-    loop {
-        let mut changed = false;
-        for pass in 0..2 {
-            remove.clear();
-            for &i in &to_test[pass] {
-                listed[pass][i] = false;
-                if mask[i] && deletable(mask, width, i, pass) {
-                    remove.push(i);
-                }
-            }
-            to_test[pass].clear();
-            for &i in &remove {
-                mask[i] = false;
-            }
-            for &i in &remove {
-                for n in neighbours(i) {
-                    if mask[n] {
-                        for (list, flags) in to_test.iter_mut().zip(listed.iter_mut()) {
-                            if !flags[n] {
-                                flags[n] = true;
-                                list.push(n);
-                            }
-                        }
-                    }
-                }
-            }
-            changed |= !remove.is_empty();
-        }
-        if !changed {
+
+    /// Zhang–Suen thinning in place; pixels on the image border are cleared first.
+    ///
+    /// Each sub-iteration tests 64 pixels at once with word operations (the same test as
+    /// the published test, on the state before the sub-iteration, as published), and only
+    /// rows next to a row that changed since that sub-iteration last tested them: a pixel's
+    /// answer changes only when its neighbourhood does.
+    pub fn thin(&mut self) {
+        let (w, h, s) = (self.width, self.height, self.stride);
+        if w < 3 || h < 3 {
+            self.words.iter_mut().for_each(|word| *word = 0);
             return;
         }
-    }
-}
-
-/// The Zhang–Suen test for pixel `i` in sub-iteration `pass` (0 or 1): one lookup of its
-/// 8-neighbourhood in [`DELETABLE`].
-fn deletable(mask: &[bool], width: usize, i: usize, pass: usize) -> bool {
-    let w = width;
-    // Neighbours P2..P9 clockwise from north, as bits 0..7.
-    let code = mask[i - w] as usize
-        | (mask[i - w + 1] as usize) << 1
-        | (mask[i + 1] as usize) << 2
-        | (mask[i + w + 1] as usize) << 3
-        | (mask[i + w] as usize) << 4
-        | (mask[i + w - 1] as usize) << 5
-        | (mask[i - 1] as usize) << 6
-        | (mask[i - w - 1] as usize) << 7;
-    DELETABLE[pass][code]
-}
-
-/// [`deletable_by_rule`] for every neighbourhood code and both sub-iterations.
-const DELETABLE: [[bool; 256]; 2] = {
-    let mut table = [[false; 256]; 2];
-    let mut code = 0;
-    while code < 256 {
-        table[0][code] = deletable_by_rule(code as u8, 0);
-        table[1][code] = deletable_by_rule(code as u8, 1);
-        code += 1;
-    }
-    table
-};
-
-/// The published test on a neighbourhood code (bit k = P(k+2), clockwise from north).
-// The side conditions are written as published (P2·P4·P6 = 0 and P4·P6·P8 = 0).
-#[allow(clippy::nonminimal_bool)]
-const fn deletable_by_rule(code: u8, pass: usize) -> bool {
-    const fn p_of(code: u8, k: u32) -> bool {
-        code >> (k % 8) & 1 == 1
-    }
-    let b = code.count_ones();
-    if b < 2 || b > 6 {
-        return false;
-    }
-    let mut a = 0;
-    let mut k = 0;
-    while k < 8 {
-        if !p_of(code, k) && p_of(code, k + 1) {
-            a += 1;
+        for x in 0..w {
+            self.words[s + 1 + x / 64] &= !(1 << (x % 64));
+            self.words[h * s + 1 + x / 64] &= !(1 << (x % 64));
         }
-        k += 1;
+        for y in 1..=h {
+            self.words[y * s + 1] &= !1;
+            self.words[y * s + 1 + (w - 1) / 64] &= !(1 << ((w - 1) % 64));
+        }
+        // Rows (padded numbering, 1..=h) each sub-iteration still has to test.
+        let mut untested = [vec![true; h + 2], vec![true; h + 2]];
+        for flags in &mut untested {
+            flags[0] = false;
+            flags[h + 1] = false;
+        }
+        let mut removal = vec![0u64; self.words.len()];
+        let mut changed_rows = Vec::new();
+        loop {
+            let mut changed = false;
+            for pass in 0..2 {
+                changed_rows.clear();
+                for y in 1..=h {
+                    if !untested[pass][y] {
+                        continue;
+                    }
+                    untested[pass][y] = false;
+                    let mut any = 0;
+                    for j in 1..s - 1 {
+                        let i = y * s + j;
+                        let bits = self.deletable(i, pass);
+                        removal[i] = bits;
+                        any |= bits;
+                    }
+                    if any != 0 {
+                        changed_rows.push(y);
+                    }
+                }
+                for &y in &changed_rows {
+                    for i in y * s + 1..(y + 1) * s - 1 {
+                        self.words[i] &= !removal[i];
+                    }
+                    for flags in &mut untested {
+                        flags[y - 1..=y + 1].fill(true); // the padding rows are never read
+                    }
+                }
+                changed |= !changed_rows.is_empty();
+            }
+            if !changed {
+                return;
+            }
+        }
     }
-    if a != 1 {
-        return false;
-    }
-    let (p2, p4, p6, p8) = (p_of(code, 0), p_of(code, 2), p_of(code, 4), p_of(code, 6));
-    if pass == 0 {
-        !(p2 && p4 && p6) && !(p4 && p6 && p8)
-    } else {
-        !(p2 && p4 && p8) && !(p2 && p6 && p8)
+
+    /// The pixels of word `i` that sub-iteration `pass` deletes.
+    #[inline]
+    fn deletable(&self, i: usize, pass: usize) -> u64 {
+        let words = &self.words;
+        let centre = words[i];
+        if centre == 0 {
+            return 0;
+        }
+        let (up, down) = (i - self.stride, i + self.stride);
+        // Pixel x + 1 moved to bit x (east), pixel x − 1 to bit x (west).
+        let east = |k: usize| words[k] >> 1 | words[k + 1] << 63;
+        let west = |k: usize| words[k] << 1 | words[k - 1] >> 63;
+        // P2..P9 clockwise from north.
+        let p = [
+            words[up],
+            east(up),
+            east(i),
+            east(down),
+            words[down],
+            west(down),
+            west(i),
+            west(up),
+        ];
+        // The count B of foreground neighbours as bits b0..b3, by carry-save adders.
+        let add = |a: u64, b: u64, c: u64| (a ^ b ^ c, (a & b) | (c & (a ^ b)));
+        let (s1, c1) = add(p[0], p[1], p[2]);
+        let (s2, c2) = add(p[3], p[4], p[5]);
+        let (s3, c3) = add(s1, s2, p[6]);
+        let (b0, c4) = (s3 ^ p[7], s3 & p[7]);
+        let (t1, f1) = add(c1, c2, c3);
+        let (b1, f2) = (t1 ^ c4, t1 & c4);
+        let (b2, b3) = (f1 ^ f2, f1 & f2);
+        let two_to_six = (b1 | b2 | b3) & !(b3 | (b2 & b1 & b0));
+        // Exactly one 0 → 1 transition around P2, P3, …, P9, P2.
+        let (mut once, mut more) = (0u64, 0u64);
+        for k in 0..8 {
+            let rise = !p[k] & p[(k + 1) % 8];
+            more |= once & rise;
+            once |= rise;
+        }
+        let (p2, p4, p6, p8) = (p[0], p[2], p[4], p[6]);
+        let side = if pass == 0 {
+            !(p2 & p4 & p6) & !(p4 & p6 & p8)
+        } else {
+            !(p2 & p4 & p8) & !(p2 & p6 & p8)
+        };
+        centre & two_to_six & once & !more & side
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The published test on a neighbourhood code (bit k = P(k+2), clockwise from north).
+    // The side conditions are written as published (P2·P4·P6 = 0 and P4·P6·P8 = 0).
+    #[allow(clippy::nonminimal_bool)]
+    const fn deletable_by_rule(code: u8, pass: usize) -> bool {
+        const fn p_of(code: u8, k: u32) -> bool {
+            code >> (k % 8) & 1 == 1
+        }
+        let b = code.count_ones();
+        if b < 2 || b > 6 {
+            return false;
+        }
+        let mut a = 0;
+        let mut k = 0;
+        while k < 8 {
+            if !p_of(code, k) && p_of(code, k + 1) {
+                a += 1;
+            }
+            k += 1;
+        }
+        if a != 1 {
+            return false;
+        }
+        let (p2, p4, p6, p8) = (p_of(code, 0), p_of(code, 2), p_of(code, 4), p_of(code, 6));
+        if pass == 0 {
+            !(p2 && p4 && p6) && !(p4 && p6 && p8)
+        } else {
+            !(p2 && p4 && p8) && !(p2 && p6 && p8)
+        }
+    }
+
+    #[test]
+    fn the_word_test_is_the_published_test_on_every_neighbourhood() {
+        for code in 0..=255u8 {
+            // Pixel (1, 1) of a 3 × 3 image with neighbours P2..P9 clockwise from north.
+            let offsets = [
+                (1, 0),
+                (2, 0),
+                (2, 1),
+                (2, 2),
+                (1, 2),
+                (0, 2),
+                (0, 1),
+                (0, 0),
+            ];
+            let image = BitImage::from_fn(3, 3, |x, y| {
+                (x, y) == (1, 1)
+                    || offsets
+                        .iter()
+                        .position(|&o| o == (x, y))
+                        .is_some_and(|k| code >> k & 1 == 1)
+            });
+            for pass in 0..2 {
+                let word = image.deletable(2 * image.stride + 1, pass);
+                assert_eq!(
+                    word & 2 != 0,
+                    deletable_by_rule(code, pass),
+                    "code {code:08b}, pass {pass}"
+                );
+            }
+        }
+    }
 
     fn from_rows(rows: &[&str]) -> (Vec<bool>, usize, usize) {
         (
@@ -253,7 +353,8 @@ mod tests {
             (state >> 33) as u32
         };
         for case in 0..300 {
-            let (w, h) = (3 + (next() % 40) as usize, 3 + (next() % 40) as usize);
+            // Widths past 64 and 128 so that neighbourhoods straddle the packed words.
+            let (w, h) = (3 + (next() % 150) as usize, 3 + (next() % 40) as usize);
             let density = 40 + next() % 55;
             // Rectangles of foreground on background, then salt: open areas, corridors and holes.
             let mut mask = vec![false; w * h];
