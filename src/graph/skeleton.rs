@@ -125,8 +125,9 @@ impl BitImage {
                     }
                 }
                 for &y in &changed_rows {
-                    for i in y * s + 1..(y + 1) * s - 1 {
-                        self.words[i] &= !removal[i];
+                    let row = y * s + 1..(y + 1) * s - 1;
+                    for (word, gone) in self.words[row.clone()].iter_mut().zip(&removal[row]) {
+                        *word &= !gone;
                     }
                     for flags in &mut untested {
                         flags[y - 1..=y + 1].fill(true); // the padding rows are never read
