@@ -98,21 +98,17 @@ impl BitImage {
         }
         // Rows (padded numbering, 1..=h) each sub-iteration still has to test.
         let mut untested = [vec![true; h + 2], vec![true; h + 2]];
-        for flags in &mut untested {
-            flags[0] = false;
-            flags[h + 1] = false;
-        }
         let mut removal = vec![0u64; self.words.len()];
         let mut changed_rows = Vec::new();
         loop {
             let mut changed = false;
             for pass in 0..2 {
                 changed_rows.clear();
-                for y in 1..=h {
-                    if !untested[pass][y] {
+                // Rows 1..=h: the padding rows' flags are set but never read.
+                for (y, untested) in untested[pass].iter_mut().enumerate().take(h + 1).skip(1) {
+                    if !std::mem::take(untested) {
                         continue;
                     }
-                    untested[pass][y] = false;
                     let mut any = 0;
                     for j in 1..s - 1 {
                         let i = y * s + j;
@@ -130,7 +126,7 @@ impl BitImage {
                         *word &= !gone;
                     }
                     for flags in &mut untested {
-                        flags[y - 1..=y + 1].fill(true); // the padding rows are never read
+                        flags[y - 1..=y + 1].fill(true);
                     }
                 }
                 changed |= !changed_rows.is_empty();
