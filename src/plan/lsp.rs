@@ -255,12 +255,14 @@ impl Planner for LspPlanner {
         let chosen = self.choose(&subgoals, &properties);
         let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
         let robot_in_mask = self.fill_target_mask(&targets, robot);
+        let robot_distances: Vec<u32> =
+            chosen.iter().map(|&i| subgoals[i].robot_distance).collect();
         let problem = OrderingProblem {
             robot_distance: chosen
                 .iter()
                 .map(|&i| to_cells(subgoals[i].robot_distance))
                 .collect(),
-            between: self.distances_between(&targets, robot_in_mask),
+            between: self.distances_between(&targets, &robot_distances, robot_in_mask),
             properties: hopeful(chosen.iter().map(|&i| properties[i]).collect()),
         };
         let (order, reason) = self.order(&problem, &subgoals, &chosen, observation);
@@ -442,7 +444,12 @@ impl LspPlanner {
     /// subgoals after it, and stops once they are settled. They depend only on the known mask and
     /// the targets (the robot's cell too when it lies outside the mask), so a robot driving
     /// through space it has seen reuses the last ones.
-    fn distances_between(&mut self, targets: &[usize], robot_in_mask: bool) -> Vec<f64> {
+    fn distances_between(
+        &mut self,
+        targets: &[usize],
+        robot_distances: &[u32],
+        robot_in_mask: bool,
+    ) -> Vec<f64> {
         let cached = self
             .between_cache
             .as_ref()
@@ -455,15 +462,23 @@ impl LspPlanner {
         let target_mask = &self.target_mask;
         let passable = |i: usize| target_mask[i];
         let mut between = vec![0.0; n * n];
-        for a in 0..n.saturating_sub(1) {
+        // Searched in order of decreasing distance from the robot: the far-flung targets are
+        // searched from while every target is still wanted, the clustered near ones last, when
+        // each search stops soon. (Any order gives the same exact distances.)
+        let mut sources: Vec<usize> = (0..n).collect();
+        sources.sort_by_key(|&a| std::cmp::Reverse(robot_distances[a]));
+        let mut remaining: Vec<usize> = Vec::with_capacity(n);
+        for (k, &a) in sources.iter().enumerate().take(n.saturating_sub(1)) {
+            remaining.clear();
+            remaining.extend(sources[k + 1..].iter().map(|&b| targets[b]));
             let field = self.subgoal_mapper.distance_field_until(
                 self.width,
                 self.height,
                 passable,
                 &[targets[a]],
-                &targets[a + 1..],
+                &remaining,
             );
-            for b in a + 1..n {
+            for &b in &sources[k + 1..] {
                 let d = if field[targets[b]] == UNREACHABLE {
                     f64::INFINITY
                 } else {
