@@ -94,6 +94,7 @@ pub fn best_ordering(problem: &OrderingProblem) -> (f64, Vec<usize>) {
         best: Vec::new(),
         prefix: Vec::with_capacity(n),
         used: vec![false; n],
+        children: vec![Vec::with_capacity(n); n],
     };
     search.extend(None, 0.0, 1.0);
     (search.best_cost, search.best)
@@ -109,6 +110,7 @@ pub fn best_ordering_from(problem: &OrderingProblem, first: usize) -> (f64, Vec<
         best: Vec::new(),
         prefix: vec![first],
         used: vec![false; n],
+        children: vec![Vec::with_capacity(n); n],
     };
     search.used[first] = true;
     let reach = 1.0 - problem.properties[first].ps as f64;
@@ -122,6 +124,8 @@ struct Search<'a> {
     best: Vec<usize>,
     prefix: Vec<usize>,
     used: Vec<bool>,
+    /// The candidates of each depth (`prefix.len()`), kept so the search allocates nothing.
+    children: Vec<Vec<(f64, usize)>>,
 }
 
 impl Search<'_> {
@@ -136,29 +140,33 @@ impl Search<'_> {
             }
             return;
         }
-        let mut children: Vec<(f64, usize)> = (0..n)
-            .filter(|&s| !self.used[s])
-            .map(|s| (self.problem.term(last, s), s))
-            .collect();
+        let depth = self.prefix.len();
+        let mut children = std::mem::take(&mut self.children[depth]);
+        children.clear();
+        children.extend(
+            (0..n)
+                .filter(|&s| !self.used[s])
+                .map(|s| (self.problem.term(last, s), s)),
+        );
         children.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        if cost + reach * children[0].0 >= self.best_cost {
-            return;
-        }
-        for (term, s) in children {
-            let next_cost = cost + reach * term;
-            if next_cost >= self.best_cost {
-                break; // children are sorted: no later one is cheaper
+        if cost + reach * children[0].0 < self.best_cost {
+            for &(term, s) in &children {
+                let next_cost = cost + reach * term;
+                if next_cost >= self.best_cost {
+                    break; // children are sorted: no later one is cheaper
+                }
+                self.used[s] = true;
+                self.prefix.push(s);
+                self.extend(
+                    Some(s),
+                    next_cost,
+                    reach * (1.0 - self.problem.properties[s].ps as f64),
+                );
+                self.prefix.pop();
+                self.used[s] = false;
             }
-            self.used[s] = true;
-            self.prefix.push(s);
-            self.extend(
-                Some(s),
-                next_cost,
-                reach * (1.0 - self.problem.properties[s].ps as f64),
-            );
-            self.prefix.pop();
-            self.used[s] = false;
         }
+        self.children[depth] = children;
     }
 }
 
