@@ -134,9 +134,16 @@ fn skeleton_of(
     };
     let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
     mark_frontier(is_frontier, subgoals, frontier);
-    let mut mask = BitImage::from_fn(ww, wh, |x, y| {
-        let i = (y + y0) * w + x + x0;
-        partial[i] != Cell::Wall && !is_frontier[i]
+    let cells = partial.cells();
+    let mut mask = BitImage::from_rows(ww, wh, |y, bits| {
+        let row = (y + y0) * w + x0..(y + y0) * w + x0 + ww;
+        for ((bit, cell), &frontier) in bits
+            .iter_mut()
+            .zip(&cells[row.clone()])
+            .zip(&is_frontier[row])
+        {
+            *bit = *cell != Cell::Wall && !frontier;
+        }
     });
     for &c in frontier {
         if let Some(f) = is_frontier.get_mut(c) {

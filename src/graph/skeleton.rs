@@ -39,12 +39,32 @@ pub struct BitImage {
 impl BitImage {
     /// The `width × height` image with pixel `(x, y)` set where `set(x, y)` holds.
     pub fn from_fn(width: usize, height: usize, set: impl Fn(usize, usize) -> bool) -> Self {
+        Self::from_rows(width, height, |y, row| {
+            for (x, bit) in row.iter_mut().enumerate() {
+                *bit = set(x, y);
+            }
+        })
+    }
+
+    /// The `width × height` image whose row `y` is what `fill(y, row)` writes into `row` (one
+    /// `bool` per pixel, all `false` on entry).
+    pub fn from_rows(
+        width: usize,
+        height: usize,
+        mut fill: impl FnMut(usize, &mut [bool]),
+    ) -> Self {
         let stride = width.div_ceil(64) + 2;
         let mut words = vec![0u64; stride * (height + 2)];
+        let mut row = vec![false; width];
         for y in 0..height {
-            let row = &mut words[(y + 1) * stride..(y + 2) * stride];
-            for x in 0..width {
-                row[1 + x / 64] |= (set(x, y) as u64) << (x % 64);
+            row.fill(false);
+            fill(y, &mut row);
+            let packed = &mut words[(y + 1) * stride + 1..(y + 2) * stride - 1];
+            for (word, bits) in packed.iter_mut().zip(row.chunks(64)) {
+                *word = bits
+                    .iter()
+                    .enumerate()
+                    .fold(0, |word, (k, &bit)| word | (bit as u64) << k);
             }
         }
         Self {

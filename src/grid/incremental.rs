@@ -143,15 +143,27 @@ impl IncrementalField {
         let mut closed = Vec::new();
         let mut opened = false;
         if same_search {
-            for (i, was) in self.passable.iter_mut().enumerate() {
-                let now = passable(i);
-                if now != *was {
-                    if now {
-                        opened = true;
-                    } else {
-                        closed.push(i);
+            // Walls are few and new ones fewer: a branch-free test per block of 64 cells, and a
+            // cell-by-cell pass only over the blocks where something changed.
+            for (block, was) in self.passable.chunks_mut(64).enumerate() {
+                let start = block * 64;
+                let mut differs = false;
+                for (k, &w) in was.iter().enumerate() {
+                    differs |= passable(start + k) != w;
+                }
+                if !differs {
+                    continue;
+                }
+                for (k, was) in was.iter_mut().enumerate() {
+                    let now = passable(start + k);
+                    if now != *was {
+                        if now {
+                            opened = true;
+                        } else {
+                            closed.push(start + k);
+                        }
+                        *was = now;
                     }
-                    *was = now;
                 }
             }
         }
