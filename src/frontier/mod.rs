@@ -163,6 +163,8 @@ pub fn entry_distance(
 pub struct SubgoalTracker {
     previous: Vec<Subgoal>,
     next_id: u32,
+    /// [`group_with`]'s per-cell labels, kept between updates.
+    labels: Vec<u32>,
 }
 
 impl SubgoalTracker {
@@ -193,7 +195,7 @@ impl SubgoalTracker {
         passable: impl Fn(usize) -> bool,
     ) -> Vec<Subgoal> {
         let (w, h) = (partial.width(), partial.height());
-        let groups = group(cells, w, h);
+        let groups = group_with(cells, w, h, &mut self.labels);
         let mut found: Vec<Subgoal> = Vec::new();
         for group in groups {
             let mean = group
@@ -265,6 +267,10 @@ impl SubgoalTracker {
 
 fn count_shared(a: &[usize], b: &[usize]) -> usize {
     // Both sorted ascending (cells come from a row-major scan).
+    match (a.first(), a.last(), b.first(), b.last()) {
+        (Some(&a0), Some(&a1), Some(&b0), Some(&b1)) if a1 >= b0 && b1 >= a0 => {}
+        _ => return 0, // disjoint ranges (or an empty list) share nothing
+    }
     let (mut i, mut j, mut n) = (0, 0, 0);
     while i < a.len() && j < b.len() {
         match a[i].cmp(&b[j]) {
@@ -287,7 +293,21 @@ fn count_shared(a: &[usize], b: &[usize]) -> usize {
 /// (at a wall corner), they stay two subgoals instead of one placed in the door. Each group is
 /// sorted ascending.
 pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
-    let mut label = vec![u32::MAX; width * height];
+    group_with(cells, width, height, &mut Vec::new())
+}
+
+/// [`group`] with the per-cell labels in `label`: all `u32::MAX` between calls (so only the
+/// frontier cells are reset, not the grid); resized when the grid size changes.
+fn group_with(
+    cells: &[usize],
+    width: usize,
+    height: usize,
+    label: &mut Vec<u32>,
+) -> Vec<Vec<usize>> {
+    if label.len() != width * height {
+        label.clear();
+        label.resize(width * height, u32::MAX);
+    }
     let mut components: Vec<Vec<usize>> = Vec::new();
     let mut stack = Vec::new();
     let within = |c: usize, r: i64| {
@@ -364,6 +384,9 @@ pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
         g.sort_unstable();
     }
     groups.sort_by_key(|g| g[0]);
+    for &c in cells {
+        label[c] = u32::MAX;
+    }
     groups
 }
 
