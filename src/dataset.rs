@@ -80,10 +80,12 @@ pub fn samples(
     let mut coin = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5341_4d50);
     let mut out = Vec::new();
     let mut step = 0u32;
+    let mut kept = graph::KeptGraph::new();
     while !trial.stats().done {
         if coin.random_bool(sample.clamp(0.0, 1.0)) {
             let partial = &trial.partial().grid;
-            let (subgoals, graph) = graph::observe(partial, trial.pose().position, goal, radius);
+            let (subgoals, graph) =
+                graph::observe_reusing(partial, trial.pose().position, goal, radius, &mut kept);
             let input = EstimatorInput {
                 partial,
                 robot: trial.pose(),

@@ -219,6 +219,28 @@ pub fn observe(
     goal: Vec2,
     radius: f32,
 ) -> (Vec<Subgoal>, Graph) {
+    observe_with(partial, robot, goal, radius, None)
+}
+
+/// [`observe`] for successive maps of one robot (data generation): `kept` keeps the goal field
+/// between calls, as [`build_reusing`] does. Same subgoals and graph.
+pub fn observe_reusing(
+    partial: &Grid<Cell>,
+    robot: Vec2,
+    goal: Vec2,
+    radius: f32,
+    kept: &mut KeptGraph,
+) -> (Vec<Subgoal>, Graph) {
+    observe_with(partial, robot, goal, radius, Some(kept))
+}
+
+fn observe_with(
+    partial: &Grid<Cell>,
+    robot: Vec2,
+    goal: Vec2,
+    radius: f32,
+    kept: Option<&mut KeptGraph>,
+) -> (Vec<Subgoal>, Graph) {
     let (w, h) = (partial.width(), partial.height());
     let inflation = crate::grid::inflate::Inflation::of(w, h, radius, |i| partial[i] == Cell::Wall);
     let known = |i: usize| partial[i].is_free() && !inflation.is_blocked(i);
@@ -228,8 +250,13 @@ pub fn observe(
     let field = DistanceMapper::new()
         .distance_field(w, h, known, &[robot_cell])
         .to_vec();
-    let subgoals = crate::frontier::SubgoalTracker::new().update(partial, &field, known);
-    let graph = build(partial, &subgoals, goal);
+    let frontier = frontier_cells(partial);
+    let subgoals =
+        crate::frontier::SubgoalTracker::new().update_with(partial, &frontier, &field, known);
+    let graph = match kept {
+        Some(kept) => build_reusing(partial, &subgoals, goal, &frontier, kept),
+        None => build_with_frontier(partial, &subgoals, goal, &frontier),
+    };
     (subgoals, graph)
 }
 
