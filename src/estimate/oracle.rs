@@ -123,14 +123,8 @@ impl OracleEstimator {
                     .copied()
                     .filter(|&c| truth[c].is_free())
                     .collect();
-                let field = self.mapper.distance_field(w, h, beyond, &sources);
-                let farthest = field
-                    .iter()
-                    .filter(|&&d| d != UNREACHABLE)
-                    .max()
-                    .copied()
-                    .unwrap_or(0);
-                let to_goal = field[goal];
+                let to_goal = self.mapper.distance_field(w, h, beyond, &sources)[goal];
+                let farthest = self.mapper.farthest_reached().unwrap_or(0);
                 let reached = to_goal != UNREACHABLE && !goal_in_reach;
                 SubgoalProperties {
                     ps: if reached { 1.0 } else { 0.0 },

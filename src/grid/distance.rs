@@ -132,6 +132,23 @@ impl DistanceMapper {
         &self.distance
     }
 
+    /// The largest distance the last search gave a cell (`None` when it reached none): the
+    /// maximum of its field over the cells that are not [`UNREACHABLE`], read from the cells it
+    /// reached instead of the whole grid.
+    ///
+    /// ```
+    /// use lsp_gnn::grid::distance::{DistanceMapper, STRAIGHT};
+    /// let mut mapper = DistanceMapper::new();
+    /// mapper.distance_field(5, 1, |i| i != 3, &[0]);
+    /// assert_eq!(mapper.farthest_reached(), Some(2 * STRAIGHT));
+    /// ```
+    pub fn farthest_reached(&self) -> Option<u32> {
+        self.reached
+            .iter()
+            .map(|&c| self.distance[c as usize])
+            .max()
+    }
+
     /// The field of the last search (empty before the first).
     pub fn last_field(&self) -> &[u32] {
         &self.distance
@@ -483,6 +500,9 @@ mod tests {
                 ),
             };
             assert_eq!(got, expected, "round {round}, {w}×{h}");
+            // The farthest reached cell, from the reached list, is the maximum of the field.
+            let scanned = got.iter().copied().filter(|&d| d != UNREACHABLE).max();
+            assert_eq!(reused.farthest_reached(), scanned, "round {round}");
         }
     }
 
