@@ -138,11 +138,8 @@ fn graph_and_inference(c: &mut Criterion) {
         },
     );
     for (kind, name) in [
-        (
-            ModelKind::Gnn,
-            "GNN inference (tract), hallway mid-trial graph",
-        ),
-        (ModelKind::Local, "Local inference (tract), same graph"),
+        (ModelKind::Gnn, "GNN inference, hallway mid-trial graph"),
+        (ModelKind::Local, "Local inference, same graph"),
     ] {
         let bytes = models::embedded(EnvKind::ParallelHallway, kind).unwrap();
         let model = LearnedEstimator::from_bytes(kind, bytes).unwrap();

@@ -1,4 +1,4 @@
-//! The embedded models run by tract give what PyTorch (PyG's GATv2Conv, the training form) gave
+//! The embedded models run by our ONNX runtime (`estimate::onnx`) give what PyTorch (PyG's GATv2Conv, the training form) gave
 //! on fixture graphs (`tests/fixtures/model_parity-ENV.json`, written by
 //! `training/make_fixture.py`), within 1e-4. The wasm twin of this test is in `tests/web.rs`.
 
@@ -10,7 +10,7 @@ use lsp_gnn::estimate::models::embedded;
 mod support;
 
 #[test]
-fn tract_matches_pytorch_on_fixture_graphs() {
+fn the_models_match_pytorch_on_fixture_graphs() {
     for (env, fixture) in support::FIXTURES {
         assert!(support::check(env, fixture) > 100);
     }

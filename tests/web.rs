@@ -89,7 +89,7 @@ fn bad_inputs_are_errors_not_panics() {
 }
 
 #[wasm_bindgen_test]
-fn tract_runs_an_onnx_model_in_wasm() {
+fn the_onnx_runtime_runs_a_model_in_wasm() {
     use lsp_gnn::estimate::onnx::{FloatTensor, OnnxModel};
     let model = OnnxModel::from_bytes(include_bytes!("fixtures/affine.onnx")).unwrap();
     let out = model
@@ -106,7 +106,7 @@ fn tract_runs_an_onnx_model_in_wasm() {
 mod support;
 
 #[wasm_bindgen_test]
-fn tract_in_wasm_matches_pytorch_on_fixture_graphs() {
+fn the_models_in_wasm_match_pytorch_on_fixture_graphs() {
     for (env, fixture) in support::FIXTURES {
         assert!(support::check(env, fixture) > 100);
     }

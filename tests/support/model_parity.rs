@@ -1,4 +1,4 @@
-//! Shared by `tests/model_parity.rs` (native) and `tests/web.rs` (wasm): tract's outputs of an
+//! Shared by `tests/model_parity.rs` (native) and `tests/web.rs` (wasm): the runtime's outputs of an
 //! embedded model pair equal PyTorch's on the fixture graphs of its environment, within
 //! 1e-4 + 1e-4 × |value|.
 
@@ -65,11 +65,11 @@ pub fn check_model(env: EnvKind, kind: ModelKind, bytes: &[u8], fixture: &str) -
             for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
                 // f32 through eight layers summed in another order: 1e-4 plus 1e-4 of the value.
                 // The hallway GNN's outputs reach |15| (PyG and the export form already differ
-                // by 5e-5 in torch; tract by up to 2.7e-4 at -5.9): a logit off by 1e-3 moves
+                // by 5e-5 in torch; tract, the runtime used before 2026-12-18, by up to 2.7e-4 at -5.9): a logit off by 1e-3 moves
                 // ps by under 2.5e-4.
                 assert!(
                     (a - b).abs() <= 1e-4 + 1e-4 * b.abs(),
-                    "{env:?} {kind:?}: tract {a} vs torch {b}"
+                    "{env:?} {kind:?}: ours {a} vs torch {b}"
                 );
                 compared += 1;
             }
