@@ -303,6 +303,31 @@ export declare function drawCells(
   width: number,
 ): void;
 
+/** What `drawOverlay` draws: one step of a trial, as `Trial`'s views give it. */
+export interface OverlayScene {
+  subgoals: Array<Point & { ps: number; order: number | null }>;
+  robot: Pose;
+  goal: Point;
+  /** LSP-GNN's graph (`trial.graph()`); drawn with the graph layer. */
+  graph?: Graph | null;
+  /** The planned route, flat `[x0, y0, x1, y1, …]` cell coordinates. */
+  route?: ArrayLike<number>;
+  /** Where the robot has been, flat cell coordinates. */
+  trajectory?: ArrayLike<number>;
+  /** Points of `trajectory` to draw (all when absent). */
+  trajectoryLength?: number;
+  /** Layers to draw (all when absent); the map layers are ignored here. */
+  layers?: DrawOptions['layers'];
+  /** A cell point p lands at `p · scale + (x, y)` canvas pixels; one unit (markers are 5–9) is `unit` pixels. */
+  view: { scale: number; x: number; y: number; unit: number };
+}
+
+/** Draws the graph, route, subgoals, trajectory, goal and robot over what the canvas shows, as the library's renderer defines them. */
+export declare function drawOverlay(
+  target: HTMLCanvasElement | OffscreenCanvas | CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D,
+  scene: OverlayScene,
+): void;
+
 /**
  * The map layers (truth, partial, frontiers) of one trial at any step, one pixel per cell, drawn by
  * the library's renderer and kept between paints (the page's panels and timeline draw with it).

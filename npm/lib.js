@@ -446,6 +446,33 @@ export function drawCells(target, cells, width) {
   guard(() => wasm().drawCells(context, cells, width));
 }
 
+/** Flat `[x0, y0, x1, y1, …]` coordinates as a Float32Array. */
+function pointList(value, what) {
+  if (value === undefined || value === null) return new Float32Array(0);
+  if (!(Array.isArray(value) || ArrayBuffer.isView(value)) || value.length % 2 !== 0)
+    throw new LspGnnError(`${what} must be flat [x0, y0, x1, y1, …] coordinates`);
+  return value instanceof Float32Array ? value : Float32Array.from(value);
+}
+
+/**
+ * Draws the line and marker layers of one step (graph, route, subgoals, trajectory, goal, robot),
+ * as the library's renderer defines them, over what a canvas (or its 2D context) already shows,
+ * at the canvas's resolution so they keep their size at any zoom. `scene`: `{ subgoals, robot,
+ * goal, graph?, route?, trajectory?, trajectoryLength?, layers?, view: { scale, x, y, unit } }` —
+ * `route` and `trajectory` flat cell coordinates, a cell point p drawn at `p · scale + (x, y)`
+ * pixels, one unit (a marker's size is 5–9 units) `unit` pixels.
+ */
+export function drawOverlay(target, scene) {
+  const context = typeof target?.getContext === 'function' ? target.getContext('2d') : target;
+  if (!context || typeof context.arc !== 'function')
+    throw new LspGnnError('drawOverlay needs a canvas, an OffscreenCanvas or a 2D context');
+  if (typeof scene !== 'object' || scene === null) throw new LspGnnError('drawOverlay needs a scene object');
+  const { route, trajectory, ...rest } = scene;
+  const routePoints = pointList(route, 'route');
+  const trajectoryPoints = pointList(trajectory, 'trajectory');
+  guard(() => wasm().drawOverlay(context, routePoints, trajectoryPoints, rest));
+}
+
 /**
  * The map layers (truth, partial, frontiers) of one trial at any step, one pixel per cell, drawn
  * by the library's renderer and kept between paints: moving to another step repaints only the

@@ -3,9 +3,12 @@
 //! looked, what it observed, frontiers, subgoals by ps, the graph, the route, the trajectory,
 //! goal and robot) as RGBA pixels or a PNG file.
 
+pub mod overlay;
+
 use crate::env::{Cell, SemanticClass};
 use crate::grid::Grid;
 use glam::Vec2;
+use overlay::{scene_marks, Scene, SceneSubgoal, View};
 
 /// The display colour of a cell (RGB), shared with the page's palette in `www/`.
 pub fn cell_colour(cell: Cell) -> [u8; 3] {
@@ -92,36 +95,6 @@ impl Image {
 
 fn faint(rgb: [u8; 3]) -> [u8; 3] {
     rgb.map(|c| ((c as u16 + 2 * 150) / 3) as u8)
-}
-
-/// Draws `graph` over an image of scale `scale`: edges grey (goal edges left out), structural
-/// nodes black, subgoal nodes orange, the goal node magenta.
-pub fn draw_graph(image: &mut Image, graph: &crate::graph::Graph, scale: usize) {
-    use crate::graph::NodeKind;
-    let s = scale.clamp(1, 32) as f32;
-    let goal = graph.goal_node();
-    for e in &graph.edges {
-        if e.a == goal || e.b == goal {
-            continue;
-        }
-        let (a, b) = (graph.nodes[e.a].position * s, graph.nodes[e.b].position * s);
-        let n = (a.distance(b).ceil() as usize).max(1);
-        for k in 0..=n {
-            image.disc(
-                a + (b - a) * (k as f32 / n as f32),
-                (s * 0.2).max(0.5),
-                [90, 90, 100],
-            );
-        }
-    }
-    for node in &graph.nodes {
-        let colour = match node.kind {
-            NodeKind::Structural => [20, 20, 20],
-            NodeKind::Subgoal => [245, 140, 0],
-            NodeKind::Goal => [200, 40, 200],
-        };
-        image.disc(node.position * s, s * 0.9, colour);
-    }
 }
 
 /// The layers of a trial's picture, as the page names them.
@@ -247,51 +220,71 @@ pub fn render_layers(trial: &crate::trial::Trial, scale: usize, layers: &Layers)
             }
         }
     }
-    let s = scale as f32;
-    let line = |image: &mut Image, points: &[Vec2], radius: f32, rgb: [u8; 3]| {
-        for pair in points.windows(2) {
-            let (a, b) = (pair[0] * s, pair[1] * s);
-            let n = (a.distance(b).ceil() as usize).max(1);
-            for k in 0..=n {
-                image.disc(a + (b - a) * (k as f32 / n as f32), radius, rgb);
-            }
+    let marks = scene_marks(&trial_scene(trial), layers);
+    // A unit is 0.22 cell: a subgoal 1.1 cells across the radius, the trajectory 0.66 cell wide.
+    let view = View {
+        scale: scale as f32,
+        offset: Vec2::ZERO,
+        unit: scale as f32 * 0.22,
+    };
+    image.draw_marks(&marks, &view);
+    image
+}
+
+/// The line and marker layers' contents at the trial's current step: LSP-GNN's own graph (else
+/// the current observation's), the last plan's route, the trajectory, the subgoals with their
+/// predicted ps, the goal and the robot.
+pub fn trial_scene(trial: &crate::trial::Trial) -> Scene {
+    let world = trial.world();
+    let observed;
+    let graph = match trial.planner_graph() {
+        Some(g) => g,
+        None => {
+            let radius = trial.config().inflation_m / world.resolution;
+            observed = crate::graph::observe(
+                &trial.partial().grid,
+                trial.pose().position,
+                world.goal,
+                radius,
+            )
+            .1;
+            &observed
         }
     };
-    if layers.route {
-        let route: Vec<Vec2> = trial
+    let goal_node = graph.goal_node();
+    Scene {
+        graph_edges: graph
+            .edges
+            .iter()
+            .filter(|e| e.a != goal_node && e.b != goal_node)
+            .map(|e| [graph.nodes[e.a].position, graph.nodes[e.b].position])
+            .collect(),
+        graph_nodes: graph
+            .nodes
+            .iter()
+            .filter(|n| n.kind == crate::graph::NodeKind::Structural)
+            .map(|n| n.position)
+            .collect(),
+        route: trial
             .last_plan()
             .path
             .iter()
             .map(|&c| world.grid.center(c))
-            .collect();
-        line(&mut image, &route, (s * 0.25).max(0.5), [208, 122, 0]);
+            .collect(),
+        trajectory: trial.trajectory().to_vec(),
+        subgoals: trial
+            .subgoals()
+            .iter()
+            .map(|v| SceneSubgoal {
+                point: v.subgoal.point,
+                ps: v.properties.ps,
+                target: v.order == Some(0),
+            })
+            .collect(),
+        goal: world.goal,
+        robot: trial.pose().position,
+        heading: trial.pose().heading,
     }
-    if layers.trajectory {
-        line(&mut image, trial.trajectory(), s * 0.35, [20, 140, 60]);
-    }
-    if layers.graph {
-        match trial.planner_graph() {
-            Some(g) => draw_graph(&mut image, g, scale),
-            None => {
-                let radius = trial.config().inflation_m / world.resolution;
-                let (_, g) =
-                    crate::graph::observe(partial, trial.pose().position, world.goal, radius);
-                draw_graph(&mut image, &g, scale);
-            }
-        }
-    }
-    if layers.subgoals {
-        for view in trial.subgoals() {
-            let centre = view.subgoal.point * s;
-            if view.order == Some(0) {
-                image.disc(centre, s * 1.6, [17, 17, 17]);
-            }
-            image.disc(centre, s * 1.1, ps_colour(view.properties.ps));
-        }
-    }
-    image.disc(world.goal * s, s * 1.2, GOAL_COLOUR);
-    image.disc(trial.pose().position * s, s * 1.1, ROBOT_COLOUR);
-    image
 }
 
 /// A map cell's colour: as observed (`seen`) with the partial layer, else the true map washed
@@ -698,14 +691,13 @@ mod tests {
         );
         let dark = render_layers(&trial, scale, &Layers::from_names(["partial"]).unwrap());
         assert_eq!(pixel(&dark, unseen), cell_colour(Cell::Unknown));
-        // The robot is on top of everything.
+        // The robot is on top of everything (sampled behind its white heading tick).
         let all = render_layers(&trial, scale, &Layers::ALL);
-        let robot = trial
-            .world()
-            .grid
-            .index_of_point(trial.pose().position)
-            .unwrap();
-        assert_eq!(pixel(&all, robot), ROBOT_COLOUR);
+        let pose = trial.pose();
+        let behind =
+            pose.position * scale as f32 - 2.5 * Vec2::new(pose.heading.cos(), pose.heading.sin());
+        let i = 4 * (behind.y as usize * all.width + behind.x as usize);
+        assert_eq!(all.rgba[i..i + 3], ROBOT_COLOUR);
         assert!(Layers::from_names(["truth", "fog"])
             .unwrap_err()
             .contains("unknown layer \"fog\""));

@@ -3,7 +3,7 @@
 // of every trial is kept, so the timeline can show any of them; one panel is large (the focus)
 // and the others small, all sharing one zoom and pan; the explanation panel says why the focused
 // LSP planner chose its target.
-import { MapImage } from 'lsp-gnn';
+import { drawOverlay, MapImage } from 'lsp-gnn';
 import { explain } from './why.js';
 
 export const PLANNERS = [
@@ -15,8 +15,6 @@ export const PLANNERS = [
 ];
 export const LAYERS = ['truth', 'partial', 'frontiers', 'subgoals', 'graph', 'route', 'trajectory'];
 const MAX_ZOOM = 64;
-// ps in [0, 1] → red (0) … green (1).
-export const psColour = (ps) => `rgb(${Math.round(220 * (1 - ps))}, ${Math.round(60 + 140 * ps)}, 60)`;
 
 export class Watch {
   /**
@@ -448,58 +446,21 @@ export class Watch {
     ctx.setTransform(1, 0, 0, 1, 0, 0);
   }
 
-  /** Lines and markers in screen pixels, so they stay the same size (visible) at any zoom. */
+  /** Lines and markers, drawn by the library at the canvas's resolution (the same size at any zoom). */
   drawOverlay(panel, dpr) {
-    const ctx = panel.canvas.getContext('2d');
     const { k, ox, oy } = this.transform(panel);
-    const at = (p) => [p.x * k + ox, p.y * k + oy];
-    const small = panel.planner.id !== this.focus;
-    const r = (px) => px * dpr * (small ? 0.7 : 1);
     const snap = panel.snap;
-    if (this.layers.has('graph') && panel.graph) {
-      const graph = panel.graph;
-      const goal = graph.nodes.length - 1;
-      ctx.strokeStyle = 'rgba(40, 40, 60, 0.7)';
-      ctx.lineWidth = r(1.5);
-      ctx.beginPath();
-      for (const { a, b } of graph.edges) {
-        if (a === goal || b === goal) continue;
-        ctx.moveTo(...at(graph.nodes[a]));
-        ctx.lineTo(...at(graph.nodes[b]));
-      }
-      ctx.stroke();
-      ctx.fillStyle = '#222';
-      ctx.beginPath();
-      for (const n of graph.nodes) {
-        if (n.kind !== 'structural') continue;
-        const [x, y] = at(n);
-        ctx.moveTo(x + r(3), y);
-        ctx.arc(x, y, r(3), 0, 2 * Math.PI);
-      }
-      ctx.fill();
-    }
-    if (this.layers.has('route')) {
-      ctx.setLineDash([r(6), r(5)]);
-      polyline(ctx, snap.path, snap.path.length / 2, at, '#d07a00', r(2));
-      ctx.setLineDash([]);
-    }
-    if (this.layers.has('subgoals')) {
-      for (const g of snap.subgoals) {
-        disc(ctx, at(g), r(5), psColour(g.ps));
-        if (g.order === 0) ring(ctx, at(g), r(9), '#111', r(2));
-      }
-    }
-    if (this.layers.has('trajectory')) polyline(ctx, panel.trajectory, snap.trajectoryLength, at, '#148c3c', r(3));
-    disc(ctx, at(panel.goal), r(7), '#c828c8');
-    const robot = snap.robot;
-    const [rx, ry] = at(robot);
-    disc(ctx, [rx, ry], r(6), '#0b5d2a');
-    ctx.strokeStyle = '#fff';
-    ctx.lineWidth = r(2);
-    ctx.beginPath();
-    ctx.moveTo(rx, ry);
-    ctx.lineTo(rx + r(9) * Math.cos(robot.heading), ry + r(9) * Math.sin(robot.heading));
-    ctx.stroke();
+    drawOverlay(panel.canvas, {
+      layers: [...this.layers],
+      subgoals: snap.subgoals,
+      graph: this.layers.has('graph') ? panel.graph : null,
+      robot: snap.robot,
+      goal: panel.goal,
+      route: snap.path,
+      trajectory: panel.trajectory,
+      trajectoryLength: snap.trajectoryLength,
+      view: { scale: k, x: ox, y: oy, unit: dpr * (panel.planner.id === this.focus ? 1 : 0.7) },
+    });
   }
 
   drawStats(panel, knownCost) {
@@ -688,38 +649,4 @@ export function median(values) {
   if (values.length === 0) return 0;
   const sorted = [...values].sort((a, b) => a - b);
   return sorted[Math.floor(sorted.length / 2)];
-}
-
-/** The first `count` points of a flat `[x0, y0, x1, y1, …]` list, leaving out points within a
- * pixel of the last one drawn (a long trajectory has many per screen pixel). */
-function polyline(ctx, flat, count, at, colour, width) {
-  if (count < 2) return;
-  ctx.strokeStyle = colour;
-  ctx.lineWidth = width;
-  ctx.lineJoin = 'round';
-  ctx.beginPath();
-  let [lx, ly] = at({ x: flat[0], y: flat[1] });
-  ctx.moveTo(lx, ly);
-  for (let i = 1; i < count; i++) {
-    const [x, y] = at({ x: flat[2 * i], y: flat[2 * i + 1] });
-    if (i < count - 1 && Math.abs(x - lx) + Math.abs(y - ly) < 1.5) continue;
-    ctx.lineTo(x, y);
-    [lx, ly] = [x, y];
-  }
-  ctx.stroke();
-}
-
-function disc(ctx, [x, y], radius, colour) {
-  ctx.fillStyle = colour;
-  ctx.beginPath();
-  ctx.arc(x, y, radius, 0, 2 * Math.PI);
-  ctx.fill();
-}
-
-function ring(ctx, [x, y], radius, colour, width) {
-  ctx.strokeStyle = colour;
-  ctx.lineWidth = width;
-  ctx.beginPath();
-  ctx.arc(x, y, radius, 0, 2 * Math.PI);
-  ctx.stroke();
 }

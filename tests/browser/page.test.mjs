@@ -943,6 +943,80 @@ test('trial.draw puts the library picture into a canvas and an OffscreenCanvas, 
   await page.close();
 });
 
+test('drawOverlay draws the layers where the view puts them, at any scale, and refuses bad scenes', async () => {
+  const { page, problems } = await openPage();
+  const out = await page.evaluate(() => {
+    const { drawOverlay } = window.__lsp.lib;
+    const canvas = new OffscreenCanvas(200, 120);
+    const context = canvas.getContext('2d', { willReadFrequently: true });
+    const pixel = (x, y) => Array.from(context.getImageData(x, y, 1, 1).data.slice(0, 3));
+    const scene = (layers, view) => ({
+      layers,
+      subgoals: [{ x: 6, y: 6, ps: 1, order: 0 }],
+      graph: {
+        nodes: [
+          { x: 1, y: 1, kind: 'structural' },
+          { x: 12, y: 1, kind: 'structural' },
+        ],
+        edges: [{ a: 0, b: 1 }],
+      },
+      robot: { x: 2, y: 8, heading: 0 },
+      goal: { x: 15, y: 9 },
+      route: [1, 5, 14, 5],
+      view,
+    });
+    const white = () => {
+      context.fillStyle = '#fff';
+      context.fillRect(0, 0, 200, 120);
+    };
+    white();
+    // 10 pixels per cell, offset (5, 0), one unit per pixel.
+    drawOverlay(canvas, scene(['subgoals', 'route'], { scale: 10, x: 5, y: 0, unit: 1 }));
+    const at10 = {
+      goal: pixel(155, 90),
+      subgoal: pixel(65, 60),
+      ring: pixel(73, 59),
+      route: pixel(18, 50),
+      graphOff: pixel(60, 10),
+    };
+    white();
+    // The same scene zoomed out (4 pixels per cell): markers keep their size in pixels.
+    drawOverlay(context, scene(['graph'], { scale: 4, x: 0, y: 0, unit: 1 }));
+    const at4 = { goalEdge: pixel(60 + 5, 36), goalOutside: pixel(60 + 8, 36), graph: pixel(24, 4) };
+    const refusal = (target, s) => {
+      try {
+        drawOverlay(target, s);
+      } catch (e) {
+        return `${e.name}: ${e.message}`;
+      }
+      return 'drawn';
+    };
+    const refused = [
+      refusal({}, scene([], { scale: 1, x: 0, y: 0, unit: 1 })),
+      refusal(canvas, { ...scene([], { scale: 1, x: 0, y: 0, unit: 1 }), view: undefined }),
+      refusal(canvas, scene(['fog'], { scale: 1, x: 0, y: 0, unit: 1 })),
+      refusal(canvas, scene([], { scale: 0, x: 0, y: 0, unit: 1 })),
+      refusal(canvas, { ...scene([], { scale: 1, x: 0, y: 0, unit: 1 }), route: [1, 2, 3] }),
+    ];
+    return { at10, at4, refused };
+  });
+  assert.deepEqual(out.at10.goal, [200, 40, 200], 'the goal at (15, 9) · 10 + (5, 0)');
+  assert.deepEqual(out.at10.subgoal, [0, 200, 60], 'a subgoal of ps 1 is green');
+  assert.deepEqual(out.at10.ring, [17, 17, 17], "the target's ring, 9 px out");
+  assert.deepEqual(out.at10.route, [208, 122, 0], 'the dashed route starts solid');
+  assert.deepEqual(out.at10.graphOff, [255, 255, 255], 'no graph with its layer off');
+  assert.deepEqual(out.at4.goalEdge, [200, 40, 200], 'the goal keeps its 7 px radius at 4 px per cell');
+  assert.deepEqual(out.at4.goalOutside, [255, 255, 255]);
+  assert.notDeepEqual(out.at4.graph, [255, 255, 255], 'the graph edge with its layer on');
+  assert.match(out.refused[0], /^LspGnnError: drawOverlay needs a canvas/);
+  assert.match(out.refused[1], /^LspGnnError: drawOverlay: the scene has no view/);
+  assert.match(out.refused[2], /^LspGnnError: unknown layer "fog"/);
+  assert.match(out.refused[3], /^LspGnnError: drawOverlay: view needs finite scale > 0/);
+  assert.match(out.refused[4], /^LspGnnError: route must be flat/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a narrow window still shows the controls and the panels one above the other', async () => {
   const { page, problems } = await openPage('?env=jintersection&seed=1', { width: 420, height: 800 });
   await page.click('#watch-this');
