@@ -1,5 +1,5 @@
 //! Learned subgoal properties: LSP-GNN (graph network over the skeleton graph) and LSP-Local
-//! (per-node network) run by tract from ONNX bytes. The model contract (see `training/`):
+//! (per-node network) run by [`super::onnx`] from ONNX bytes. The model contract (see `training/`):
 //! - GNN inputs `x [N,6]` f32 node features and the graph as an edge list: `src [E]`, `dst [E]`
 //!   i64 (edges `src → dst`, the N self loops first), `eattr [E]` f32 edge features (a self loop
 //!   gets the mean of the node's incoming edge features); or, the form models exported before

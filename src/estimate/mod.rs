@@ -1,6 +1,6 @@
 //! Subgoal property estimates (`ps`, `rs`, `re` of paper Eq. 2): the contract every source of
 //! predictions implements, the simple estimators, the oracle from the true map (the training
-//! labels), and the runtime that evaluates learned models (ONNX through tract).
+//! labels), and the runtime that evaluates learned models (ONNX, `onnx`).
 //!
 //! Conventions: `rs` is the whole travel distance from the subgoal to the goal through unknown
 //! space (not an excess over the optimistic distance); `re` is the whole exploration round trip.
