@@ -91,7 +91,7 @@ impl FusedGnn {
             } else {
                 vec![0.0; outputs]
             };
-            (bias.len() == outputs).then_some(Dense {
+            (bias.len() == outputs && inputs > 0 && outputs > 0).then_some(Dense {
                 weight: w.floats("weight").ok()?.to_vec(),
                 bias,
                 inputs,

@@ -479,7 +479,15 @@ impl Plan {
                 });
             }
         }
-        let outputs: Vec<usize> = graph.output.iter().map(|o| slots[&o.name]).collect();
+        let outputs = graph
+            .output
+            .iter()
+            .map(|o| {
+                slots.get(&o.name).copied().ok_or_else(|| {
+                    format!("graph output \"{}\" is a node's second output, which this runtime does not make", o.name)
+                })
+            })
+            .collect::<Result<Vec<usize>, String>>()?;
         // Each runtime value is freed after its last reader, unless it is a graph output.
         let mut last_reader: HashMap<usize, usize> = HashMap::new();
         for (k, step) in steps.iter().enumerate() {
@@ -677,5 +685,41 @@ mod tests {
         )
         .unwrap();
         assert!(!local.is_fused());
+    }
+
+    #[test]
+    fn mutated_models_are_errors_or_run_never_panic() {
+        use crate::env::EnvKind;
+        use crate::estimate::{learned::ModelKind, models};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let sources = [
+            models::embedded(EnvKind::ParallelHallway, ModelKind::Gnn).unwrap(),
+            models::embedded(EnvKind::ParallelHallway, ModelKind::Local).unwrap(),
+            include_bytes!("../../../tests/fixtures/jintersection-gnn-neighbour-table.onnx"),
+        ];
+        let (mut loaded, mut ran) = (0, 0);
+        for k in 0..1500 {
+            let mut bytes = sources[k % sources.len()].to_vec();
+            for _ in 0..rng.random_range(1..5) {
+                let at = rng.random_range(0..bytes.len());
+                bytes[at] = rng.random();
+            }
+            if rng.random_bool(0.1) {
+                bytes.truncate(rng.random_range(0..bytes.len()));
+            }
+            let Ok(model) = OnnxModel::from_bytes(&bytes) else {
+                continue;
+            };
+            loaded += 1;
+            let width = if model.input_names().len() == 1 { 7 } else { 6 };
+            let mut inputs = random_graph(&mut rng, 6, width);
+            if model.input_names().len() == 1 {
+                inputs.truncate(1);
+            }
+            ran += model.run_mixed(&inputs).is_ok() as usize;
+        }
+        // Most single-byte changes land in weights: the model still loads and runs.
+        assert!(loaded > 300 && ran > 100, "{loaded} loaded, {ran} ran");
     }
 }

@@ -1141,10 +1141,12 @@ fn slice(
                 adjust(ends[k]).clamp(-1, dim - 1),
             )
         };
+        // In i128: a step near i64's limits must not overflow.
+        let (s128, e128, st128) = (start as i128, end as i128, step as i128);
         let count = if step > 0 {
-            (end - start + step - 1).max(0) / step
+            (e128 - s128 + st128 - 1).max(0) / st128
         } else {
-            (start - end - step - 1).max(0) / -step
+            (s128 - e128 - st128 - 1).max(0) / -st128
         };
         window[axis] = (start, step, count as usize);
     }
