@@ -279,6 +279,8 @@ export declare class Trial {
   subgoals(): Subgoal[];
   /** The skeleton graph: for LSP-GNN the one its model read at the last plan, else the current observation's. */
   graph(): Graph;
+  /** What `drawOverlay` draws at the current step; the graph only with `{ graph: true }`. */
+  overlay(options?: { graph?: boolean }): OverlayGeometry;
   /** Why the LSP planner chose its current target; null for the other planners and without subgoals. */
   explanation(): Explanation | null;
   /** From the next step on, the embedded model of `planner` also predicts this planner's subgoals (`Subgoal.second`). */
@@ -303,17 +305,26 @@ export declare function drawCells(
   width: number,
 ): void;
 
-/** What `drawOverlay` draws: one step of a trial, as `Trial`'s views give it. */
-export interface OverlayScene {
-  subgoals: Array<Point & { ps: number; order: number | null }>;
+/** One step's line and marker layers, as `trial.overlay()` gives them: flat cell coordinates. */
+export interface OverlayGeometry {
+  /** The planned route, `[x0, y0, x1, y1, …]`. */
+  route: Float32Array;
+  /** Where the robot has been, `[x0, y0, …]`. */
+  trajectory: Float32Array;
+  /** `[x, y, ps, target (1 or 0)]` per subgoal. */
+  subgoals: Float32Array;
+  /** `[x0, y0, x1, y1]` per graph edge (goal edges left out). */
+  graphEdges: Float32Array;
+  /** `[x, y]` per structural graph node. */
+  graphNodes: Float32Array;
   robot: Pose;
   goal: Point;
-  /** LSP-GNN's graph (`trial.graph()`); drawn with the graph layer. */
-  graph?: Graph | null;
-  /** The planned route, flat `[x0, y0, x1, y1, …]` cell coordinates. */
-  route?: ArrayLike<number>;
-  /** Where the robot has been, flat cell coordinates. */
-  trajectory?: ArrayLike<number>;
+}
+
+/** What `drawOverlay` draws: the geometry (any part may be left out) and how it lands on the canvas. */
+export interface OverlayScene extends Partial<Omit<OverlayGeometry, 'robot' | 'goal'>> {
+  robot: Pose;
+  goal: Point;
   /** Points of `trajectory` to draw (all when absent). */
   trajectoryLength?: number;
   /** Layers to draw (all when absent); the map layers are ignored here. */

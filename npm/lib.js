@@ -360,6 +360,16 @@ export class Trial {
     return { nodes: g.nodes, edges: g.edges.map(([a, b, length]) => ({ a, b, length })) };
   }
 
+  /**
+   * What `drawOverlay` draws at the current step, as flat Float32Arrays of cell coordinates:
+   * `{ route, trajectory, subgoals, graphEdges, graphNodes, robot, goal }`; the graph only with
+   * `{ graph: true }` (LSP-GNN's own, else computed from the current observation).
+   */
+  overlay({ graph = false } = {}) {
+    const s = this.#live();
+    return guard(() => s.overlayScene(Boolean(graph)));
+  }
+
   /** Why the LSP planner chose its current target (paper Eq. 2); null for the other planners. */
   explanation() {
     const s = this.#live();
@@ -446,31 +456,37 @@ export function drawCells(target, cells, width) {
   guard(() => wasm().drawCells(context, cells, width));
 }
 
-/** Flat `[x0, y0, x1, y1, …]` coordinates as a Float32Array. */
-function pointList(value, what) {
+/** Flat numbers (coordinates) as a Float32Array; none when absent. */
+function floatList(value, what) {
   if (value === undefined || value === null) return new Float32Array(0);
-  if (!(Array.isArray(value) || ArrayBuffer.isView(value)) || value.length % 2 !== 0)
-    throw new LspGnnError(`${what} must be flat [x0, y0, x1, y1, …] coordinates`);
+  if (!(Array.isArray(value) || ArrayBuffer.isView(value)))
+    throw new LspGnnError(`${what} must be a flat array of numbers (got ${typeof value})`);
   return value instanceof Float32Array ? value : Float32Array.from(value);
 }
 
 /**
  * Draws the line and marker layers of one step (graph, route, subgoals, trajectory, goal, robot),
  * as the library's renderer defines them, over what a canvas (or its 2D context) already shows,
- * at the canvas's resolution so they keep their size at any zoom. `scene`: `{ subgoals, robot,
- * goal, graph?, route?, trajectory?, trajectoryLength?, layers?, view: { scale, x, y, unit } }` —
- * `route` and `trajectory` flat cell coordinates, a cell point p drawn at `p · scale + (x, y)`
- * pixels, one unit (a marker's size is 5–9 units) `unit` pixels.
+ * at the canvas's resolution so they keep their size at any zoom. `scene`: what
+ * `trial.overlay()` gives — `{ route, trajectory, subgoals, graphEdges, graphNodes, robot, goal }`,
+ * flat cell coordinates (subgoals as `[x, y, ps, target]` fours, graph edges as `[x0, y0, x1, y1]`)
+ * — plus `view: { scale, x, y, unit }` (a cell point p drawn at `p · scale + (x, y)` pixels, one
+ * unit `unit` pixels; markers are 5–9 units), and optionally `layers` and `trajectoryLength`.
  */
 export function drawOverlay(target, scene) {
   const context = typeof target?.getContext === 'function' ? target.getContext('2d') : target;
   if (!context || typeof context.arc !== 'function')
     throw new LspGnnError('drawOverlay needs a canvas, an OffscreenCanvas or a 2D context');
   if (typeof scene !== 'object' || scene === null) throw new LspGnnError('drawOverlay needs a scene object');
-  const { route, trajectory, ...rest } = scene;
-  const routePoints = pointList(route, 'route');
-  const trajectoryPoints = pointList(trajectory, 'trajectory');
-  guard(() => wasm().drawOverlay(context, routePoints, trajectoryPoints, rest));
+  const { route, trajectory, subgoals, graphEdges, graphNodes, layers, robot, goal, trajectoryLength, view } = scene;
+  const arrays = [
+    floatList(route, 'route'),
+    floatList(trajectory, 'trajectory'),
+    floatList(subgoals, 'subgoals'),
+    floatList(graphEdges, 'graphEdges'),
+    floatList(graphNodes, 'graphNodes'),
+  ];
+  guard(() => wasm().drawOverlay(context, ...arrays, { layers, robot, goal, trajectoryLength, view }));
 }
 
 /**

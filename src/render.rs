@@ -220,7 +220,7 @@ pub fn render_layers(trial: &crate::trial::Trial, scale: usize, layers: &Layers)
             }
         }
     }
-    let marks = scene_marks(&trial_scene(trial), layers);
+    let marks = scene_marks(&trial_scene(trial, layers.graph), layers);
     // A unit is 0.22 cell: a subgoal 1.1 cells across the radius, the trajectory 0.66 cell wide.
     let view = View {
         scale: scale as f32,
@@ -231,15 +231,16 @@ pub fn render_layers(trial: &crate::trial::Trial, scale: usize, layers: &Layers)
     image
 }
 
-/// The line and marker layers' contents at the trial's current step: LSP-GNN's own graph (else
-/// the current observation's), the last plan's route, the trajectory, the subgoals with their
-/// predicted ps, the goal and the robot.
-pub fn trial_scene(trial: &crate::trial::Trial) -> Scene {
+/// The line and marker layers' contents at the trial's current step: with `with_graph`, LSP-GNN's
+/// own graph (else the current observation's, computed); the last plan's route, the trajectory,
+/// the subgoals with their predicted ps, the goal and the robot.
+pub fn trial_scene(trial: &crate::trial::Trial, with_graph: bool) -> Scene {
     let world = trial.world();
     let observed;
-    let graph = match trial.planner_graph() {
-        Some(g) => g,
-        None => {
+    let graph = match (with_graph, trial.planner_graph()) {
+        (false, _) => None,
+        (true, Some(g)) => Some(g),
+        (true, None) => {
             let radius = trial.config().inflation_m / world.resolution;
             observed = crate::graph::observe(
                 &trial.partial().grid,
@@ -248,23 +249,29 @@ pub fn trial_scene(trial: &crate::trial::Trial) -> Scene {
                 radius,
             )
             .1;
-            &observed
+            Some(&observed)
         }
     };
-    let goal_node = graph.goal_node();
+    let (graph_edges, graph_nodes) = graph.map_or((Vec::new(), Vec::new()), |graph| {
+        let goal_node = graph.goal_node();
+        (
+            graph
+                .edges
+                .iter()
+                .filter(|e| e.a != goal_node && e.b != goal_node)
+                .map(|e| [graph.nodes[e.a].position, graph.nodes[e.b].position])
+                .collect(),
+            graph
+                .nodes
+                .iter()
+                .filter(|n| n.kind == crate::graph::NodeKind::Structural)
+                .map(|n| n.position)
+                .collect(),
+        )
+    });
     Scene {
-        graph_edges: graph
-            .edges
-            .iter()
-            .filter(|e| e.a != goal_node && e.b != goal_node)
-            .map(|e| [graph.nodes[e.a].position, graph.nodes[e.b].position])
-            .collect(),
-        graph_nodes: graph
-            .nodes
-            .iter()
-            .filter(|n| n.kind == crate::graph::NodeKind::Structural)
-            .map(|n| n.position)
-            .collect(),
+        graph_edges,
+        graph_nodes,
         route: trial
             .last_plan()
             .path

@@ -24,28 +24,34 @@ const flat = (points) => Float32Array.from(points.flatMap((p) => [p.x, p.y]));
 /** What the page needs of one trial after one step; `revealed` lists the cells first seen then. */
 function record({ planner, session }, graph) {
   const revealed = session.revealedCells();
-  const out = {
+  // What drawOverlay draws; the skeleton graph LSP-GNN's model read only when it is drawn.
+  const { trajectory, ...overlay } = session.overlay({ graph: graph && planner === 'lsp-gnn' });
+  return {
     planner,
     revealed,
     revealedCount: revealed.length,
     frontier: session.frontierCells(),
     subgoals: session.subgoals(),
     explanation: session.explanation(),
-    path: flat(session.plannedPath()),
-    robot: session.robot(),
+    overlay,
+    robot: overlay.robot,
     stats: session.stats(),
-    trajectoryLength: session.trajectory().length,
+    trajectoryLength: trajectory.length / 2,
   };
-  // The skeleton graph LSP-GNN's model read (kept by the planner); sent only when drawn.
-  if (graph && planner === 'lsp-gnn') out.graph = session.graph();
-  return out;
 }
 
 function send(steps) {
   const trajectories = Object.fromEntries(sessions.map((s) => [s.planner, flat(s.session.trajectory())]));
   const done = sessions.every((s) => s.session.stats().done);
   const buffers = steps.flatMap((records) =>
-    records.flatMap((r) => [r.revealed.buffer, r.frontier.buffer, r.path.buffer]),
+    records.flatMap((r) => [
+      r.revealed.buffer,
+      r.frontier.buffer,
+      r.overlay.route.buffer,
+      r.overlay.subgoals.buffer,
+      r.overlay.graphEdges.buffer,
+      r.overlay.graphNodes.buffer,
+    ]),
   );
   buffers.push(...Object.values(trajectories).map((t) => t.buffer));
   self.postMessage({ type: 'steps', generation, steps, trajectories, done }, buffers);

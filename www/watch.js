@@ -214,7 +214,6 @@ export class Watch {
       costM: q('.cost-m'),
       relative: q('.relative'),
       subgoals: [],
-      graph: null,
       trajectory: new Float32Array(0),
       width,
       height,
@@ -451,14 +450,10 @@ export class Watch {
     const { k, ox, oy } = this.transform(panel);
     const snap = panel.snap;
     drawOverlay(panel.canvas, {
-      layers: [...this.layers],
-      subgoals: snap.subgoals,
-      graph: this.layers.has('graph') ? panel.graph : null,
-      robot: snap.robot,
-      goal: panel.goal,
-      route: snap.path,
+      ...snap.overlay,
       trajectory: panel.trajectory,
       trajectoryLength: snap.trajectoryLength,
+      layers: [...this.layers],
       view: { scale: k, x: ox, y: oy, unit: dpr * (panel.planner.id === this.focus ? 1 : 0.7) },
     });
   }
@@ -495,7 +490,6 @@ export class Watch {
       if (panel.error || panel.records.length === 0) continue;
       panel.snap = panel.records[Math.min(this.time, panel.records.length - 1)];
       panel.subgoals = panel.snap.subgoals;
-      panel.graph = panel.snap.graph ?? null;
     }
     this.el.timeline.max = String(this.live);
     this.el.timeline.value = String(this.time);

@@ -22,40 +22,11 @@ struct RobotIn {
     heading: f32,
 }
 
-#[derive(Deserialize)]
-struct SubgoalIn {
-    x: f32,
-    y: f32,
-    ps: f32,
-    order: Option<u32>,
-}
-
-#[derive(Deserialize)]
-struct NodeIn {
-    x: f32,
-    y: f32,
-    kind: String,
-}
-
-#[derive(Deserialize)]
-struct EdgeIn {
-    a: usize,
-    b: usize,
-}
-
-#[derive(Deserialize)]
-struct GraphIn {
-    nodes: Vec<NodeIn>,
-    edges: Vec<EdgeIn>,
-}
-
-/// What `drawOverlay` reads besides the two point arrays.
+/// What `drawOverlay` reads besides the flat point arrays.
 #[derive(Deserialize)]
 #[serde(rename_all = "camelCase")]
 struct SceneIn {
     layers: Option<Vec<String>>,
-    subgoals: Vec<SubgoalIn>,
-    graph: Option<GraphIn>,
     robot: RobotIn,
     goal: XY,
     /// How many points of the trajectory to draw (all when absent).
@@ -244,17 +215,96 @@ impl Context {
     }
 }
 
+/// The flat arrays of a scene, each `[x, y, …]` in cells: the route, the trajectory, the
+/// subgoals as `[x, y, ps, target (0 or 1)]` fours, the graph's edges as `[x0, y0, x1, y1]`
+/// fours (goal edges left out) and its structural nodes as pairs.
+struct FlatScene<'a> {
+    route: &'a [f32],
+    trajectory: &'a [f32],
+    subgoals: &'a [f32],
+    graph_edges: &'a [f32],
+    graph_nodes: &'a [f32],
+}
+
+fn scene_of(flat: &FlatScene, input: &SceneIn) -> Result<Scene, JsError> {
+    for (values, width, what) in [
+        (flat.route, 2, "route"),
+        (flat.trajectory, 2, "trajectory"),
+        (flat.subgoals, 4, "subgoals"),
+        (flat.graph_edges, 4, "graphEdges"),
+        (flat.graph_nodes, 2, "graphNodes"),
+    ] {
+        if values.len() % width != 0 {
+            return Err(JsError::new(&format!(
+                "drawOverlay: {what} has {} numbers, not a multiple of {width}",
+                values.len()
+            )));
+        }
+    }
+    let mut trajectory = points(flat.trajectory);
+    if let Some(n) = input.trajectory_length {
+        trajectory.truncate(n);
+    }
+    Ok(Scene {
+        graph_edges: flat
+            .graph_edges
+            .chunks_exact(4)
+            .map(|e| [Vec2::new(e[0], e[1]), Vec2::new(e[2], e[3])])
+            .collect(),
+        graph_nodes: points(flat.graph_nodes),
+        route: points(flat.route),
+        trajectory,
+        subgoals: flat
+            .subgoals
+            .chunks_exact(4)
+            .map(|s| SceneSubgoal {
+                point: Vec2::new(s[0], s[1]),
+                ps: s[2],
+                target: s[3] != 0.0,
+            })
+            .collect(),
+        goal: Vec2::new(input.goal.x, input.goal.y),
+        robot: Vec2::new(input.robot.x, input.robot.y),
+        heading: input.robot.heading,
+    })
+}
+
+/// `scene` as [`FlatScene`]'s arrays, for `Session.overlayScene`.
+pub(super) fn flat_scene(scene: &Scene) -> [Vec<f32>; 5] {
+    let flat = |p: &[Vec2]| p.iter().flat_map(|p| [p.x, p.y]).collect::<Vec<f32>>();
+    [
+        flat(&scene.route),
+        flat(&scene.trajectory),
+        scene
+            .subgoals
+            .iter()
+            .flat_map(|s| [s.point.x, s.point.y, s.ps, s.target as u8 as f32])
+            .collect(),
+        scene
+            .graph_edges
+            .iter()
+            .flat_map(|[a, b]| [a.x, a.y, b.x, b.y])
+            .collect(),
+        flat(&scene.graph_nodes),
+    ]
+}
+
 /// Draws the line and marker layers of one step onto `context` (a 2D context of a canvas or an
-/// OffscreenCanvas): `route` and `trajectory` are flat `[x0, y0, x1, y1, …]` cell coordinates;
-/// `scene` is `{ layers?, subgoals: [{ x, y, ps, order }], graph?: { nodes: [{ x, y, kind }],
-/// edges: [{ a, b }] }, robot: { x, y, heading }, goal: { x, y }, trajectoryLength?, view: {
-/// scale, x, y, unit } }` — a cell point p lands at `p · scale + (x, y)` pixels, a size of one
-/// unit (a screen pixel on the page's large panel) is `unit` pixels.
+/// OffscreenCanvas). The geometry comes as flat cell coordinates (`Session.overlayScene` makes
+/// them): `route` and `trajectory` `[x, y]` pairs, `subgoals` `[x, y, ps, target]` fours,
+/// `graphEdges` `[x0, y0, x1, y1]` fours, `graphNodes` pairs; `scene` is `{ layers?, robot: { x, y,
+/// heading }, goal: { x, y }, trajectoryLength?, view: { scale, x, y, unit } }` — a cell point p
+/// lands at `p · scale + (x, y)` pixels, a size of one unit (a screen pixel on the page's large
+/// panel) is `unit` pixels.
 #[wasm_bindgen(js_name = drawOverlay)]
+#[allow(clippy::too_many_arguments)]
 pub fn draw_overlay(
     context: JsValue,
     route: &[f32],
     trajectory: &[f32],
+    subgoals: &[f32],
+    graph_edges: &[f32],
+    graph_nodes: &[f32],
     #[wasm_bindgen(unchecked_param_type = "object")] scene: JsValue,
 ) -> Result<(), JsError> {
     let context = Context::of(&context)?;
@@ -286,50 +336,15 @@ pub fn draw_overlay(
         offset: Vec2::new(v.x, v.y),
         unit: v.unit,
     };
-    let mut trajectory = points(trajectory);
-    if let Some(n) = input.trajectory_length {
-        trajectory.truncate(n);
-    }
-    let (graph_edges, graph_nodes) = match &input.graph {
-        Some(g) => {
-            let goal = g.nodes.iter().rposition(|n| n.kind == "goal");
-            let at = |k: usize| g.nodes.get(k).map(|n| Vec2::new(n.x, n.y));
-            let edges = g
-                .edges
-                .iter()
-                .filter(|e| Some(e.a) != goal && Some(e.b) != goal)
-                .filter_map(|e| Some([at(e.a)?, at(e.b)?]))
-                .collect();
-            let nodes = g
-                .nodes
-                .iter()
-                .filter(|n| n.kind == "structural")
-                .map(|n| Vec2::new(n.x, n.y))
-                .collect();
-            (edges, nodes)
-        }
-        None => (Vec::new(), Vec::new()),
-    };
-    let scene = Scene {
+    let flat = FlatScene {
+        route,
+        trajectory,
+        subgoals,
         graph_edges,
         graph_nodes,
-        route: points(route),
-        trajectory,
-        subgoals: input
-            .subgoals
-            .iter()
-            .map(|s| SceneSubgoal {
-                point: Vec2::new(s.x, s.y),
-                ps: s.ps,
-                target: s.order == Some(0),
-            })
-            .collect(),
-        goal: Vec2::new(input.goal.x, input.goal.y),
-        robot: Vec2::new(input.robot.x, input.robot.y),
-        heading: input.robot.heading,
     };
-    let marks = scene_marks(&scene, &layers);
-    context.draw(&marks, &view)?;
+    let scene = scene_of(&flat, &input)?;
+    context.draw(&scene_marks(&scene, &layers), &view)?;
     both!(&context, c => c.set_line_dash(&js_sys::Array::new()))
         .map_err(|_| JsError::new("the canvas refused the line dash"))
 }

@@ -489,6 +489,35 @@ impl Session {
         to_js(&GraphView { nodes, edges })
     }
 
+    /// What `drawOverlay` draws at the current step, as flat cell coordinates (Float32Arrays):
+    /// `{ route, trajectory, subgoals: [x, y, ps, target]…, graphEdges: [x0, y0, x1, y1]…,
+    /// graphNodes, robot: { x, y, heading }, goal: { x, y } }`; the graph (LSP-GNN's own, else
+    /// the current observation's, computed) only with `graph`, else empty.
+    #[wasm_bindgen(js_name = overlayScene)]
+    pub fn overlay_scene(&self, graph: bool) -> Result<JsValue, JsError> {
+        let scene = crate::render::trial_scene(&self.trial, graph);
+        let [route, trajectory, subgoals, graph_edges, graph_nodes] =
+            super::overlay::flat_scene(&scene);
+        let out = js_sys::Object::new();
+        let set = |key: &str, value: &JsValue| {
+            js_sys::Reflect::set(&out, &JsValue::from_str(key), value)
+                .map(|_| ())
+                .map_err(|_| JsError::new("overlayScene: could not build the result"))
+        };
+        for (key, values) in [
+            ("route", route),
+            ("trajectory", trajectory),
+            ("subgoals", subgoals),
+            ("graphEdges", graph_edges),
+            ("graphNodes", graph_nodes),
+        ] {
+            set(key, &js_sys::Float32Array::from(&values[..]).into())?;
+        }
+        set("robot", &self.robot()?)?;
+        set("goal", &self.goal()?)?;
+        Ok(out.into())
+    }
+
     /// Why the planner chose its current target, for the LSP planners (null for the others
     /// and on steps without subgoals): `{ order, expectedCost, reason, switchMargin,
     /// alternatives: [{ first, expectedCost, order }] }` — subgoal ids, expected costs by paper

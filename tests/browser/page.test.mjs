@@ -385,14 +385,15 @@ test('subgoals, frontiers and the graph are drawn; hovering a subgoal shows ps, 
       width: panel.width,
       height: panel.height,
       subgoals: panel.subgoals,
-      graph: panel.graph,
+      graph: { edges: panel.snap.overlay.graphEdges.length / 4, nodes: panel.snap.overlay.graphNodes.length / 2 },
+      drawnSubgoals: panel.snap.overlay.subgoals.length / 4,
       frontier: panel.snap.frontier.length,
     };
   });
   assert.ok(info.subgoals.length > 0, 'LSP-GNN has subgoals');
   assert.ok(info.frontier >= info.subgoals.length, 'every subgoal stands for frontier cells');
-  assert.equal(info.graph.nodes[info.graph.nodes.length - 1].kind, 'goal');
-  assert.ok(info.graph.nodes.some((n) => n.kind === 'subgoal'));
+  assert.ok(info.graph.edges > 0 && info.graph.nodes > 0, `the graph is drawn (${JSON.stringify(info.graph)})`);
+  assert.equal(info.drawnSubgoals, info.subgoals.length, 'every subgoal is drawn');
   const s = info.subgoals[0];
   const at = await page.evaluate(({ x, y }) => window.__lsp.watch.clientPoint('lsp-gnn', x, y), s);
   await page.mouse.move(at.x, at.y);
@@ -952,14 +953,9 @@ test('drawOverlay draws the layers where the view puts them, at any scale, and r
     const pixel = (x, y) => Array.from(context.getImageData(x, y, 1, 1).data.slice(0, 3));
     const scene = (layers, view) => ({
       layers,
-      subgoals: [{ x: 6, y: 6, ps: 1, order: 0 }],
-      graph: {
-        nodes: [
-          { x: 1, y: 1, kind: 'structural' },
-          { x: 12, y: 1, kind: 'structural' },
-        ],
-        edges: [{ a: 0, b: 1 }],
-      },
+      subgoals: [6, 6, 1, 1],
+      graphEdges: [1, 1, 12, 1],
+      graphNodes: [1, 1, 12, 1],
       robot: { x: 2, y: 8, heading: 0 },
       goal: { x: 15, y: 9 },
       route: [1, 5, 14, 5],
@@ -998,7 +994,30 @@ test('drawOverlay draws the layers where the view puts them, at any scale, and r
       refusal(canvas, scene([], { scale: 0, x: 0, y: 0, unit: 1 })),
       refusal(canvas, { ...scene([], { scale: 1, x: 0, y: 0, unit: 1 }), route: [1, 2, 3] }),
     ];
-    return { at10, at4, refused };
+    // trial.overlay() holds what the trial's own views say.
+    const { World, Trial } = window.__lsp.lib;
+    const trial = new Trial(World.generate('hallway', 3), { planner: 'lsp-gnn' });
+    trial.run({ maxSteps: 20 });
+    const o = trial.overlay({ graph: true });
+    const views = trial.subgoals();
+    const g = trial.graph();
+    const goalNode = g.nodes.length - 1;
+    const consistent = {
+      subgoals: o.subgoals.length === 4 * views.length,
+      values: views.every(
+        (v, i) =>
+          Math.abs(o.subgoals[4 * i] - v.x) < 1e-4 &&
+          Math.abs(o.subgoals[4 * i + 1] - v.y) < 1e-4 &&
+          Math.abs(o.subgoals[4 * i + 2] - v.ps) < 1e-6 &&
+          o.subgoals[4 * i + 3] === (v.order === 0 ? 1 : 0),
+      ),
+      edges: o.graphEdges.length / 4 === g.edges.filter((e) => e.a !== goalNode && e.b !== goalNode).length,
+      nodes: o.graphNodes.length / 2 === g.nodes.filter((n) => n.kind === 'structural').length,
+      trajectory: o.trajectory.length === 2 * trial.trajectory().length,
+      noGraph: trial.overlay().graphEdges.length === 0,
+    };
+    trial.free();
+    return { at10, at4, refused, consistent };
   });
   assert.deepEqual(out.at10.goal, [200, 40, 200], 'the goal at (15, 9) · 10 + (5, 0)');
   assert.deepEqual(out.at10.subgoal, [0, 200, 60], 'a subgoal of ps 1 is green');
@@ -1012,7 +1031,15 @@ test('drawOverlay draws the layers where the view puts them, at any scale, and r
   assert.match(out.refused[1], /^LspGnnError: drawOverlay: the scene has no view/);
   assert.match(out.refused[2], /^LspGnnError: unknown layer "fog"/);
   assert.match(out.refused[3], /^LspGnnError: drawOverlay: view needs finite scale > 0/);
-  assert.match(out.refused[4], /^LspGnnError: route must be flat/);
+  assert.match(out.refused[4], /^LspGnnError: drawOverlay: route has 3 numbers, not a multiple of 2/);
+  assert.deepEqual(out.consistent, {
+    subgoals: true,
+    values: true,
+    edges: true,
+    nodes: true,
+    trajectory: true,
+    noGraph: true,
+  });
   assert.deepEqual(problems, []);
   await page.close();
 });
