@@ -7,7 +7,7 @@ export * from './lib.js';
 let ready = null;
 
 /**
- * Loads the wasm module (about 4 MB gzip, models included). `input`: where to get it, when the
+ * Loads the wasm module (about 1.1 MB gzip, models included). `input`: where to get it, when the
  * default (next to this file) does not suit — a URL, a Response, bytes or a WebAssembly.Module.
  */
 export function init(input) {
