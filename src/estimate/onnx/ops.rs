@@ -557,9 +557,24 @@ fn gemm(
     Tensor::f32(vec![m, n], y)
 }
 
-/// Σ a_i b_i, summed in order.
+/// Σ a_i b_i over the shorter length: eight running sums (of the products at positions k mod 8,
+/// in order), added pairwise, then the tail in order — one fixed order on every platform, in
+/// eight independent chains the compiler can vectorise.
 pub(super) fn dot(a: &[f32], b: &[f32]) -> f32 {
-    a.iter().zip(b).fold(0.0f32, |s, (&x, &y)| s + x * y)
+    let n = a.len().min(b.len());
+    let whole = n / 8 * 8;
+    let mut lanes = [0.0f32; 8];
+    for (x, y) in a[..whole].chunks_exact(8).zip(b[..whole].chunks_exact(8)) {
+        for k in 0..8 {
+            lanes[k] += x[k] * y[k];
+        }
+    }
+    let tail = a[whole..n]
+        .iter()
+        .zip(&b[whole..n])
+        .fold(0.0f32, |s, (&x, &y)| s + x * y);
+    let [l0, l1, l2, l3, l4, l5, l6, l7] = lanes;
+    (((l0 + l1) + (l2 + l3)) + ((l4 + l5) + (l6 + l7))) + tail
 }
 
 /// `v` ([rows, cols]) transposed.
