@@ -1,7 +1,9 @@
 // Native vs wasm on the same seeds: `npm run bench -- [--env E] [--planner P] [--seeds A..B]`.
 // Runs `lsp-gnn bench --json` (release build) and the wasm `bench` under Node (pkg-node), then
 // prints both per-stage medians / p90s and the wasm / native ratio. With `--floor F` (names or
-// any `--floor` selection, e.g. `all`): one row per university floor, per-step totals.
+// any `--floor` selection, e.g. `all`): one row per university floor, per-step totals. With
+// `--rounds K`: K alternating native / wasm runs (a machine whose speed drifts moves both alike),
+// each round's per-step medians and ratio, and the median ratio.
 import { execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
 import { parseArgs } from 'node:util';
@@ -13,6 +15,7 @@ const { values } = parseArgs({
     seeds: { type: 'string', default: '0..5' },
     floor: { type: 'string' },
     json: { type: 'boolean', default: false },
+    rounds: { type: 'string', default: '1' },
   },
 });
 const match = /^(\d+)\.\.(\d+)$/.exec(values.seeds);
@@ -69,6 +72,23 @@ if (values.floor) {
   process.exit(0);
 }
 
+const rounds = Number(values.rounds);
+if (!Number.isSafeInteger(rounds) || rounds < 1)
+  throw new Error(`--rounds ${values.rounds}: expected a whole number ≥ 1`);
+if (rounds > 1) {
+  const ratios = [];
+  for (let k = 0; k < rounds; k++) {
+    const n = nativeBench('--env', values.env).stages.total.median_ms;
+    const w = lsp.bench(values.env, values.planner, a, b).stages.total.median_ms;
+    ratios.push(w / n);
+    console.log(
+      `round ${k + 1}: native ${n.toFixed(3)} ms, wasm ${w.toFixed(3)} ms per step (median), wasm/native ${(w / n).toFixed(2)}`,
+    );
+  }
+  const sorted = [...ratios].sort((x, y) => x - y);
+  console.log(`median wasm/native over ${rounds} rounds: ${sorted[Math.floor(rounds / 2)].toFixed(2)}`);
+  process.exit(0);
+}
 const native = nativeBench('--env', values.env);
 const wasm = lsp.bench(values.env, values.planner, a, b);
 wasm.memory_bytes = lsp.memoryBytes();
