@@ -312,17 +312,29 @@ fn probe_graph(width: usize) -> Vec<InputTensor> {
         edges.extend([(i, j), (j, i)]);
     }
     edges.extend([(0, 3), (5, 2)]);
+    let eattr = (0..edges.len()).map(|k| (k % 5) as f32 * 0.35).collect();
+    edge_list_inputs(x, width, &edges, eattr)
+}
+
+/// The edge-list form's four inputs: node features `x` (`width` a row), edges `src → dst`, their
+/// features.
+fn edge_list_inputs(
+    x: Vec<f32>,
+    width: usize,
+    edges: &[(i64, i64)],
+    eattr: Vec<f32>,
+) -> Vec<InputTensor> {
     let e = edges.len();
     vec![
         InputTensor::F32(FloatTensor {
-            shape: vec![n, width],
+            shape: vec![x.len() / width.max(1), width],
             values: x,
         }),
         InputTensor::I64(vec![e], edges.iter().map(|p| p.0).collect()),
         InputTensor::I64(vec![e], edges.iter().map(|p| p.1).collect()),
         InputTensor::F32(FloatTensor {
             shape: vec![e],
-            values: (0..e).map(|k| (k % 5) as f32 * 0.35).collect(),
+            values: eattr,
         }),
     ]
 }
@@ -624,19 +636,10 @@ mod tests {
                 edges.extend([(a, b), (b, a)]);
             }
         }
-        let e = edges.len();
-        vec![
-            InputTensor::F32(FloatTensor {
-                shape: vec![n, width],
-                values: x,
-            }),
-            InputTensor::I64(vec![e], edges.iter().map(|p| p.0).collect()),
-            InputTensor::I64(vec![e], edges.iter().map(|p| p.1).collect()),
-            InputTensor::F32(FloatTensor {
-                shape: vec![e],
-                values: (0..e).map(|_| rng.random_range(0.0f32..3.0)).collect(),
-            }),
-        ]
+        let eattr = (0..edges.len())
+            .map(|_| rng.random_range(0.0f32..3.0))
+            .collect();
+        edge_list_inputs(x, width, &edges, eattr)
     }
 
     #[test]

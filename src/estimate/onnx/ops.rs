@@ -844,15 +844,21 @@ fn reduction_offsets(shape: &[usize], kept: &[usize]) -> Vec<usize> {
     let mut index = vec![0usize; shape.len()];
     for _ in 0..count {
         out.push(index.iter().zip(&reduced_strides).map(|(i, s)| i * s).sum());
-        for k in (0..shape.len()).rev() {
-            index[k] += 1;
-            if index[k] < shape[k] {
-                break;
-            }
-            index[k] = 0;
-        }
+        advance(&mut index, shape);
     }
     out
+}
+
+/// Moves row-major coordinates `index` within `shape` to the next element (past the last one
+/// they wrap to zero).
+fn advance(index: &mut [usize], shape: &[usize]) {
+    for k in (0..index.len()).rev() {
+        index[k] += 1;
+        if index[k] < shape[k] {
+            return;
+        }
+        index[k] = 0;
+    }
 }
 
 /// `i` (negative counts from the end) as an index below `dim`.
@@ -944,13 +950,7 @@ fn scatter_elements(
             .map(|(k, &c)| if k == axis { target } else { c } * ds[k])
             .sum();
         out[at] = combine(reduction, out[at], u);
-        for k in (0..index.len()).rev() {
-            index[k] += 1;
-            if index[k] < indices.shape[k] {
-                break;
-            }
-            index[k] = 0;
-        }
+        advance(&mut index, &indices.shape);
     }
     Tensor::f32(data.shape.clone(), out)
 }
@@ -1176,13 +1176,7 @@ fn slice(
                 .map(|k| (window[k].0 + window[k].1 * index[k] as i64) as usize * st[k])
                 .sum(),
         );
-        for k in (0..rank).rev() {
-            index[k] += 1;
-            if index[k] < shape[k] {
-                break;
-            }
-            index[k] = 0;
-        }
+        advance(&mut index, &shape);
     }
     Ok(Tensor {
         shape,
@@ -1212,13 +1206,7 @@ fn transpose(x: &Tensor, perm: Option<&[i64]>) -> Result<Tensor, String> {
     let mut index = vec![0usize; rank];
     for _ in 0..count {
         offsets.push((0..rank).map(|k| index[k] * st[perm[k]]).sum());
-        for k in (0..rank).rev() {
-            index[k] += 1;
-            if index[k] < shape[k] {
-                break;
-            }
-            index[k] = 0;
-        }
+        advance(&mut index, &shape);
     }
     Ok(Tensor {
         shape,
