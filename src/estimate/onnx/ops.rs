@@ -560,6 +560,7 @@ fn gemm(
 /// Σ a_i b_i over the shorter length: eight running sums (of the products at positions k mod 8,
 /// in order), added pairwise, then the tail in order — one fixed order on every platform, in
 /// eight independent chains the compiler can vectorise.
+#[inline]
 pub(super) fn dot(a: &[f32], b: &[f32]) -> f32 {
     let n = a.len().min(b.len());
     let whole = n / 8 * 8;
