@@ -491,21 +491,26 @@ mod tests {
     #[test]
     fn a_kept_goal_field_and_scratch_give_the_graphs_a_fresh_build_gives() {
         // Along whole trials the map gains walls every few steps (and the goal cell may be
-        // revealed as free): the repaired goal field and kept scratch must give every graph a
-        // fresh build gives.
+        // revealed as free) and the thinning window grows: the repaired goal field and the
+        // thinning from the last map's record must give every graph a fresh build gives.
+        use crate::env::EnvKind;
         use crate::plan::PlannerKind;
-        use crate::sim::SimConfig;
         use crate::trial::Trial;
-        for seed in [2, 5] {
-            let world = crate::env::jintersection::generate(seed);
+        for (world, kind, max_steps) in [
+            (crate::env::jintersection::generate(2), EnvKind::JIntersection, usize::MAX),
+            (crate::env::jintersection::generate(5), EnvKind::JIntersection, usize::MAX),
+            (crate::env::hallway::generate(4), EnvKind::ParallelHallway, 150),
+            (crate::env::university::generate(3).unwrap(), EnvKind::University, 120),
+        ] {
             let goal = world.goal;
-            let mut trial =
-                Trial::new(world, PlannerKind::Optimistic, SimConfig::default()).unwrap();
+            let config = kind.sim_config();
+            let radius = config.inflation_m / world.resolution;
+            let mut trial = Trial::new(world, PlannerKind::Optimistic, config).unwrap();
             let mut kept = KeptGraph::new();
             let mut steps = 0;
-            while !trial.stats().done {
+            while !trial.stats().done && steps < max_steps {
                 let partial = &trial.partial().grid;
-                let (subgoals, fresh) = observe(partial, trial.pose().position, goal, 2.0);
+                let (subgoals, fresh) = observe(partial, trial.pose().position, goal, radius);
                 let repaired = build_reusing(
                     partial,
                     &subgoals,
@@ -513,7 +518,7 @@ mod tests {
                     &frontier_cells(partial),
                     &mut kept,
                 );
-                assert_eq!(repaired, fresh, "seed {seed}, step {steps}");
+                assert_eq!(repaired, fresh, "{kind:?}, step {steps}");
                 trial.step();
                 steps += 1;
             }
