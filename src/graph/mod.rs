@@ -497,10 +497,26 @@ mod tests {
         use crate::plan::PlannerKind;
         use crate::trial::Trial;
         for (world, kind, max_steps) in [
-            (crate::env::jintersection::generate(2), EnvKind::JIntersection, usize::MAX),
-            (crate::env::jintersection::generate(5), EnvKind::JIntersection, usize::MAX),
-            (crate::env::hallway::generate(4), EnvKind::ParallelHallway, 150),
-            (crate::env::university::generate(3).unwrap(), EnvKind::University, 120),
+            (
+                crate::env::jintersection::generate(2),
+                EnvKind::JIntersection,
+                usize::MAX,
+            ),
+            (
+                crate::env::jintersection::generate(5),
+                EnvKind::JIntersection,
+                usize::MAX,
+            ),
+            (
+                crate::env::hallway::generate(4),
+                EnvKind::ParallelHallway,
+                150,
+            ),
+            (
+                crate::env::university::generate(3).unwrap(),
+                EnvKind::University,
+                120,
+            ),
         ] {
             let goal = world.goal;
             let config = kind.sim_config();
