@@ -20,10 +20,11 @@ fn the_models_match_pytorch_on_fixture_graphs() {
 /// the same weights as the embedded J-Intersection GNN) still loads and gives PyTorch's outputs.
 #[test]
 fn a_neighbour_table_model_still_matches_pytorch() {
+    // The J-Intersection GNN of 2026-12-13 in its export form of then, against PyTorch's outputs
+    // of those weights (the fixture written for it then).
     let old_form = include_bytes!("fixtures/jintersection-gnn-neighbour-table.onnx");
-    let (env, fixture) = support::FIXTURES[0];
-    assert_eq!(env, EnvKind::JIntersection);
-    assert!(support::check_model(env, ModelKind::Gnn, old_form, fixture) > 50);
+    let fixture = include_str!("fixtures/model_parity-jintersection-neighbour-table.json");
+    assert!(support::check_model(EnvKind::JIntersection, ModelKind::Gnn, old_form, fixture) > 50);
 }
 
 #[test]

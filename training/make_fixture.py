@@ -1,6 +1,6 @@
 """Writes tests/fixtures/model_parity-ENV.json: a few graphs with the outputs PyTorch (PyG's
-GATv2Conv) gives for the committed models of ENV, so Rust (tract, native and wasm) can be checked
-against them. python3 training/make_fixture.py ENV VAL.jsonl.gz"""
+GATv2Conv) gives for the committed models of ENV (the GNN may be an ensemble), so Rust (native
+and wasm) can be checked against them. python3 training/make_fixture.py ENV VAL.jsonl.gz"""
 
 import json
 import sys
@@ -8,15 +8,14 @@ import sys
 import torch
 from load_data import load
 
-from models import LspGnn, LspLocal, saved_width
+from models import LspLocal, load_gnn, saved_width
 
 env, val = sys.argv[1], sys.argv[2]
 gnn_weights, local_weights = (
     torch.load(f"models/{env}-gnn.pt"),
     torch.load(f"models/{env}-local.pt"),
 )
-gnn, local = LspGnn(width=saved_width(gnn_weights)), LspLocal(width=saved_width(local_weights))
-gnn.load_state_dict(gnn_weights)
+gnn, local = load_gnn(gnn_weights), LspLocal(width=saved_width(local_weights))
 local.load_state_dict(local_weights)
 gnn.eval()
 local.eval()

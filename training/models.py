@@ -51,6 +51,36 @@ def saved_width(state_dict):
     return state_dict["out.weight"].shape[1]
 
 
+def mean_of(outputs):
+    """The members' outputs summed in order, then divided by their number (the order the Rust
+    runtime's fused ensemble adds them in)."""
+    total = outputs[0]
+    for out in outputs[1:]:
+        total = total + out
+    return total / len(outputs)
+
+
+class GnnEnsemble(nn.Module):
+    """The mean output of several LspGnn networks (ps logit, rs, re averaged)."""
+
+    def __init__(self, members):
+        super().__init__()
+        self.members = nn.ModuleList(members)
+
+    def forward(self, x, edge_index, edge_attr):
+        return mean_of([m(x, edge_index, edge_attr) for m in self.members])
+
+
+def load_gnn(saved):
+    """An LspGnn from its saved weights, or a GnnEnsemble from {"members": [weights, ...]}."""
+    if "members" in saved:
+        members = [load_gnn(weights) for weights in saved["members"]]
+        return GnnEnsemble(members)
+    model = LspGnn(width=saved_width(saved))
+    model.load_state_dict(saved)
+    return model
+
+
 class ExportGatv2(nn.Module):
     """GATv2 (heads=1, self loops with the mean incoming edge attribute) over a padded table of
     incoming neighbours: nbr [N, K] (int64, entry 0 the node itself), eattr [N, K], mask [N, K]."""
@@ -118,6 +148,17 @@ class ExportLspGnn(nn.Module):
         for conv, norm in zip(self.convs, self.norms, strict=True):
             h = nn.functional.leaky_relu(norm(conv(h, g1, g2, g3)), 0.1)
         return self.out(h)
+
+
+class ExportGnnEnsemble(nn.Module):
+    """A GnnEnsemble in the edge-list export form: members named members.0., members.1., ..."""
+
+    def __init__(self, ensemble: GnnEnsemble):
+        super().__init__()
+        self.members = nn.ModuleList([ExportLspGnn(m) for m in ensemble.members])
+
+    def forward(self, x, src, dst, eattr):
+        return mean_of([m(x, src, dst, eattr) for m in self.members])
 
 
 def edge_list(num_nodes, edge_index, edge_attr):

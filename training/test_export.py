@@ -1,6 +1,6 @@
 """The export forms of LSP-GNN (plain-torch GATv2 over an edge list, what train.py exports and
-tract runs, and over a padded neighbour table, the form of older models) equal the training form
-(PyG's GATv2Conv) on random graphs with random weights.
+the Rust runtime runs, and over a padded neighbour table, the form of older models) and of an
+ensemble of them equal the training form (PyG's GATv2Conv) on random graphs with random weights.
 
 python3 training/test_export.py — prints SKIPPED (and exits 0) when torch or torch-geometric is
 not installed, so the README test command can run it everywhere without installing torch."""
@@ -11,7 +11,15 @@ import unittest
 try:
     import torch
 
-    from models import ExportLspGnn, LspGnn, edge_list, neighbour_table
+    from models import (
+        ExportGnnEnsemble,
+        ExportLspGnn,
+        GnnEnsemble,
+        LspGnn,
+        edge_list,
+        load_gnn,
+        neighbour_table,
+    )
 except ImportError as missing:  # torch is a 2.8 GB install: the tests do not require it
     print(f"SKIPPED training/test_export.py: {missing}")
     sys.exit(0)
@@ -48,6 +56,29 @@ class ExportMatchesTraining(unittest.TestCase):
                 ]:
                     self.assertEqual(got.shape, (n, 3))
                     self.assertLess((got - expected).abs().max().item(), 1e-5, f"{form}, {n} nodes")
+
+    def test_an_ensemble_is_its_members_mean_in_both_forms(self):
+        generator = torch.Generator().manual_seed(11)
+        torch.manual_seed(11)
+        members = [LspGnn().eval() for _ in range(3)]
+        ensemble = GnnEnsemble(members).eval()
+        # Saved as {"members": [...]}, it loads back as the same ensemble.
+        reloaded = load_gnn({"members": [m.state_dict() for m in members]}).eval()
+        exported = ExportGnnEnsemble(ensemble).eval()
+        names = [name for name, _ in exported.named_parameters()]
+        self.assertIn("members.2.out.weight", names)
+        with torch.no_grad():
+            x, edge_index, edge_attr = random_graph(30, 80, generator)
+            outs = [m(x, edge_index, edge_attr) for m in members]
+            expected = (outs[0] + outs[1] + outs[2]) / 3
+            self.assertLess(
+                (ensemble(x, edge_index, edge_attr) - expected).abs().max().item(), 1e-6
+            )
+            self.assertLess(
+                (reloaded(x, edge_index, edge_attr) - expected).abs().max().item(), 1e-6
+            )
+            got = exported(x, *edge_list(30, edge_index, edge_attr))
+            self.assertLess((got - expected).abs().max().item(), 1e-5)
 
     def test_edge_list_puts_self_loops_first_with_the_mean_attribute(self):
         # Edges 1->0 (0.2), 2->0 (0.6), 0->1 (0.4), and a self loop 2->2 that is dropped.

@@ -14,7 +14,15 @@ from load_data import load
 from torch import nn
 from torch_geometric.loader import DataLoader
 
-from models import COST_SCALE, ExportLspGnn, LspGnn, LspLocal, edge_list
+from models import (
+    COST_SCALE,
+    ExportGnnEnsemble,
+    ExportLspGnn,
+    GnnEnsemble,
+    LspGnn,
+    LspLocal,
+    edge_list,
+)
 
 
 def losses(model, kind, batch):
@@ -57,7 +65,8 @@ def weights_path(onnx_path):
 def export(model, kind, example, path):
     model.eval()
     if kind == "gnn":
-        wrapped = ExportLspGnn(model).eval()
+        form = ExportGnnEnsemble if isinstance(model, GnnEnsemble) else ExportLspGnn
+        wrapped = form(model).eval()
         src, dst, eattr = edge_list(example.num_nodes, example.edge_index, example.edge_attr)
         args = (example.x, src, dst, eattr)
         names = ["x", "src", "dst", "eattr"]

@@ -8,23 +8,25 @@ mkdir -p "$data"
 cargo build --release
 cli=./target/release/lsp-gnn
 
-# name  train seeds  val seeds    sample  gnn steps  batch  local steps  gnn width  local width  runs  choose by
+# name  train seeds  val seeds    sample  gnn steps  batch  local steps  gnn width  local width  runs  choose by  gnn
 # "choose by": "loss" exports each run's checkpoint of lowest validation loss; a seed range A..B
 # keeps every checkpoint of `runs` training seeds and exports the one of lowest average planning
-# cost on those `lsp-gnn eval` seeds (the last 6 checkpoints of each run; select_by_cost.py).
+# cost on those `lsp-gnn eval` seeds (the last 4 GNN / 3 Local checkpoints of each run;
+# select_by_cost.py). "gnn" = ensemble: each run's cheapest GNN checkpoint, averaged
+# (ensemble.py); "single": the cheapest of all runs.
 plan=(
-  "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  1 loss"
-  "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  1 loss"
+  "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  1 loss         single"
+  "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  2 20000..20100 ensemble"
 )
 # The university pair: training/train_mit.sh (the MIT training buildings plus the amrl and
 # procedural floors, chosen by cost on the MIT validation buildings), installed below.
 for row in "${plan[@]}"; do
-  read -r env train val sample gnn_steps batch local_steps gnn_width local_width runs choose <<<"$row"
+  read -r env train val sample gnn_steps batch local_steps gnn_width local_width runs choose form <<<"$row"
   $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
   $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
   for model in gnn local; do
-    if [ "$model" = gnn ]; then args=(--steps "$gnn_steps" --batch "$batch" --width "$gnn_width"); \
-    else args=(--steps "$local_steps" --width "$local_width"); fi
+    if [ "$model" = gnn ]; then args=(--steps "$gnn_steps" --batch "$batch" --width "$gnn_width"); last=4; \
+    else args=(--steps "$local_steps" --width "$local_width"); last=3; fi
     if [ "$choose" = loss ]; then
       python3 training/train.py --model $model --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
         "${args[@]}" --out "models/$env-$model.onnx" | tee "$data/$env-$model.log"
@@ -37,8 +39,18 @@ for row in "${plan[@]}"; do
         "${args[@]}" --threads 1 --seed $seed --checkpoints "$data/$env-$model-s$seed" \
         --out "$data/$env-$model-s$seed.onnx" | tee "$data/$env-$model-s$seed.log"
     done
+    if [ "$model" = gnn ] && [ "$form" = ensemble ]; then
+      members=()
+      for dir in "${dirs[@]}"; do
+        python3 training/select_by_cost.py --model gnn --checkpoints "$dir" --env "$env" --seeds "$choose" \
+          --last $last --cli "$cli" --out "$dir-chosen.onnx" | tee "$dir-choice.log"
+        members+=("$dir-chosen.pt")
+      done
+      python3 training/ensemble.py --members "${members[@]}" --out "models/$env-gnn.onnx"
+      continue
+    fi
     python3 training/select_by_cost.py --model $model --checkpoints "${dirs[@]}" --env "$env" --seeds "$choose" \
-      --last 6 --cli "$cli" --out "models/$env-$model.onnx" | tee "$data/$env-$model-choice.log"
+      --last $last --cli "$cli" --out "models/$env-$model.onnx" | tee "$data/$env-$model-choice.log"
   done
   python3 training/make_fixture.py "$env" "$data/$env-val.jsonl.gz"
 done

@@ -45,12 +45,20 @@ struct Gatv2 {
     norm: Vec<[f32; 3]>,
 }
 
-/// The LSP-GNN network: per-node layers, GATv2 layers, the output layer.
+/// One LSP-GNN network: per-node layers, GATv2 layers, the output layer.
 #[derive(Clone, Debug)]
-pub struct FusedGnn {
+struct Network {
     local: Vec<Dense>,
     convs: Vec<Gatv2>,
     out: Dense,
+}
+
+/// The LSP-GNN export form: one network, or an ensemble (`training/models.py`,
+/// `ExportGnnEnsemble`) whose output is its members' outputs summed in order and divided by
+/// their number.
+#[derive(Clone, Debug)]
+pub struct FusedGnn {
+    members: Vec<Network>,
 }
 
 /// The exporter's LeakyReLU slopes (as f32, the graph's attribute values).
@@ -67,7 +75,8 @@ fn leaky(v: f32, slope: f32) -> f32 {
 
 impl FusedGnn {
     /// The network of `graph` if it has LSP-GNN's inputs and weights (by the exporter's names,
-    /// the attention vectors as the MatMul constants in order); None otherwise.
+    /// the attention vectors as the MatMul constants in order), or an ensemble of such
+    /// networks under `members.0.`, `members.1.`, …; None otherwise.
     pub fn recognise(graph: &GraphProto) -> Option<Self> {
         let inputs: Vec<&str> = graph.input.iter().map(|i| i.name.as_str()).collect();
         if inputs != ["x", "src", "dst", "eattr"] || graph.output.len() != 1 {
@@ -78,16 +87,142 @@ impl FusedGnn {
             .iter()
             .filter_map(|t| Some((t.name.as_str(), Tensor::from_proto(t).ok()?)))
             .collect();
-        let floats = |name: &str| -> Option<Vec<f32>> {
-            weights.get(name)?.floats(name).ok().map(<[f32]>::to_vec)
+        let attention: Vec<Vec<f32>> = graph
+            .node
+            .iter()
+            .filter(|n| n.op_type == "MatMul")
+            .map(|n| {
+                n.input
+                    .get(1)
+                    .and_then(|name| Some(weights.get(name.as_str())?.floats(name).ok()?.to_vec()))
+            })
+            .collect::<Option<_>>()?;
+        let epsilon_of = |norm: &str| {
+            graph
+                .node
+                .iter()
+                .find(|node| {
+                    node.op_type == "BatchNormalization"
+                        && node.input.get(1) == Some(&format!("{norm}.weight"))
+                })
+                .map(|node| {
+                    node.attribute
+                        .iter()
+                        .find(|a| a.name == "epsilon")
+                        .map_or(1e-5, |a| a.f)
+                })
         };
-        let dense = |prefix: &str, bias: bool| -> Option<Dense> {
-            let w = weights.get(format!("{prefix}.weight").as_str())?;
+        let convs_of = |prefix: &str| {
+            (0..)
+                .take_while(|k| weights.contains_key(format!("{prefix}convs.{k}.bias").as_str()))
+                .count()
+        };
+        if !weights.contains_key("members.0.out.weight") {
+            let network = Network::recognise(&weights, "", &attention, epsilon_of)?;
+            return Some(Self {
+                members: vec![network],
+            });
+        }
+        // Members in order, each taking as many of the attention vectors as it has layers.
+        let mut members = Vec::new();
+        let mut rest = &attention[..];
+        while weights.contains_key(format!("members.{}.out.weight", members.len()).as_str()) {
+            let prefix = format!("members.{}.", members.len());
+            let (own, after) = rest.split_at_checked(convs_of(&prefix))?;
+            members.push(Network::recognise(&weights, &prefix, own, epsilon_of)?);
+            rest = after;
+        }
+        let width = members[0].local.first()?.inputs;
+        let fits = rest.is_empty()
+            && members.iter().all(|m| {
+                m.local.first().map(|l| l.inputs) == Some(width)
+                    && m.out.outputs() == members[0].out.outputs()
+            });
+        fits.then_some(Self { members })
+    }
+
+    /// Node features per node.
+    pub fn input_width(&self) -> usize {
+        self.members[0].local.first().map_or(0, |l| l.inputs)
+    }
+
+    /// Outputs per node.
+    pub fn output_width(&self) -> usize {
+        self.members[0].out.outputs()
+    }
+
+    /// Node features `x` ([n][inputs]) through the network (the members' mean for an ensemble)
+    /// over edges `src → dst` with edge features `eattr`: [n][outputs].
+    pub fn run(
+        &self,
+        x: &[f32],
+        n: usize,
+        src: &[i64],
+        dst: &[i64],
+        eattr: &[f32],
+    ) -> Result<Vec<f32>, String> {
+        let inputs = self.input_width();
+        if x.len() != n * inputs {
+            return Err(format!(
+                "input x has {} values for [{n}, {inputs}]",
+                x.len()
+            ));
+        }
+        if src.len() != dst.len() || src.len() != eattr.len() {
+            return Err(format!(
+                "src, dst and eattr have {}, {} and {} values",
+                src.len(),
+                dst.len(),
+                eattr.len()
+            ));
+        }
+        let index = |i: i64| -> Result<usize, String> {
+            let w = if i < 0 { i + n as i64 } else { i };
+            usize::try_from(w)
+                .ok()
+                .filter(|&w| w < n)
+                .ok_or_else(|| format!("index {i} is out of range for a dimension of {n}"))
+        };
+        let src: Vec<usize> = src.iter().map(|&i| index(i)).collect::<Result<_, _>>()?;
+        let dst: Vec<usize> = dst.iter().map(|&i| index(i)).collect::<Result<_, _>>()?;
+        let mut out = self.members[0].run(x, n, &src, &dst, eattr);
+        if self.members.len() > 1 {
+            for member in &self.members[1..] {
+                for (sum, v) in out.iter_mut().zip(member.run(x, n, &src, &dst, eattr)) {
+                    *sum += v;
+                }
+            }
+            let count = self.members.len() as f32;
+            out.iter_mut().for_each(|v| *v /= count);
+        }
+        Ok(out)
+    }
+}
+
+impl Network {
+    /// The network whose weights are named `prefix` + the exporter's names, with `attention`
+    /// its layers' attention vectors in order.
+    fn recognise(
+        weights: &HashMap<&str, Tensor>,
+        prefix: &str,
+        attention: &[Vec<f32>],
+        epsilon_of: impl Fn(&str) -> Option<f32>,
+    ) -> Option<Self> {
+        let floats = |name: &str| -> Option<Vec<f32>> {
+            let name = format!("{prefix}{name}");
+            weights
+                .get(name.as_str())?
+                .floats(&name)
+                .ok()
+                .map(<[f32]>::to_vec)
+        };
+        let dense = |name: &str, bias: bool| -> Option<Dense> {
+            let w = weights.get(format!("{prefix}{name}.weight").as_str())?;
             let [outputs, inputs] = w.shape[..] else {
                 return None;
             };
             let bias = if bias {
-                floats(&format!("{prefix}.bias"))?
+                floats(&format!("{name}.bias"))?
             } else {
                 vec![0.0; outputs]
             };
@@ -100,14 +235,8 @@ impl FusedGnn {
         let local: Vec<Dense> = (0..)
             .map_while(|k| dense(&format!("local.{k}.0"), true))
             .collect();
-        let attention: Vec<Vec<f32>> = graph
-            .node
-            .iter()
-            .filter(|n| n.op_type == "MatMul")
-            .map(|n| n.input.get(1).and_then(|name| floats(name)))
-            .collect::<Option<_>>()?;
         let mut convs = Vec::new();
-        for (k, attention) in attention.into_iter().enumerate() {
+        for (k, attention) in attention.iter().enumerate() {
             let c = format!("convs.{k}");
             let n = format!("norms.{k}");
             let (scale, shift) = (
@@ -118,17 +247,7 @@ impl FusedGnn {
                 floats(&format!("{n}.running_mean"))?,
                 floats(&format!("{n}.running_var"))?,
             );
-            let epsilon = graph
-                .node
-                .iter()
-                .find(|node| {
-                    node.op_type == "BatchNormalization"
-                        && node.input.get(1) == Some(&format!("{n}.weight"))
-                })?
-                .attribute
-                .iter()
-                .find(|a| a.name == "epsilon")
-                .map_or(1e-5, |a| a.f);
+            let epsilon = epsilon_of(&format!("{prefix}{n}"))?;
             let norm = (0..scale.len())
                 .map(|i| {
                     Some([
@@ -143,7 +262,7 @@ impl FusedGnn {
                 left: dense(&format!("{c}.lin_l"), true)?,
                 right: dense(&format!("{c}.lin_r"), true)?,
                 edge: edge.weight,
-                attention,
+                attention: attention.clone(),
                 bias: floats(&format!("{c}.bias"))?,
                 norm,
             });
@@ -173,50 +292,8 @@ impl FusedGnn {
         (out.inputs == width && !convs.is_empty()).then_some(Self { local, convs, out })
     }
 
-    /// Node features per node.
-    pub fn input_width(&self) -> usize {
-        self.local.first().map_or(0, |l| l.inputs)
-    }
-
-    /// Outputs per node.
-    pub fn output_width(&self) -> usize {
-        self.out.outputs()
-    }
-
-    /// Node features `x` ([n][inputs]) through the network over edges `src → dst` with edge
-    /// features `eattr`: [n][outputs].
-    pub fn run(
-        &self,
-        x: &[f32],
-        n: usize,
-        src: &[i64],
-        dst: &[i64],
-        eattr: &[f32],
-    ) -> Result<Vec<f32>, String> {
-        let inputs = self.local[0].inputs;
-        if x.len() != n * inputs {
-            return Err(format!(
-                "input x has {} values for [{n}, {inputs}]",
-                x.len()
-            ));
-        }
-        if src.len() != dst.len() || src.len() != eattr.len() {
-            return Err(format!(
-                "src, dst and eattr have {}, {} and {} values",
-                src.len(),
-                dst.len(),
-                eattr.len()
-            ));
-        }
-        let index = |i: i64| -> Result<usize, String> {
-            let w = if i < 0 { i + n as i64 } else { i };
-            usize::try_from(w)
-                .ok()
-                .filter(|&w| w < n)
-                .ok_or_else(|| format!("index {i} is out of range for a dimension of {n}"))
-        };
-        let src: Vec<usize> = src.iter().map(|&i| index(i)).collect::<Result<_, _>>()?;
-        let dst: Vec<usize> = dst.iter().map(|&i| index(i)).collect::<Result<_, _>>()?;
+    /// [`FusedGnn::run`] of this network, the indices checked.
+    fn run(&self, x: &[f32], n: usize, src: &[usize], dst: &[usize], eattr: &[f32]) -> Vec<f32> {
         let (mut h, mut next) = (x.to_vec(), Vec::new());
         for layer in &self.local {
             layer.apply(&h, &mut next);
@@ -232,7 +309,7 @@ impl FusedGnn {
             conv.left.apply(&h, &mut left);
             conv.right.apply(&h, &mut right);
             let mut e = vec![0.0f32; c];
-            for (k, ((&j, &i), &a)) in src.iter().zip(&dst).zip(eattr).enumerate() {
+            for (k, ((&j, &i), &a)) in src.iter().zip(dst).zip(eattr).enumerate() {
                 for ch in 0..c {
                     let z = left[j * c + ch] + right[i * c + ch] + (0.0 + a * conv.edge[ch]);
                     e[ch] = leaky(z, ATTENTION_SLOPE);
@@ -251,7 +328,7 @@ impl FusedGnn {
             }
             next.clear();
             next.resize(n * c, 0.0);
-            for ((&j, &i), &s) in src.iter().zip(&dst).zip(&score) {
+            for ((&j, &i), &s) in src.iter().zip(dst).zip(&score) {
                 let alpha = s / sum[i];
                 for ch in 0..c {
                     next[i * c + ch] += alpha * left[j * c + ch];
@@ -267,6 +344,6 @@ impl FusedGnn {
             std::mem::swap(&mut h, &mut next);
         }
         self.out.apply(&h, &mut next);
-        Ok(next)
+        next
     }
 }
