@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The MIT-floor experiment of docs/results.md ("Retraining on the MIT training buildings"): data
 # from the MIT training buildings plus the amrl and procedural floors, validation and choice by
-# planning cost on the MIT validation buildings: the committed university pair. Writes to
+# planning cost on the MIT validation buildings: the committed university pair (its GNN an
+# ensemble of two runs). Writes to
 # DATA_DIR only (train_all.sh installs the result into models/). Run from the repository root:
 #   bash training/train_mit.sh [DATA_DIR]
 set -euo pipefail
@@ -16,14 +17,20 @@ $cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sam
 # gzip members concatenate into one valid file.
 cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.gz"
 
-python3 training/train.py --model gnn --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
-  --steps 12000 --batch 48 --width 32 --threads 1 --seed 0 --checkpoints "$data/gnn-s0" --out "$data/gnn-s0.onnx"
+# The GNN: an ensemble of two training runs, each run's cheapest of its last 4 checkpoints.
+members=()
+for seed in 0 1; do
+  python3 training/train.py --model gnn --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
+    --steps 12000 --batch 48 --width 32 --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" --out "$data/gnn-s$seed.onnx"
+  python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
+    --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-chosen.onnx"
+  members+=("$data/gnn-s$seed-chosen.pt")
+done
+python3 training/ensemble.py --members "${members[@]}" --out "$data/university-gnn.onnx"
 python3 training/train.py --model local --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
   --steps 16000 --width 32 --threads 1 --seed 0 --checkpoints "$data/local-s0" --out "$data/local-s0.onnx"
-for model in gnn local; do
-  python3 training/select_by_cost.py --model $model --checkpoints "$data/$model-s0" --env university \
-    --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/university-$model.onnx"
-done
+python3 training/select_by_cost.py --model local --checkpoints "$data/local-s0" --env university \
+  --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/university-local.onnx"
 # Then, on seeds no choice looked at:
 #   $cli eval --env university --floor mit-validation --planners known,optimistic,lsp-local,lsp-gnn \
 #     --gnn-model "$data/university-gnn.onnx" --local-model "$data/university-local.onnx" --seeds 30000..30250 --by-floor
