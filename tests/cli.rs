@@ -236,6 +236,25 @@ fn map_and_render_write_files() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("known: reached the goal after"));
+    // Stopped early by --step: said so, not called a failure.
+    let out = cli(&[
+        "render",
+        "--map",
+        map.to_str().unwrap(),
+        "--planner",
+        "optimistic",
+        "--step",
+        "5",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{said}");
+    assert!(
+        said.contains("optimistic: stopped as asked (--step) after 5 steps"),
+        "{said}"
+    );
     let out = cli(&[
         "render",
         "--map",

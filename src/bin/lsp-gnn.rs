@@ -984,10 +984,10 @@ fn main() -> Result<()> {
             eprintln!(
                 "{}: {} after {} steps, cost {:.2} cells ({:.2} m) -> {}",
                 planner.name(),
-                if stats.success {
-                    "reached the goal"
-                } else {
-                    "failed"
+                match (stats.success, stats.done) {
+                    (true, _) => "reached the goal",
+                    (false, true) => "failed",
+                    (false, false) => "stopped as asked (--step)",
                 },
                 stats.steps,
                 stats.cost_cells,
