@@ -1,4 +1,5 @@
-"""LSP-GNN and LSP-Local (paper §V-B), and the plain-torch form of LSP-GNN that tract can run.
+"""LSP-GNN and LSP-Local (paper §V-B), the plain-torch form of LSP-GNN the Rust runtime runs
+(written when tract ran it), and ensembles of LSP-GNN.
 
 Outputs per node: [ps logit, rs / 100, re / 100] (costs in units of 100 cells).
 """

@@ -1,4 +1,4 @@
-"""Trains LSP-GNN or LSP-Local on data from `lsp-gnn gen-data` and exports ONNX for tract.
+"""Trains LSP-GNN or LSP-Local on data from `lsp-gnn gen-data`; exports ONNX for our runtime.
 
 python3 training/train.py --model gnn --train TRAIN.jsonl.gz --val VAL.jsonl.gz --steps 3000 \
     --out models/jintersection-gnn.onnx
