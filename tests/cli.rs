@@ -654,7 +654,7 @@ fn eval_by_floor_splits_the_summary_by_floor() {
 }
 
 #[test]
-fn bad_platt_scaling_is_an_error_naming_the_flag() {
+fn bad_platt_scaling_or_fallback_is_an_error_naming_the_flag() {
     for (value, expected) in [
         ("0.5", "expected two numbers"),
         ("a,b", "expected A,B"),
@@ -673,6 +673,28 @@ fn bad_platt_scaling_is_an_error_naming_the_flag() {
         assert!(!out.status.success(), "--gnn-platt {value} was accepted");
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains(expected), "--gnn-platt {value}: {stderr}");
+    }
+    for (value, expected) in [
+        ("5", "expected two numbers K,T"),
+        ("a,0.3", "expected K,T"),
+        ("5,-0.3", "K and T must be finite and non-negative"),
+    ] {
+        let out = cli(&[
+            "eval",
+            "--env",
+            "hallway",
+            "--planners",
+            "lsp-gnn",
+            "--seeds",
+            "0..1",
+            &format!("--gnn-fallback={value}"),
+        ]);
+        assert!(!out.status.success(), "--gnn-fallback {value} was accepted");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains(expected),
+            "--gnn-fallback {value}: {stderr}"
+        );
     }
 }
 

@@ -334,6 +334,11 @@ struct ModelArgs {
     /// Platt scaling `A,B` of lsp-local's ps.
     #[arg(long)]
     local_platt: Option<String>,
+    /// `K,T`: where lsp-gnn's ensemble members disagree by d on a subgoal's ps, move its
+    /// properties the fraction min(1, K · max(0, d − T)) toward Optimistic's (ps 1, rs the
+    /// optimistic distance).
+    #[arg(long, value_name = "K,T")]
+    gnn_fallback: Option<String>,
 }
 
 impl ModelArgs {
@@ -365,6 +370,25 @@ impl ModelArgs {
             local: read(&self.local_model)?,
             gnn_platt: platt(&self.gnn_platt, "gnn-platt")?,
             local_platt: platt(&self.local_platt, "local-platt")?,
+            gnn_fallback: match &self.gnn_fallback {
+                None => None,
+                Some(text) => {
+                    let parts: Vec<f32> = text
+                        .split(',')
+                        .map(|p| p.trim().parse::<f32>())
+                        .collect::<Result<_, _>>()
+                        .with_context(|| format!("--gnn-fallback {text}: expected K,T"))?;
+                    match parts[..] {
+                        [k, t] if k.is_finite() && k >= 0.0 && t.is_finite() && t >= 0.0 => {
+                            Some([k, t])
+                        }
+                        [_, _] => {
+                            bail!("--gnn-fallback {text}: K and T must be finite and non-negative")
+                        }
+                        _ => bail!("--gnn-fallback {text}: expected two numbers K,T"),
+                    }
+                }
+            },
         })
     }
 }

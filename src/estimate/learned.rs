@@ -58,6 +58,9 @@ pub struct LearnedEstimator {
     kept_graph: graph::KeptGraph,
     /// Platt scaling of the ps logit, `[a, b]`: `ps = sigmoid(a · logit + b)`.
     platt: [f32; 2],
+    /// How strongly an ensemble's disagreement pulls a subgoal toward Optimistic's view, and
+    /// from what disagreement on (`[0, _]`: not at all); see [`LearnedEstimator::with_fallback`].
+    fallback: [f32; 2],
 }
 
 /// The inputs and answer of the previous call: a robot moving through space it has already seen
@@ -118,7 +121,26 @@ impl LearnedEstimator {
             last_graph: None,
             kept_graph: graph::KeptGraph::new(),
             platt: [1.0, 0.0],
+            fallback: [0.0, 0.0],
         })
+    }
+
+    /// Falls back toward the non-learned planner where an ensemble's members disagree: with `d`
+    /// the largest difference between two members' ps for a subgoal and
+    /// `w = min(1, k · max(0, d − t))`, the subgoal's properties become `(1 − w)` of the learned
+    /// ones plus `w` of Optimistic's view (ps 1, rs the distance to the goal through space not
+    /// known to be wall, re 0). Any properties keep LSP's guarantee of reaching the goal. `k`
+    /// and `t` must be finite and non-negative; it does nothing for a model that is not an
+    /// ensemble.
+    pub fn with_fallback(mut self, k: f32, t: f32) -> Result<Self, ModelError> {
+        if !(k.is_finite() && k >= 0.0 && t.is_finite() && t >= 0.0) {
+            return Err(ModelError::Interface(format!(
+                "fallback [{k}, {t}]: both must be finite and non-negative"
+            )));
+        }
+        self.fallback = [k, t];
+        self.last = None;
+        Ok(self)
     }
 
     /// Recalibrates ps by Platt scaling, `ps = sigmoid(a · logit + b)` (`lsp-gnn calibration`
@@ -155,6 +177,82 @@ impl LearnedEstimator {
         dst: &[usize],
         attr: &[f32],
     ) -> Result<Vec<[f32; 3]>, ModelError> {
+        let inputs = self.inputs_of(x, local_x, src, dst, attr);
+        let out = self.model.run_mixed(&inputs)?;
+        let out = out
+            .first()
+            .ok_or_else(|| ModelError::Interface("the model has no output".into()))?;
+        let n = x.len();
+        if out.shape != [n, 3] {
+            return Err(ModelError::Interface(format!(
+                "output shape {:?}, expected [{n}, 3]",
+                out.shape
+            )));
+        }
+        Ok(out.values.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
+    }
+
+    /// Raw outputs `[N][3]` on `graph` and, per node, how far apart the ensemble's members put
+    /// ps (the largest difference between two of them; 0 for a single network or with the
+    /// fallback off, when the members are not run one by one).
+    fn outputs_and_disagreement(
+        &self,
+        graph: &Graph,
+    ) -> Result<(Vec<[f32; 3]>, Vec<f32>), ModelError> {
+        let (src, dst, attr) = graph.directed_edges();
+        let (x, local_x) = (graph.node_features(), graph.local_features());
+        let n = x.len();
+        let members = (self.fallback[0] > 0.0)
+            .then(|| {
+                self.model
+                    .run_members(&self.inputs_of(&x, &local_x, &src, &dst, &attr))
+            })
+            .flatten();
+        let Some(members) = members else {
+            return Ok((
+                self.outputs_of(&x, &local_x, &src, &dst, &attr)?,
+                vec![0.0; n],
+            ));
+        };
+        let members = members?;
+        if members.iter().any(|m| m.len() != n * 3) {
+            return Err(ModelError::Interface(format!(
+                "a member's output is not [{n}, 3]"
+            )));
+        }
+        // The mean as the exported graph computes it: summed in order, then divided.
+        let mut mean = members[0].clone();
+        for member in &members[1..] {
+            for (sum, v) in mean.iter_mut().zip(member) {
+                *sum += v;
+            }
+        }
+        mean.iter_mut().for_each(|v| *v /= members.len() as f32);
+        let sigmoid = |logit: f32| 1.0 / (1.0 + (-logit).exp());
+        let disagreement = (0..n)
+            .map(|i| {
+                let ps: Vec<f32> = members.iter().map(|m| sigmoid(m[3 * i])).collect();
+                let (lo, hi) = ps
+                    .iter()
+                    .fold((1.0f32, 0.0f32), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+                hi - lo
+            })
+            .collect();
+        Ok((
+            mean.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            disagreement,
+        ))
+    }
+
+    /// The model's inputs for graph tensors (node features, LSP-Local features, directed edges).
+    fn inputs_of(
+        &self,
+        x: &[[f32; 6]],
+        local_x: &[[f32; 7]],
+        src: &[usize],
+        dst: &[usize],
+        attr: &[f32],
+    ) -> Vec<InputTensor> {
         let n = x.len();
         let features = || {
             InputTensor::F32(FloatTensor {
@@ -198,17 +296,7 @@ impl LearnedEstimator {
                 })]
             }
         };
-        let out = self.model.run_mixed(&inputs)?;
-        let out = out
-            .first()
-            .ok_or_else(|| ModelError::Interface("the model has no output".into()))?;
-        if out.shape != [n, 3] {
-            return Err(ModelError::Interface(format!(
-                "output shape {:?}, expected [{n}, 3]",
-                out.shape
-            )));
-        }
-        Ok(out.values.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
+        inputs
     }
 }
 
@@ -329,10 +417,12 @@ impl SubgoalEstimator for LearnedEstimator {
             &mut self.kept_graph,
         );
         clock.lap_into(&mut self.times, Stage::Graph);
-        let out = self.outputs(&graph).map_err(|e| EstimateError::Failed {
-            estimator: name,
-            message: e.to_string(),
-        })?;
+        let (out, disagreement) =
+            self.outputs_and_disagreement(&graph)
+                .map_err(|e| EstimateError::Failed {
+                    estimator: name,
+                    message: e.to_string(),
+                })?;
         let properties = input
             .subgoals
             .iter()
@@ -347,10 +437,20 @@ impl SubgoalEstimator for LearnedEstimator {
                     })?;
                 let [logit, rs, re] = out[node];
                 let logit = self.platt[0] * logit + self.platt[1];
-                Ok(SubgoalProperties {
+                let learned = SubgoalProperties {
                     ps: 1.0 / (1.0 + (-logit).exp()),
                     rs: (rs * COST_SCALE).max(0.0),
                     re: (re * COST_SCALE).max(0.0),
+                };
+                let [k, t] = self.fallback;
+                let w = (k * (disagreement[node] - t).max(0.0)).min(1.0);
+                if w == 0.0 {
+                    return Ok(learned);
+                }
+                Ok(SubgoalProperties {
+                    ps: (1.0 - w) * learned.ps + w,
+                    rs: (1.0 - w) * learned.rs + w * graph.nodes[node].goal_distance,
+                    re: (1.0 - w) * learned.re,
                 })
             })
             .collect::<Result<Vec<_>, _>>();
@@ -530,5 +630,84 @@ mod tests {
             .estimate(&moved)
             .unwrap();
         assert_eq!(estimator.estimate(&moved).unwrap(), on_moved_goal);
+    }
+    #[test]
+    fn the_fallback_moves_disagreed_subgoals_to_optimistics_view_and_nothing_else() {
+        use crate::env::{map_json::char_cell, EnvKind, Pose};
+        // A corridor with side rooms (J-Intersection-like paint), read by the hallway ensemble.
+        let rows = [
+            "???????????????????",
+            "?#######..########?",
+            "?.................?",
+            "?.................?",
+            "?###..######..####?",
+            "???????????????????",
+        ];
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+            .collect();
+        let partial = Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap();
+        let (goal, robot) = (Vec2::new(17.5, 0.5), Pose::at(Vec2::new(2.5, 2.5)));
+        let (subgoals, _) = graph::observe(&partial, robot.position, goal, 0.5);
+        assert!(subgoals.len() >= 3, "{} subgoals", subgoals.len());
+        let input = EstimatorInput {
+            partial: &partial,
+            robot,
+            goal,
+            subgoals: &subgoals,
+            resolution: 0.4,
+            frontier: None,
+        };
+        let ensemble =
+            crate::estimate::models::embedded(EnvKind::ParallelHallway, ModelKind::Gnn).unwrap();
+        let with = |model: &[u8], fallback: Option<(f32, f32)>| {
+            let mut e = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap();
+            if let Some((k, t)) = fallback {
+                e = e.with_fallback(k, t).unwrap();
+            }
+            let properties = e.estimate(&input).unwrap();
+            (properties, e.last_graph().unwrap().clone())
+        };
+        let (plain, graph) = with(ensemble, None);
+        assert_eq!(
+            with(ensemble, Some((0.0, 0.0))).0,
+            plain,
+            "k = 0 changes nothing"
+        );
+        assert_eq!(
+            with(ensemble, Some((5.0, 1.0))).0,
+            plain,
+            "d never exceeds 1"
+        );
+        // A huge k: every subgoal the members disagree on takes Optimistic's view exactly.
+        let (full, _) = with(ensemble, Some((1e9, 0.0)));
+        let mut moved = 0;
+        for ((p, q), s) in plain.iter().zip(&full).zip(&subgoals) {
+            let node = graph
+                .nodes
+                .iter()
+                .find(|n| n.subgoal_id == Some(s.id))
+                .unwrap();
+            if q != p {
+                assert_eq!((q.ps, q.rs, q.re), (1.0, node.goal_distance, 0.0));
+                moved += 1;
+            }
+        }
+        assert!(moved > 0, "the two members agree exactly on every subgoal");
+        // A single network has no members to disagree: nothing moves.
+        let single =
+            crate::estimate::models::embedded(EnvKind::JIntersection, ModelKind::Gnn).unwrap();
+        assert_eq!(with(single, Some((1e9, 0.0))).0, with(single, None).0);
+        for (k, t) in [
+            (-1.0, 0.0),
+            (f32::NAN, 0.0),
+            (1.0, -0.5),
+            (1.0, f32::INFINITY),
+        ] {
+            let e = LearnedEstimator::from_bytes(ModelKind::Gnn, ensemble).unwrap();
+            let error = e.with_fallback(k, t).err().expect("rejected").to_string();
+            assert!(error.contains("fallback"), "{error}");
+        }
     }
 }

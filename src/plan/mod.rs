@@ -33,6 +33,9 @@ pub struct Models {
     pub gnn_platt: Option<[f32; 2]>,
     /// Platt scaling of LSP-Local's ps.
     pub local_platt: Option<[f32; 2]>,
+    /// LSP-GNN's fallback toward Optimistic where its ensemble disagrees
+    /// ([`LearnedEstimator::with_fallback`]; none: off).
+    pub gnn_fallback: Option<[f32; 2]>,
 }
 
 impl Models {
@@ -298,6 +301,11 @@ impl PlannerKind {
             if let Some([a, b]) = platt {
                 estimator = estimator
                     .with_platt(a, b)
+                    .map_err(|e| format!("{}: {e}", self.name()))?;
+            }
+            if let (ModelKind::Gnn, Some([k, t])) = (kind, models.gnn_fallback) {
+                estimator = estimator
+                    .with_fallback(k, t)
                     .map_err(|e| format!("{}: {e}", self.name()))?;
             }
             Ok(Box::new(lsp::LspPlanner::new(

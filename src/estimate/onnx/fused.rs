@@ -151,6 +151,11 @@ impl FusedGnn {
         self.members[0].out.outputs()
     }
 
+    /// Networks in the model: 1, or an ensemble's members.
+    pub fn member_count(&self) -> usize {
+        self.members.len()
+    }
+
     /// Node features `x` ([n][inputs]) through the network (the members' mean for an ensemble)
     /// over edges `src → dst` with edge features `eattr`: [n][outputs].
     pub fn run(
@@ -161,6 +166,18 @@ impl FusedGnn {
         dst: &[i64],
         eattr: &[f32],
     ) -> Result<Vec<f32>, String> {
+        Ok(mean_of(self.run_members(x, n, src, dst, eattr)?))
+    }
+
+    /// Each member's outputs, [n][outputs] apiece, in order.
+    pub fn run_members(
+        &self,
+        x: &[f32],
+        n: usize,
+        src: &[i64],
+        dst: &[i64],
+        eattr: &[f32],
+    ) -> Result<Vec<Vec<f32>>, String> {
         let inputs = self.input_width();
         if x.len() != n * inputs {
             return Err(format!(
@@ -185,18 +202,29 @@ impl FusedGnn {
         };
         let src: Vec<usize> = src.iter().map(|&i| index(i)).collect::<Result<_, _>>()?;
         let dst: Vec<usize> = dst.iter().map(|&i| index(i)).collect::<Result<_, _>>()?;
-        let mut out = self.members[0].run(x, n, &src, &dst, eattr);
-        if self.members.len() > 1 {
-            for member in &self.members[1..] {
-                for (sum, v) in out.iter_mut().zip(member.run(x, n, &src, &dst, eattr)) {
-                    *sum += v;
-                }
-            }
-            let count = self.members.len() as f32;
-            out.iter_mut().for_each(|v| *v /= count);
-        }
-        Ok(out)
+        Ok(self
+            .members
+            .iter()
+            .map(|member| member.run(x, n, &src, &dst, eattr))
+            .collect())
     }
+}
+
+/// The members' outputs summed in order and divided by their number (one member: as it is), as
+/// the exported ensemble computes it.
+pub fn mean_of(members: Vec<Vec<f32>>) -> Vec<f32> {
+    let count = members.len();
+    let mut members = members.into_iter();
+    let mut out = members.next().unwrap_or_default();
+    if count > 1 {
+        for member in members {
+            for (sum, v) in out.iter_mut().zip(member) {
+                *sum += v;
+            }
+        }
+        out.iter_mut().for_each(|v| *v /= count as f32);
+    }
+    out
 }
 
 impl Network {

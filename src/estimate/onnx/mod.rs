@@ -236,6 +236,40 @@ impl OnnxModel {
         Ok(result)
     }
 
+    /// Each member's outputs ([n][outputs] apiece) of a fused ensemble of two or more networks,
+    /// if the model is one and `inputs` have its form; their mean is what [`Self::run_mixed`]
+    /// gives.
+    pub fn run_members(&self, inputs: &[InputTensor]) -> Option<Result<Vec<Vec<f32>>, ModelError>> {
+        let fused = self.fused.as_ref().filter(|f| f.member_count() > 1)?;
+        let [InputTensor::F32(x), InputTensor::I64(src_shape, src), InputTensor::I64(dst_shape, dst), InputTensor::F32(eattr)] =
+            inputs
+        else {
+            return None;
+        };
+        let [n, width] = x.shape[..] else { return None };
+        let fits = width == fused.input_width()
+            && x.values.len() == n * width
+            && src_shape[..] == [src.len()]
+            && dst_shape[..] == [dst.len()]
+            && eattr.shape[..] == [eattr.values.len()];
+        if !fits {
+            return None;
+        }
+        Some(
+            fused
+                .run_members(&x.values, n, src, dst, &eattr.values)
+                .map_err(ModelError::Run)
+                .and_then(|members| {
+                    for (output, values) in members.iter().enumerate() {
+                        if let Some(position) = values.iter().position(|v| !v.is_finite()) {
+                            return Err(ModelError::NonFinite { output, position });
+                        }
+                    }
+                    Ok(members)
+                }),
+        )
+    }
+
     /// The fused network's outputs, if there is one and `inputs` have its form (anything else
     /// goes to the interpreter, which names what is wrong).
     fn run_fused(&self, inputs: &[InputTensor]) -> Option<Result<Vec<Tensor>, ModelError>> {
