@@ -505,9 +505,21 @@ mod tests {
         assert!((eattr[0] - 0.4).abs() < 1e-6 && eattr[3] == 0.4 && eattr[6] == 0.0);
     }
 
+    /// The map of `rows` (map_json's characters).
+    fn grid_of(rows: &[&str]) -> Grid<Cell> {
+        let cells = rows
+            .iter()
+            .flat_map(|r| {
+                r.chars()
+                    .map(|c| crate::env::map_json::char_cell(c).unwrap())
+            })
+            .collect();
+        Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
+    }
+
     #[test]
     fn platt_scaling_maps_each_ps_through_its_logit_and_rejects_bad_parameters() {
-        use crate::env::{map_json::char_cell, EnvKind, Pose};
+        use crate::env::{EnvKind, Pose};
         let rows = [
             "?#############?",
             "?......rrrrrrr?",
@@ -515,11 +527,7 @@ mod tests {
             "?......rrrrrrr?",
             "?#############?",
         ];
-        let cells = rows
-            .iter()
-            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
-            .collect();
-        let partial = Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap();
+        let partial = grid_of(&rows);
         let (goal, robot) = (Vec2::new(14.5, 2.5), Pose::at(Vec2::new(3.5, 2.5)));
         let (subgoals, _) = graph::observe(&partial, robot.position, goal, 0.5);
         assert!(!subgoals.is_empty());
@@ -571,14 +579,8 @@ mod tests {
 
     #[test]
     fn a_repeated_question_gets_the_same_answer_and_a_changed_map_a_new_one() {
-        use crate::env::{map_json::char_cell, EnvKind, Pose};
-        let grid = |rows: &[&str]| {
-            let cells = rows
-                .iter()
-                .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
-                .collect();
-            Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
-        };
+        use crate::env::{EnvKind, Pose};
+        let grid = grid_of;
         // The same corridor and frontiers; only the class of the right half differs.
         let room = grid(&[
             "?#############?",
@@ -633,7 +635,7 @@ mod tests {
     }
     #[test]
     fn the_fallback_moves_disagreed_subgoals_to_optimistics_view_and_nothing_else() {
-        use crate::env::{map_json::char_cell, EnvKind, Pose};
+        use crate::env::{EnvKind, Pose};
         // A corridor with side rooms (J-Intersection-like paint), read by the hallway ensemble.
         let rows = [
             "???????????????????",
@@ -643,11 +645,7 @@ mod tests {
             "?###..######..####?",
             "???????????????????",
         ];
-        let cells = rows
-            .iter()
-            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
-            .collect();
-        let partial = Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap();
+        let partial = grid_of(&rows);
         let (goal, robot) = (Vec2::new(17.5, 0.5), Pose::at(Vec2::new(2.5, 2.5)));
         let (subgoals, _) = graph::observe(&partial, robot.position, goal, 0.5);
         assert!(subgoals.len() >= 3, "{} subgoals", subgoals.len());

@@ -236,44 +236,44 @@ impl OnnxModel {
         Ok(result)
     }
 
-    /// Each member's outputs ([n][outputs] apiece) of a fused ensemble of two or more networks,
-    /// if the model is one and `inputs` have its form; their mean is what [`Self::run_mixed`]
-    /// gives.
+    /// Each member's outputs (`[n][outputs]` apiece) of a fused ensemble of two or more
+    /// networks, if the model is one and `inputs` have its form; their mean is what
+    /// [`Self::run_mixed`] gives.
     pub fn run_members(&self, inputs: &[InputTensor]) -> Option<Result<Vec<Vec<f32>>, ModelError>> {
-        let fused = self.fused.as_ref().filter(|f| f.member_count() > 1)?;
-        let [InputTensor::F32(x), InputTensor::I64(src_shape, src), InputTensor::I64(dst_shape, dst), InputTensor::F32(eattr)] =
-            inputs
-        else {
-            return None;
-        };
-        let [n, width] = x.shape[..] else { return None };
-        let fits = width == fused.input_width()
-            && x.values.len() == n * width
-            && src_shape[..] == [src.len()]
-            && dst_shape[..] == [dst.len()]
-            && eattr.shape[..] == [eattr.values.len()];
-        if !fits {
-            return None;
-        }
-        Some(
-            fused
-                .run_members(&x.values, n, src, dst, &eattr.values)
-                .map_err(ModelError::Run)
-                .and_then(|members| {
-                    for (output, values) in members.iter().enumerate() {
-                        if let Some(position) = values.iter().position(|v| !v.is_finite()) {
-                            return Err(ModelError::NonFinite { output, position });
-                        }
-                    }
-                    Ok(members)
-                }),
-        )
+        let (fused, n, (x, src, dst, eattr)) = self.fused_inputs(inputs)?;
+        (fused.member_count() > 1).then(|| {
+            let members = fused
+                .run_members(x, n, src, dst, eattr)
+                .map_err(ModelError::Run)?;
+            for (output, values) in members.iter().enumerate() {
+                if let Some(position) = values.iter().position(|v| !v.is_finite()) {
+                    return Err(ModelError::NonFinite { output, position });
+                }
+            }
+            Ok(members)
+        })
     }
 
     /// The fused network's outputs, if there is one and `inputs` have its form (anything else
     /// goes to the interpreter, which names what is wrong).
     fn run_fused(&self, inputs: &[InputTensor]) -> Option<Result<Vec<Tensor>, ModelError>> {
-        let fused = self.fused.as_ref()?;
+        let (fused, n, (x, src, dst, eattr)) = self.fused_inputs(inputs)?;
+        Some(
+            fused
+                .run(x, n, src, dst, eattr)
+                .and_then(|values| Tensor::f32(vec![n, fused.output_width()], values))
+                .map(|t| vec![t])
+                .map_err(ModelError::Run),
+        )
+    }
+
+    /// The fused network and `inputs` as its arguments (node count; x, src, dst, eattr), if
+    /// there is one and the inputs have its form.
+    fn fused_inputs<'a>(
+        &self,
+        inputs: &'a [InputTensor],
+    ) -> Option<(&FusedGnn, usize, FusedArgs<'a>)> {
+        let fused = self.fused.as_deref()?;
         let [InputTensor::F32(x), InputTensor::I64(src_shape, src), InputTensor::I64(dst_shape, dst), InputTensor::F32(eattr)] =
             inputs
         else {
@@ -285,16 +285,7 @@ impl OnnxModel {
             && src_shape[..] == [src.len()]
             && dst_shape[..] == [dst.len()]
             && eattr.shape[..] == [eattr.values.len()];
-        if !fits {
-            return None;
-        }
-        Some(
-            fused
-                .run(&x.values, n, src, dst, &eattr.values)
-                .and_then(|values| Tensor::f32(vec![n, fused.output_width()], values))
-                .map(|t| vec![t])
-                .map_err(ModelError::Run),
-        )
+        fits.then_some((fused, n, (&x.values, src, dst, &eattr.values)))
     }
 
     /// The graph's outputs, operator by operator.
@@ -332,6 +323,9 @@ impl OnnxModel {
             .collect()
     }
 }
+
+/// The fused network's arguments: x, src, dst, eattr.
+type FusedArgs<'a> = (&'a [f32], &'a [i64], &'a [i64], &'a [f32]);
 
 /// A small graph in the edge-list form for checking the fused network: 7 nodes with features
 /// spread over [−1.5, 1.5], their self loops, a ring both ways and two chords.
