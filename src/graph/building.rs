@@ -83,26 +83,48 @@ pub(super) fn build_from_parts(
 /// inclusive; `None` when nothing is known.
 fn thinning_window(partial: &Grid<Cell>) -> Option<(usize, usize, usize, usize)> {
     let (w, h) = (partial.width(), partial.height());
-    let (mut x0, mut y0, mut x1, mut y1) = (i64::MAX, i64::MAX, i64::MIN, i64::MIN);
-    for (y, row) in partial.cells().chunks_exact(w.max(1)).enumerate() {
-        if let (Some(first), Some(last)) = (
-            row.iter().position(|c| c.is_known()),
-            row.iter().rposition(|c| c.is_known()),
-        ) {
-            x0 = x0.min(first as i64);
-            x1 = x1.max(last as i64);
-            y0 = y0.min(y as i64);
-            y1 = y1.max(y as i64);
+    let (x0, y0, x1, y1) = known_bounds(partial.cells(), w)?;
+    let grow = |v: usize, limit: usize, up: bool| {
+        if up {
+            (v + MARGIN as usize).min(limit - 1)
+        } else {
+            v.saturating_sub(MARGIN as usize)
+        }
+    };
+    Some((
+        grow(x0, w, false),
+        grow(y0, h, false),
+        grow(x1, w, true),
+        grow(y1, h, true),
+    ))
+}
+
+/// Whether any of `cells` is known, tested a block at a time without an early exit inside a
+/// block (which lets the compiler vectorise it).
+fn any_known(cells: &[Cell]) -> bool {
+    cells
+        .chunks(64)
+        .any(|block| block.iter().fold(false, |any, c| any | c.is_known()))
+}
+
+/// The bounding box of the known cells of a `w`-wide grid, `(x0, y0, x1, y1)` inclusive. Rows
+/// between the first and the last known one are searched only outside the box found so far.
+fn known_bounds(cells: &[Cell], w: usize) -> Option<(usize, usize, usize, usize)> {
+    if w == 0 {
+        return None;
+    }
+    let y0 = cells.chunks_exact(w).position(any_known)?;
+    let y1 = cells.chunks_exact(w).rposition(any_known)?;
+    let (mut x0, mut x1) = (w, 0);
+    for row in cells[y0 * w..(y1 + 1) * w].chunks_exact(w) {
+        if any_known(&row[..x0]) {
+            x0 = row.iter().position(|c| c.is_known()).unwrap_or(x0);
+        }
+        if any_known(&row[x1 + 1..]) {
+            x1 = row.iter().rposition(|c| c.is_known()).unwrap_or(x1);
         }
     }
-    (x0 <= x1).then(|| {
-        (
-            (x0 - MARGIN).max(0) as usize,
-            (y0 - MARGIN).max(0) as usize,
-            (x1 + MARGIN).min(w as i64 - 1) as usize,
-            (y1 + MARGIN).min(h as i64 - 1) as usize,
-        )
-    })
+    Some((x0, y0, x1, y1))
 }
 
 /// Step 1's obstacles: `is_frontier` (all false on entry, `w × h`) marks every frontier cell but
@@ -451,5 +473,41 @@ impl Builder<'_> {
             nodes: self.nodes,
             edges: self.edges,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn known_bounds_are_the_bounding_box_of_the_known_cells() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..400 {
+            let (w, h) = (rng.random_range(1..150), rng.random_range(1..12));
+            let density = [0.0, 0.002, 0.02, 0.3][rng.random_range(0..4)];
+            let cells: Vec<Cell> = (0..w * h)
+                .map(|_| match rng.random_bool(density) {
+                    true if rng.random_bool(0.5) => Cell::Wall,
+                    true => Cell::HALLWAY,
+                    false => Cell::Unknown,
+                })
+                .collect();
+            let known: Vec<(usize, usize)> = (0..w * h)
+                .filter(|&i| cells[i].is_known())
+                .map(|i| (i % w, i / w))
+                .collect();
+            let expected = (!known.is_empty()).then(|| {
+                (
+                    known.iter().map(|p| p.0).min().unwrap(),
+                    known.iter().map(|p| p.1).min().unwrap(),
+                    known.iter().map(|p| p.0).max().unwrap(),
+                    known.iter().map(|p| p.1).max().unwrap(),
+                )
+            });
+            assert_eq!(known_bounds(&cells, w), expected, "{w} × {h}");
+        }
+        assert_eq!(known_bounds(&[], 0), None);
     }
 }
