@@ -3,8 +3,8 @@
 //   node scripts/wasm.mjs build --target web|nodejs --out DIR   the library for wasm32, bound for
 //                                                                the browser or Node (CommonJS)
 //   node scripts/wasm.mjs test                                  the wasm tests (tests/web.rs) in Node
-// Every build binds the same cargo artifact, so the package, the Node bindings and the tests share
-// one compiled wasm32 library.
+// Every build binds the same cargo artifact (profile wasm-release, whole-program LTO), so the
+// package and the Node bindings share one compiled wasm32 library; the tests build with --release.
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
@@ -12,7 +12,7 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 
 const repo = fileURLToPath(new URL('..', import.meta.url));
-const CARGO_FLAGS = ['--release', '--target', 'wasm32-unknown-unknown', '--no-default-features'];
+const WASM_FLAGS = ['--target', 'wasm32-unknown-unknown', '--no-default-features'];
 
 function run(cmd, args, env = {}) {
   console.log(`> ${[cmd, ...args].join(' ')}`);
@@ -41,8 +41,8 @@ if (command === 'build') {
     console.error('usage: node scripts/wasm.mjs build --target web|nodejs --out DIR');
     process.exit(2);
   }
-  run('cargo', ['build', '--lib', ...CARGO_FLAGS]);
-  const artifact = join(targetDir(), 'wasm32-unknown-unknown', 'release', 'lsp_gnn.wasm');
+  run('cargo', ['build', '--lib', '--profile', 'wasm-release', ...WASM_FLAGS]);
+  const artifact = join(targetDir(), 'wasm32-unknown-unknown', 'wasm-release', 'lsp_gnn.wasm');
   const out = resolve(repo, values.out);
   mkdirSync(out, { recursive: true });
   run('wasm-bindgen', ['--target', values.target, '--out-dir', out, '--out-name', 'lsp_gnn', artifact]);
@@ -56,7 +56,7 @@ if (command === 'build') {
   }
 } else if (command === 'test') {
   // tests/web.rs only: the doc tests' empty result line would otherwise come last.
-  run('cargo', ['test', ...CARGO_FLAGS, '--test', 'web'], {
+  run('cargo', ['test', '--release', ...WASM_FLAGS, '--test', 'web'], {
     CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER: 'wasm-bindgen-test-runner',
   });
 } else {
