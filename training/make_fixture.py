@@ -11,9 +11,11 @@ from load_data import load
 from models import LspLocal, load_gnn, saved_width
 
 env, val = sys.argv[1], sys.argv[2]
+# Random maps use the university Local (src/estimate/models.rs).
+local_env = {"random": "university"}.get(env, env)
 gnn_weights, local_weights = (
     torch.load(f"models/{env}-gnn.pt"),
-    torch.load(f"models/{env}-local.pt"),
+    torch.load(f"models/{local_env}-local.pt"),
 )
 gnn, local = load_gnn(gnn_weights), LspLocal(width=saved_width(local_weights))
 local.load_state_dict(local_weights)

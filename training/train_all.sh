@@ -17,7 +17,10 @@ cli=./target/release/lsp-gnn
 plan=(
   "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  1 loss         single"
   "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  2 20000..20100 ensemble"
+  "random        0..8000  60000..60100 0.5  24000 48 -     8  -  1 70000..70500 single"
 )
+# "-" in "local steps": no Local of its own (random maps use the university Local, which planned
+# cheaper there than one trained on them; docs/results.md).
 # The university pair: training/train_mit.sh (the MIT training buildings plus the amrl and
 # procedural floors, chosen by cost on the MIT validation buildings), installed below.
 for row in "${plan[@]}"; do
@@ -25,6 +28,7 @@ for row in "${plan[@]}"; do
   $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
   $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
   for model in gnn local; do
+    if [ "$model" = local ] && [ "$local_steps" = - ]; then continue; fi
     if [ "$model" = gnn ]; then args=(--steps "$gnn_steps" --batch "$batch" --width "$gnn_width"); last=4; \
     else args=(--steps "$local_steps" --width "$local_width"); last=3; fi
     if [ "$choose" = loss ]; then
@@ -52,7 +56,8 @@ for row in "${plan[@]}"; do
     python3 training/select_by_cost.py --model $model --checkpoints "${dirs[@]}" --env "$env" --seeds "$choose" \
       --last $last --cli "$cli" --out "models/$env-$model.onnx" | tee "$data/$env-$model-choice.log"
   done
-  python3 training/make_fixture.py "$env" "$data/$env-val.jsonl.gz"
+  # A borrowed Local is installed below; its fixture waits for it.
+  if [ "$local_steps" != - ]; then python3 training/make_fixture.py "$env" "$data/$env-val.jsonl.gz"; fi
 done
 
 bash training/train_mit.sh "$data/mit"
@@ -61,3 +66,4 @@ for model in gnn local; do
   cp "$data/mit/university-$model.pt" "models/university-$model.pt"
 done
 python3 training/make_fixture.py university "$data/mit/mit-val.jsonl.gz"
+python3 training/make_fixture.py random "$data/random-val.jsonl.gz"

@@ -13,6 +13,7 @@ static HALLWAY_GNN: &[u8] = include_bytes!("../../models/hallway-gnn.onnx");
 static HALLWAY_LOCAL: &[u8] = include_bytes!("../../models/hallway-local.onnx");
 static UNIVERSITY_GNN: &[u8] = include_bytes!("../../models/university-gnn.onnx");
 static UNIVERSITY_LOCAL: &[u8] = include_bytes!("../../models/university-local.onnx");
+static RANDOM_GNN: &[u8] = include_bytes!("../../models/random-gnn.onnx");
 
 /// The embedded model of `kind` trained for `env`.
 pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
@@ -21,9 +22,10 @@ pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
         (EnvKind::JIntersection, ModelKind::Local) => JINTERSECTION_LOCAL,
         (EnvKind::ParallelHallway, ModelKind::Gnn) => HALLWAY_GNN,
         (EnvKind::ParallelHallway, ModelKind::Local) => HALLWAY_LOCAL,
-        // Random maps have rooms and hallways, as the university floors do (the hallway models
-        // read paint); chosen by cost on validation seeds 70000..70200 (docs/results.md).
-        (EnvKind::University | EnvKind::Random, ModelKind::Gnn) => UNIVERSITY_GNN,
+        (EnvKind::University, ModelKind::Gnn) => UNIVERSITY_GNN,
+        // Random maps: a GNN trained on them; the university Local, which planned cheaper there
+        // than a Local trained on them (validation seeds, docs/results.md).
+        (EnvKind::Random, ModelKind::Gnn) => RANDOM_GNN,
         (EnvKind::University | EnvKind::Random, ModelKind::Local) => UNIVERSITY_LOCAL,
     })
 }

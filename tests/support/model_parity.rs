@@ -7,7 +7,7 @@ use lsp_gnn::estimate::learned::{LearnedEstimator, ModelKind};
 use lsp_gnn::estimate::models::embedded;
 
 /// The fixtures written by `training/make_fixture.py`, one per environment with models.
-pub const FIXTURES: [(EnvKind, &str); 3] = [
+pub const FIXTURES: [(EnvKind, &str); 4] = [
     (
         EnvKind::JIntersection,
         include_str!("../fixtures/model_parity-jintersection.json"),
@@ -19,6 +19,10 @@ pub const FIXTURES: [(EnvKind, &str); 3] = [
     (
         EnvKind::University,
         include_str!("../fixtures/model_parity-university.json"),
+    ),
+    (
+        EnvKind::Random,
+        include_str!("../fixtures/model_parity-random.json"),
     ),
 ];
 
