@@ -91,7 +91,7 @@ fn random_inputs(rng: &mut impl Rng, names: &[String], n: usize) -> Vec<InputTen
 
 #[test]
 fn every_model_gives_tracts_outputs_within_rounding() {
-    let models: [(&str, &[u8]); 8] = [
+    let models: [(&str, &[u8]); 9] = [
         (
             "jintersection-gnn",
             include_bytes!("../models/jintersection-gnn.onnx"),
@@ -113,6 +113,7 @@ fn every_model_gives_tracts_outputs_within_rounding() {
             "university-local",
             include_bytes!("../models/university-local.onnx"),
         ),
+        ("random-gnn", include_bytes!("../models/random-gnn.onnx")),
         (
             "neighbour-table gnn",
             include_bytes!("fixtures/jintersection-gnn-neighbour-table.onnx"),

@@ -676,11 +676,7 @@ mod tests {
         use crate::estimate::{learned::ModelKind, models};
         use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        for env in [
-            EnvKind::JIntersection,
-            EnvKind::ParallelHallway,
-            EnvKind::University,
-        ] {
+        for env in EnvKind::ALL {
             let model =
                 OnnxModel::from_bytes(models::embedded(env, ModelKind::Gnn).unwrap()).unwrap();
             assert!(model.is_fused(), "{env:?}");
