@@ -199,10 +199,11 @@ pub fn build_reusing(
         frontier,
         scratch,
         |goal_cell, targets| {
-            let field = goal_field.field(
+            let field = goal_field.field_over(
                 partial.width(),
                 partial.height(),
-                |i| partial[i] != Cell::Wall,
+                partial.cells(),
+                |_, &c| c != Cell::Wall,
                 goal_cell,
             );
             targets.iter().map(|&t| field[t]).collect()

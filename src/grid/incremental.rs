@@ -111,6 +111,28 @@ fn neighbours(
     })
 }
 
+/// Records a block's changes (`was[k]` against `now(k)`, cells `start + k`): cells that closed go
+/// to `closed`, any that opened sets `opened`; `was` is updated.
+fn note_changes(
+    was: &mut [bool],
+    start: usize,
+    now: impl Fn(usize) -> bool,
+    closed: &mut Vec<usize>,
+    opened: &mut bool,
+) {
+    for (k, was) in was.iter_mut().enumerate() {
+        let now = now(k);
+        if now != *was {
+            if now {
+                *opened = true;
+            } else {
+                closed.push(start + k);
+            }
+            *was = now;
+        }
+    }
+}
+
 impl IncrementalField {
     /// An empty field; the first call computes it in full.
     pub fn new() -> Self {
@@ -151,33 +173,97 @@ impl IncrementalField {
                 for (k, &w) in was.iter().enumerate() {
                     differs |= passable(start + k) != w;
                 }
-                if !differs {
-                    continue;
-                }
-                for (k, was) in was.iter_mut().enumerate() {
-                    let now = passable(start + k);
-                    if now != *was {
-                        if now {
-                            opened = true;
-                        } else {
-                            closed.push(start + k);
-                        }
-                        *was = now;
-                    }
+                if differs {
+                    note_changes(
+                        was,
+                        start,
+                        |k| passable(start + k),
+                        &mut closed,
+                        &mut opened,
+                    );
                 }
             }
         }
-        if !same_search || opened {
+        self.finish(
+            width,
+            height,
+            passable,
+            source,
+            same_search && !opened,
+            &closed,
+        )
+    }
+
+    /// [`field`](Self::field) for passability read from one value per cell, `passable(index,
+    /// value)`: the same field, with the comparison against the last call's passability running
+    /// over contiguous blocks of `cells` (which the compiler vectorises). Cells beyond `cells`
+    /// are impassable.
+    pub fn field_over<T>(
+        &mut self,
+        width: usize,
+        height: usize,
+        cells: &[T],
+        passable: impl Fn(usize, &T) -> bool,
+        source: usize,
+    ) -> &[u32] {
+        let n = width * height;
+        let same_search = (width, height, source) == (self.width, self.height, self.source)
+            && self.distance.len() == n
+            && cells.len() == n;
+        let mut closed = Vec::new();
+        let mut opened = false;
+        if same_search {
+            for (block, (was, now)) in self
+                .passable
+                .chunks_mut(64)
+                .zip(cells.chunks(64))
+                .enumerate()
+            {
+                let start = block * 64;
+                let differs = was
+                    .iter()
+                    .zip(now)
+                    .enumerate()
+                    .fold(false, |d, (k, (&w, c))| d | (passable(start + k, c) != w));
+                if differs {
+                    let now_passable = |k: usize| passable(start + k, &now[k]);
+                    note_changes(was, start, now_passable, &mut closed, &mut opened);
+                }
+            }
+        }
+        let by_index = |i: usize| cells.get(i).is_some_and(|c| passable(i, c));
+        self.finish(
+            width,
+            height,
+            by_index,
+            source,
+            same_search && !opened,
+            &closed,
+        )
+    }
+
+    /// The field after the passability check: repaired where cells `closed` when `repairable`,
+    /// else searched afresh.
+    fn finish(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: impl Fn(usize) -> bool,
+        source: usize,
+        repairable: bool,
+        closed: &[usize],
+    ) -> &[u32] {
+        if !repairable {
             (self.width, self.height, self.source) = (width, height, source);
             self.passable.clear();
-            self.passable.extend((0..n).map(&passable));
+            self.passable.extend((0..width * height).map(&passable));
             // A mapper for this search alone: its buffers would double the memory kept.
             let mut mapper = DistanceMapper::new();
             mapper.distance_field(width, height, &passable, &[source]);
             self.distance = mapper.into_field();
         } else {
             // The source keeps distance 0 when it closes, and no shortest path runs past it.
-            closed.retain(|&c| c != source);
+            let closed: Vec<usize> = closed.iter().copied().filter(|&c| c != source).collect();
             if !closed.is_empty() {
                 self.repair(&closed);
             }
@@ -342,6 +428,31 @@ mod tests {
                     .to_vec();
                 assert_eq!(kept.field(w, h, |i| !walls[i], source), &expected[..]);
             }
+        }
+    }
+
+    /// `field_over` is `field` with passability read from a slice: the same fields along
+    /// random sequences of closing and opening cells, on grids of several 64-cell blocks.
+    #[test]
+    fn field_over_a_slice_gives_what_field_gives() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..40 {
+            let (w, h) = (rng.random_range(1..40), rng.random_range(1..40));
+            let mut walls: Vec<bool> = (0..w * h).map(|_| rng.random_bool(0.15)).collect();
+            let source = rng.random_range(0..w * h);
+            let (mut by_closure, mut by_slice) = (IncrementalField::new(), IncrementalField::new());
+            for _ in 0..12 {
+                let cell = rng.random_range(0..w * h);
+                walls[cell] = rng.random_bool(0.8);
+                let expected = by_closure.field(w, h, |i| !walls[i], source).to_vec();
+                let got = by_slice.field_over(w, h, &walls, |_, &wall| !wall, source);
+                assert_eq!(got, &expected[..], "{w} × {h}");
+            }
+            // A slice shorter than the grid: the missing cells are impassable.
+            let short = by_slice.field_over(w, h, &walls[..w * h - 1], |_, &wall| !wall, source);
+            let mut closed = walls.clone();
+            closed[w * h - 1] = true;
+            assert_eq!(short, by_closure.field(w, h, |i| !closed[i], source));
         }
     }
 

@@ -55,9 +55,13 @@ impl Planner for OptimisticPlanner {
         // The whole field, kept between steps and repaired where new walls cut paths (inflation
         // only grows). The descent from the robot reads only cells nearer than it, so the path
         // is the one a search stopped at the robot's cell gives.
-        let field = self
-            .goal_field
-            .field(self.width, self.height, passable, goal_cell);
+        let field = self.goal_field.field_over(
+            self.width,
+            self.height,
+            inflation.blocked(),
+            |i, &blocked| !blocked || i == goal_cell,
+            goal_cell,
+        );
         route(
             field,
             self.width,
