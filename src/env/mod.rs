@@ -140,8 +140,8 @@ pub enum EnvKind {
     ParallelHallway,
     /// Paper §VI-C: real university floors with hallway/room labels and clutter.
     University,
-    /// Random user-like maps for stress tests ([`random_map`]); the learned planners use the
-    /// Parallel Hallway models (same cells and robot).
+    /// Random user-like maps ([`random_map`]); LSP-GNN has a model trained on them, LSP-Local
+    /// uses the University Building's.
     Random,
 }
 
