@@ -130,12 +130,18 @@ impl LearnedEstimator {
     /// `w = min(1, k · max(0, d − t))`, the subgoal's properties become `(1 − w)` of the learned
     /// ones plus `w` of Optimistic's view (ps 1, rs the distance to the goal through space not
     /// known to be wall, re 0). Any properties keep LSP's guarantee of reaching the goal. `k`
-    /// and `t` must be finite and non-negative; it does nothing for a model that is not an
-    /// ensemble.
+    /// and `t` must be finite and non-negative, and for `k > 0` the model an ensemble (a single
+    /// network has no members to disagree).
     pub fn with_fallback(mut self, k: f32, t: f32) -> Result<Self, ModelError> {
         if !(k.is_finite() && k >= 0.0 && t.is_finite() && t >= 0.0) {
             return Err(ModelError::Interface(format!(
                 "fallback [{k}, {t}]: both must be finite and non-negative"
+            )));
+        }
+        if k > 0.0 && self.model.member_count() < 2 {
+            return Err(ModelError::Interface(format!(
+                "fallback [{k}, {t}]: it needs an ensemble GNN (it is driven by the members' \
+                 disagreement), and this model is one network"
             )));
         }
         self.fallback = [k, t];
@@ -693,10 +699,17 @@ mod tests {
             }
         }
         assert!(moved > 0, "the two members agree exactly on every subgoal");
-        // A single network has no members to disagree: nothing moves.
+        // A single network has no members to disagree: refused, except k = 0 (off).
         let single =
             crate::estimate::models::embedded(EnvKind::JIntersection, ModelKind::Gnn).unwrap();
-        assert_eq!(with(single, Some((1e9, 0.0))).0, with(single, None).0);
+        let one = || LearnedEstimator::from_bytes(ModelKind::Gnn, single).unwrap();
+        let error = one()
+            .with_fallback(5.0, 0.3)
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(error.contains("needs an ensemble GNN"), "{error}");
+        assert_eq!(with(single, Some((0.0, 0.3))).0, with(single, None).0);
         for (k, t) in [
             (-1.0, 0.0),
             (f32::NAN, 0.0),

@@ -183,6 +183,11 @@ impl OnnxModel {
         self.fused.is_some()
     }
 
+    /// How many networks a fused ensemble averages (1 for one network or an unfused model).
+    pub fn member_count(&self) -> usize {
+        self.fused.as_ref().map_or(1, |f| f.member_count())
+    }
+
     /// Names of the model's inputs, in order.
     pub fn input_names(&self) -> &[String] {
         &self.input_names
