@@ -298,6 +298,17 @@ pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
 
 /// [`group`] with the per-cell labels in `label`: all `u32::MAX` between calls (so only the
 /// frontier cells are reset, not the grid); resized when the grid size changes.
+/// Calls `visit` on the cells within Chebyshev distance `r` of `c` (itself included), row by row.
+fn for_each_within(c: usize, r: usize, width: usize, height: usize, mut visit: impl FnMut(usize)) {
+    let (x, y) = (c % width, c / width);
+    let columns = x.saturating_sub(r)..=(x + r).min(width - 1);
+    for ny in y.saturating_sub(r)..=(y + r).min(height - 1) {
+        for nx in columns.clone() {
+            visit(ny * width + nx);
+        }
+    }
+}
+
 fn group_with(
     cells: &[usize],
     width: usize,
@@ -310,15 +321,6 @@ fn group_with(
     }
     let mut components: Vec<Vec<usize>> = Vec::new();
     let mut stack = Vec::new();
-    let within = |c: usize, r: i64| {
-        let (x, y) = ((c % width) as i64, (c / width) as i64);
-        (-r..=r)
-            .flat_map(move |dy| (-r..=r).map(move |dx| (x + dx, y + dy)))
-            .filter(move |&(nx, ny)| {
-                nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height
-            })
-            .map(move |(nx, ny)| ny as usize * width + nx as usize)
-    };
     for &c in cells {
         label[c] = u32::MAX - 1; // a frontier cell not yet in a component
     }
@@ -332,12 +334,12 @@ fn group_with(
         stack.push(start);
         while let Some(c) = stack.pop() {
             members.push(c);
-            for n in within(c, 1) {
+            for_each_within(c, 1, width, height, |n| {
                 if label[n] == u32::MAX - 1 {
                     label[n] = id;
                     stack.push(n);
                 }
-            }
+            });
         }
         components.push(members);
     }
@@ -358,7 +360,7 @@ fn group_with(
         let mut best: Option<(i64, usize)> = None;
         for &c in component {
             let (x, y) = ((c % width) as i64, (c / width) as i64);
-            for n in within(c, GROUPING_GAP) {
+            for_each_within(c, GROUPING_GAP as usize, width, height, |n| {
                 let other = label[n];
                 if other < u32::MAX - 1 && other as usize != k {
                     let d = (n % width) as i64 - x;
@@ -368,7 +370,7 @@ fn group_with(
                         best = Some((dist, other as usize));
                     }
                 }
-            }
+            });
         }
         if let Some((_, other)) = best {
             let (a, b) = (root(&mut parent, k), root(&mut parent, other));

@@ -95,7 +95,9 @@ fn trace(
     let inside = |x: i64, y: i64| x >= 0 && y >= 0 && x < width && y < height;
     let index = |x: i64, y: i64| (y * width + x) as usize;
     loop {
-        let t = t_max_x.min(t_max_y);
+        // A compare, not `f32::min`: wasm has no NaN-ignoring min instruction, so `min` is a
+        // libm call there (the distances are never NaN).
+        let t = if t_max_x < t_max_y { t_max_x } else { t_max_y };
         if t > range {
             return;
         }
