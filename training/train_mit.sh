@@ -2,7 +2,7 @@
 # The MIT-floor experiment of docs/results.md ("Retraining on the MIT training buildings"): data
 # from the MIT training buildings plus the amrl and procedural floors, validation and choice by
 # planning cost on the MIT validation buildings: the committed university pair (its GNN an
-# ensemble of two runs). Writes to
+# ensemble of two runs trained on 6,000 MIT trials, its Local on 2,000). Writes to
 # DATA_DIR only (train_all.sh installs the result into models/). Run from the repository root:
 #   bash training/train_mit.sh [DATA_DIR]
 set -euo pipefail
@@ -12,16 +12,20 @@ cargo build --release
 cli=${LSP_GNN_CLI:-./target/release/lsp-gnn}
 
 $cli gen-data --env university --floor mit-training --seeds 0..2000 --sample 0.2 --out "$data/mit-train.jsonl.gz"
+# The GNN's extra MIT trials (seeds 2000..6000; gen-data 0..6000 would write the same lines).
+$cli gen-data --env university --floor mit-training --seeds 2000..6000 --sample 0.2 --out "$data/mit-train-more.jsonl.gz"
 $cli gen-data --env university --seeds 0..1000 --sample 0.2 --out "$data/amrl-train.jsonl.gz"
 $cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sample 0.2 --out "$data/mit-val.jsonl.gz"
-# gzip members concatenate into one valid file.
+# gzip members concatenate into one valid file. The Local keeps the 2,000 MIT trials it was
+# chosen with; the GNN gets all of them.
 cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.gz"
+cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train-gnn.jsonl.gz"
 
 # The GNN: an ensemble of two training runs, each run's cheapest of its last 4 checkpoints.
 members=()
 for seed in 0 1; do
-  python3 training/train.py --model gnn --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
-    --steps 12000 --batch 48 --width 32 --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" --out "$data/gnn-s$seed.onnx"
+  python3 training/train.py --model gnn --train "$data/train-gnn.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
+    --steps 14000 --batch 48 --width 32 --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" --out "$data/gnn-s$seed.onnx"
   python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
     --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-chosen.onnx"
   members+=("$data/gnn-s$seed-chosen.pt")
