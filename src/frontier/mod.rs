@@ -296,8 +296,6 @@ pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
     group_with(cells, width, height, &mut Vec::new())
 }
 
-/// [`group`] with the per-cell labels in `label`: all `u32::MAX` between calls (so only the
-/// frontier cells are reset, not the grid); resized when the grid size changes.
 /// Calls `visit` on the cells within Chebyshev distance `r` of `c` (itself included), row by row.
 fn for_each_within(c: usize, r: usize, width: usize, height: usize, mut visit: impl FnMut(usize)) {
     let (x, y) = (c % width, c / width);
@@ -309,6 +307,8 @@ fn for_each_within(c: usize, r: usize, width: usize, height: usize, mut visit: i
     }
 }
 
+/// [`group`] with the per-cell labels in `label`: all `u32::MAX` between calls (so only the
+/// frontier cells are reset, not the grid); resized when the grid size changes.
 fn group_with(
     cells: &[usize],
     width: usize,
