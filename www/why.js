@@ -23,6 +23,8 @@ function reasonText(e, others) {
       return `It was the target last step and that step revealed nothing new, so the robot keeps it (expected cost ${cells(e.expectedCost)} cells); ${elsewhere}.`;
     case 'kept-within-margin':
       return `It was the target last step; switching would save no more than the ${e.switchMargin.toFixed(1)}-cell margin (expected cost ${cells(e.expectedCost)} cells); ${elsewhere}.`;
+    case 'optimistic-within-margin':
+      return `Optimistic's route to the goal leaves known space through it, and its best order costs no more than ${Math.round(e.optimisticMargin * 100)}% above the cheapest (expected cost ${cells(e.expectedCost)} cells), so the robot keeps to that way; ${elsewhere}.`;
     default:
       return 'No order of the subgoals has a finite cost (they are cut off from each other): it heads for the nearest.';
   }

@@ -339,6 +339,10 @@ struct ModelArgs {
     /// optimistic distance).
     #[arg(long, value_name = "K,T")]
     gnn_fallback: Option<String>,
+    /// How much more expected cost, as a fraction of the cheapest order's, the learned planners
+    /// accept to keep to the subgoal Optimistic's route leaves through (default 0.15; 0: off).
+    #[arg(long, value_name = "FRACTION")]
+    optimistic_margin: Option<f64>,
 }
 
 impl ModelArgs {
@@ -365,7 +369,13 @@ impl ModelArgs {
                 _ => bail!("--{flag} {text}: expected two numbers A,B"),
             }
         };
+        if let Some(m) = self.optimistic_margin {
+            if !(m.is_finite() && m >= 0.0) {
+                bail!("--optimistic-margin {m}: expected a finite fraction, 0 or more");
+            }
+        }
         Ok(Models {
+            optimistic_margin: self.optimistic_margin,
             gnn: read(&self.gnn_model)?,
             local: read(&self.local_model)?,
             gnn_platt: platt(&self.gnn_platt, "gnn-platt")?,

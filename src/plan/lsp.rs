@@ -6,7 +6,10 @@
 //! unless nothing else is left), compute subgoal-to-subgoal distances through known space, find
 //! the order of least expected cost (exact branch and bound) and drive towards its first subgoal.
 //! It keeps the previous step's subgoal when the last step revealed nothing, and otherwise unless
-//! another saves more than two steps of expected cost.
+//! another saves more than two steps of expected cost. The learned planners also keep to the
+//! subgoal Optimistic's route to the goal leaves known space through unless another order saves
+//! more than a margin (a fraction of the expected cost); heading for that subgoal, the robot
+//! drives Optimistic's route, which crosses the frontier where the way on is shortest.
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
 
@@ -21,12 +24,17 @@ use crate::estimate::{
 };
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
+use crate::grid::incremental::IncrementalField;
 use crate::grid::inflate::Inflation;
 use crate::sim::SimConfig;
 use crate::timing::{Stage, StageTimes, Stopwatch};
 
 /// Default number of subgoals the ordering search considers.
 pub const DEFAULT_MAX_SUBGOALS: usize = 8;
+/// The learned planners' optimistic margin: keeping to the subgoal Optimistic's route leaves
+/// through may cost up to this fraction more expected cost than the cheapest order (chosen on
+/// validation seeds, `docs/results.md`).
+pub const DEFAULT_OPTIMISTIC_MARGIN: f64 = 0.15;
 /// `ps` given to subgoals when every estimate is 0, so the robot still explores the cheapest.
 const FLOOR_PS: f32 = 1e-3;
 
@@ -108,9 +116,11 @@ pub struct LspPlanner {
     scratch: DistanceMapper,
     route_mapper: DistanceMapper,
     route_field: Option<RouteField>,
+    goal_field: IncrementalField,
     view: Vec<SubgoalView>,
     previous_target: Option<u32>,
     switch_margin: f64,
+    optimistic_margin: f64,
     times: StageTimes,
     last_estimate_error: Option<String>,
     last_choice: Option<LastChoice>,
@@ -147,9 +157,11 @@ impl LspPlanner {
             scratch: DistanceMapper::new(),
             route_mapper: DistanceMapper::new(),
             route_field: None,
+            goal_field: IncrementalField::new(),
             view: Vec::new(),
             previous_target: None,
             switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
+            optimistic_margin: 0.0,
             times: StageTimes::default(),
             last_estimate_error: None,
             last_choice: None,
@@ -160,6 +172,13 @@ impl LspPlanner {
     /// Sets how many subgoals the ordering search considers (at least 1).
     pub fn with_max_subgoals(mut self, n: usize) -> Self {
         self.max_subgoals = n.max(1);
+        self
+    }
+
+    /// Sets how much more expected cost (a fraction of the cheapest order's) the robot accepts
+    /// to keep to the subgoal Optimistic's route leaves through (0: none; negative is 0).
+    pub fn with_optimistic_margin(mut self, fraction: f64) -> Self {
+        self.optimistic_margin = fraction.max(0.0);
         self
     }
 
@@ -214,6 +233,7 @@ impl Planner for LspPlanner {
             expected_cost: expected_cost(&last.problem, &last.order),
             reason: last.reason,
             switch_margin: self.switch_margin,
+            optimistic_margin: self.optimistic_margin,
             alternatives,
         })
     }
@@ -252,7 +272,12 @@ impl Planner for LspPlanner {
         self.times
             .add(Stage::Inference, clock.lap() - estimated.total());
 
-        let chosen = self.choose(&subgoals, &properties);
+        let optimistic = self.optimistic_exit(observation, robot, &subgoals);
+        self.times.add(Stage::Motion, clock.lap());
+        let chosen = self.choose(&subgoals, &properties, optimistic.as_ref().map(|o| o.0));
+        let optimistic_first = optimistic
+            .as_ref()
+            .and_then(|(k, _)| chosen.iter().position(|c| c == k));
         let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
         let robot_in_mask = self.fill_target_mask(&targets, robot);
         let robot_distances: Vec<u32> =
@@ -265,7 +290,8 @@ impl Planner for LspPlanner {
             between: self.distances_between(&targets, &robot_distances, robot_in_mask),
             properties: hopeful(chosen.iter().map(|&i| properties[i]).collect()),
         };
-        let (order, reason) = self.order(&problem, &subgoals, &chosen, observation);
+        let (order, reason) =
+            self.order(&problem, &subgoals, &chosen, observation, optimistic_first);
         self.previous_target = Some(subgoals[chosen[order[0]]].id);
         self.show(&subgoals, &properties, &chosen, &order);
         clock.lap_into(&mut self.times, Stage::Ordering);
@@ -277,6 +303,13 @@ impl Planner for LspPlanner {
             reason,
         });
 
+        // Heading for the subgoal Optimistic's route leaves through, it drives that route: the
+        // same frontier, crossed where the way to the goal is shortest.
+        if let Some((k, path)) = optimistic {
+            if chosen[order[0]] == k {
+                return Ok(Plan { path });
+            }
+        }
         self.route_towards(observation, &targets, order[0], robot, robot_in_mask)
     }
 }
@@ -346,6 +379,39 @@ impl LspPlanner {
         )
     }
 
+    /// Optimistic's route to the goal (unknown space assumed free, its field kept between steps
+    /// as Optimistic keeps it) and the subgoal whose frontier it leaves known space through;
+    /// `None` when there is no such route.
+    fn optimistic_exit(
+        &mut self,
+        observation: &Observation,
+        robot: usize,
+        subgoals: &[Subgoal],
+    ) -> Option<(usize, Vec<usize>)> {
+        let partial = &observation.partial.grid;
+        let (inflation, goal_cell) = (&self.inflation, self.goal_cell);
+        let field = self.goal_field.field_over(
+            self.width,
+            self.height,
+            inflation.blocked(),
+            |i, &blocked| !blocked || i == goal_cell,
+            goal_cell,
+        );
+        let path = route(
+            field,
+            self.width,
+            self.height,
+            |i| !inflation.is_blocked(i) || i == goal_cell,
+            |i| partial[i] == Cell::Wall,
+            robot,
+            self.radius,
+            &mut self.scratch,
+        )?;
+        let exit = path.iter().find(|&&c| !partial[c].is_free())?;
+        let k = subgoals.iter().position(|s| s.cells.contains(exit))?;
+        Some((k, path))
+    }
+
     /// The subgoals (grouped frontier cells) with their distances from the robot; an error when
     /// there is none: nothing left to explore and the goal not reached.
     fn find_subgoals(
@@ -405,8 +471,15 @@ impl LspPlanner {
     }
 
     /// The subgoals the ordering search considers ([`select`]), plus the last step's subgoal if
-    /// it still exists, so that staying with it can be weighed against switching.
-    fn choose(&self, subgoals: &[Subgoal], properties: &[SubgoalProperties]) -> Vec<usize> {
+    /// it still exists, so that staying with it can be weighed against switching, and the one
+    /// Optimistic's route leaves through (`optimistic`) unless its `ps` is 0, so that following
+    /// Optimistic can be weighed too (at most `max_subgoals + 1` in all).
+    fn choose(
+        &self,
+        subgoals: &[Subgoal],
+        properties: &[SubgoalProperties],
+        optimistic: Option<usize>,
+    ) -> Vec<usize> {
         let distances: Vec<u32> = subgoals.iter().map(|s| s.robot_distance).collect();
         let mut chosen = select(&distances, properties, self.max_subgoals);
         if let Some(k) = self
@@ -419,6 +492,11 @@ impl LspPlanner {
                 if chosen.len() >= self.max_subgoals {
                     chosen.pop();
                 }
+                chosen.push(k);
+            }
+        }
+        if let Some(k) = optimistic {
+            if !chosen.contains(&k) && properties[k].ps > 0.0 {
                 chosen.push(k);
             }
         }
@@ -501,13 +579,17 @@ impl LspPlanner {
     /// otherwise the robot can swing between two subgoals forever as the nearest-two selection
     /// changes with its position), and else unless switching saves more than `switch_margin`
     /// cells of expected cost, so that small changes of the estimates or of the frontier do not
-    /// make it dither.
+    /// make it dither. Before that, the best order from the subgoal Optimistic's route leaves
+    /// through (`optimistic_first`) replaces the cheapest when it costs at most
+    /// `optimistic_margin` (a fraction) more: the estimates must promise a clear saving before
+    /// the robot leaves the way a planner without them would take.
     fn order(
         &self,
         problem: &OrderingProblem,
         subgoals: &[Subgoal],
         chosen: &[usize],
         observation: &Observation,
+        optimistic_first: Option<usize>,
     ) -> (Vec<usize>, ChoiceReason) {
         let (best_cost, mut order) = best_ordering(problem);
         let mut reason = ChoiceReason::Cheapest;
@@ -516,6 +598,13 @@ impl LspPlanner {
             order = (0..chosen.len()).collect();
             order.sort_by(|&a, &b| problem.robot_distance[a].total_cmp(&problem.robot_distance[b]));
             reason = ChoiceReason::NearestFallback;
+        }
+        if let Some(j) = optimistic_first.filter(|&j| order[0] != j) {
+            let (cost, from_j) = best_ordering_from(problem, j);
+            if !from_j.is_empty() && cost <= best_cost * (1.0 + self.optimistic_margin) {
+                order = from_j;
+                reason = ChoiceReason::OptimisticWithinMargin;
+            }
         }
         let previous = self
             .previous_target
@@ -833,7 +922,8 @@ mod tests {
             seed: 7,
             max_cost: 200.0,
         };
-        let mut planner = LspPlanner::new("lsp", &world, &config, Box::new(random));
+        let mut planner =
+            LspPlanner::new("lsp", &world, &config, Box::new(random)).with_optimistic_margin(0.2);
         let second = SubgoalProperties {
             ps: 0.25,
             rs: 3.0,
@@ -890,6 +980,9 @@ mod tests {
                     ChoiceReason::KeptWithinMargin => {
                         assert!(e.expected_cost <= best + e.switch_margin + 1e-6)
                     }
+                    ChoiceReason::OptimisticWithinMargin => assert!(
+                        e.expected_cost <= best * (1.0 + e.optimistic_margin) + 1e-6
+                    ),
                     ChoiceReason::KeptNothingNew => assert!(e.expected_cost >= best - 1e-6),
                     ChoiceReason::NearestFallback => assert!(best.is_infinite()),
                 }
@@ -904,9 +997,56 @@ mod tests {
         }
         assert!(explained >= 50, "{explained} explained steps");
         assert!(
-            reasons.contains(&ChoiceReason::Cheapest) && reasons.len() >= 2,
+            reasons.contains(&ChoiceReason::Cheapest)
+                && reasons.contains(&ChoiceReason::OptimisticWithinMargin),
             "{reasons:?}"
         );
+    }
+
+    #[test]
+    fn heading_for_optimistics_subgoal_it_drives_optimistics_route_and_else_to_the_subgoal() {
+        // Along a trial Optimistic drives, a second Optimistic planner, shown the same
+        // observations, gives the route through unknown space at each. Whenever LSP's target is the subgoal that route
+        // first leaves known space through, LSP's path must be that route; otherwise it must
+        // end at the target's cell.
+        use crate::env::EnvKind;
+        use crate::estimate::RandomEstimator;
+        use crate::plan::optimistic::OptimisticPlanner;
+        use crate::trial::Trial;
+        let world = crate::env::hallway::generate(5);
+        let config = EnvKind::ParallelHallway.sim_config();
+        let random = RandomEstimator {
+            seed: 11,
+            max_cost: 300.0,
+        };
+        let mut planner =
+            LspPlanner::new("lsp", &world, &config, Box::new(random)).with_optimistic_margin(0.1);
+        let mut optimistic = OptimisticPlanner::new(&world, &config);
+        let mut trial = Trial::new(world, crate::plan::PlannerKind::Optimistic, config).unwrap();
+        let (mut followed, mut own) = (0, 0);
+        while !trial.stats().done {
+            let observation = Observation {
+                partial: trial.partial(),
+                robot: trial.pose(),
+                goal: trial.world().goal,
+                resolution: trial.world().resolution,
+            };
+            let path = planner.plan(&observation).unwrap().path;
+            let route = optimistic.plan(&observation).unwrap().path;
+            if let Some(target) = planner.view.iter().find(|v| v.order == Some(0)) {
+                let partial = &observation.partial.grid;
+                let exit = route.iter().find(|&&c| !partial[c].is_free()).unwrap();
+                if target.subgoal.cells.contains(exit) {
+                    assert_eq!(path, route, "Optimistic's route through its subgoal");
+                    followed += 1;
+                } else {
+                    assert_eq!(path.last(), Some(&target.subgoal.cell), "to the target");
+                    own += 1;
+                }
+            }
+            trial.step();
+        }
+        assert!(followed >= 10 && own >= 10, "{followed} and {own} steps");
     }
 
     #[test]

@@ -36,6 +36,9 @@ pub struct Models {
     /// LSP-GNN's fallback toward Optimistic where its ensemble disagrees
     /// ([`LearnedEstimator::with_fallback`]; none: off).
     pub gnn_fallback: Option<[f32; 2]>,
+    /// The learned planners' optimistic margin ([`lsp::LspPlanner::with_optimistic_margin`];
+    /// none: [`lsp::DEFAULT_OPTIMISTIC_MARGIN`]).
+    pub optimistic_margin: Option<f64>,
 }
 
 impl Models {
@@ -136,6 +139,9 @@ pub enum ChoiceReason {
     KeptNothingNew,
     /// Last step's target, kept because switching would save no more than the switch margin.
     KeptWithinMargin,
+    /// The subgoal Optimistic's route leaves through: its best order costs no more than the
+    /// optimistic margin above the cheapest.
+    OptimisticWithinMargin,
     /// No order has a finite cost (subgoals cut off from each other): the nearest first.
     NearestFallback,
 }
@@ -162,6 +168,9 @@ pub struct Explanation {
     pub reason: ChoiceReason,
     /// How much expected cost a switch must save, cells.
     pub switch_margin: f64,
+    /// How much more expected cost (a fraction of the cheapest) keeping to Optimistic's way may
+    /// cost.
+    pub optimistic_margin: f64,
     /// For every searched subgoal, the best order that starts with it, cheapest first.
     pub alternatives: Vec<Alternative>,
 }
@@ -308,12 +317,13 @@ impl PlannerKind {
                     .with_fallback(k, t)
                     .map_err(|e| format!("{}: {e}", self.name()))?;
             }
-            Ok(Box::new(lsp::LspPlanner::new(
-                self.name(),
-                world,
-                config,
-                Box::new(estimator),
-            )))
+            let margin = models
+                .optimistic_margin
+                .unwrap_or(lsp::DEFAULT_OPTIMISTIC_MARGIN);
+            Ok(Box::new(
+                lsp::LspPlanner::new(self.name(), world, config, Box::new(estimator))
+                    .with_optimistic_margin(margin),
+            ))
         };
         Ok(match self {
             PlannerKind::Known => Box::new(known::KnownPlanner::new(world, config)),

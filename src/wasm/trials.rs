@@ -94,6 +94,7 @@ struct ExplanationView {
     expected_cost: Option<f64>,
     reason: crate::plan::ChoiceReason,
     switch_margin: f64,
+    optimistic_margin: f64,
     alternatives: Vec<AlternativeView>,
 }
 
@@ -116,6 +117,7 @@ impl From<crate::plan::Explanation> for ExplanationView {
             expected_cost: finite(e.expected_cost),
             reason: e.reason,
             switch_margin: e.switch_margin,
+            optimistic_margin: e.optimistic_margin,
             alternatives: e
                 .alternatives
                 .into_iter()
@@ -520,9 +522,10 @@ impl Session {
 
     /// Why the planner chose its current target, for the LSP planners (null for the others
     /// and on steps without subgoals): `{ order, expectedCost, reason, switchMargin,
-    /// alternatives: [{ first, expectedCost, order }] }` — subgoal ids, expected costs by paper
-    /// Eq. 2 in cells (`null` when infinite), `reason` one of "cheapest", "kept-nothing-new",
-    /// "kept-within-margin", "nearest-fallback"; alternatives cheapest first, one per searched
+    /// optimisticMargin, alternatives: [{ first, expectedCost, order }] }` — subgoal ids,
+    /// expected costs by paper Eq. 2 in cells (`null` when infinite), `reason` one of
+    /// "cheapest", "kept-nothing-new", "kept-within-margin", "optimistic-within-margin",
+    /// "nearest-fallback"; alternatives cheapest first, one per searched
     /// subgoal (the best order starting there).
     pub fn explanation(&self) -> Result<JsValue, JsError> {
         match self.trial.explanation() {
