@@ -340,7 +340,8 @@ struct ModelArgs {
     #[arg(long, value_name = "K,T")]
     gnn_fallback: Option<String>,
     /// How much more expected cost, as a fraction of the cheapest order's, the learned planners
-    /// accept to keep to the subgoal Optimistic's route leaves through (default 0.15; 0: off).
+    /// accept to keep to the subgoal Optimistic's route leaves through (default: the
+    /// environment's, 0.15 or 0, see models/README.md; 0: off).
     #[arg(long, value_name = "FRACTION")]
     optimistic_margin: Option<f64>,
 }

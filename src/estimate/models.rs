@@ -15,6 +15,17 @@ static UNIVERSITY_GNN: &[u8] = include_bytes!("../../models/university-gnn.onnx"
 static UNIVERSITY_LOCAL: &[u8] = include_bytes!("../../models/university-local.onnx");
 static RANDOM_GNN: &[u8] = include_bytes!("../../models/random-gnn.onnx");
 
+/// The optimistic margin of `env`'s learned planner of `kind`
+/// ([`crate::plan::lsp::LspPlanner::with_optimistic_margin`]): 0.15 where it planned cheaper on
+/// both validation sets than 0, else 0 (docs/results.md, 2026-12-21); 0 without an environment.
+pub fn optimistic_margin(env: Option<EnvKind>, kind: ModelKind) -> f64 {
+    match (env, kind) {
+        (Some(EnvKind::ParallelHallway | EnvKind::Random), _) => 0.15,
+        (Some(EnvKind::University), ModelKind::Local) => 0.15,
+        _ => 0.0,
+    }
+}
+
 /// The embedded model of `kind` trained for `env`.
 pub fn embedded(env: EnvKind, kind: ModelKind) -> Option<&'static [u8]> {
     Some(match (env, kind) {

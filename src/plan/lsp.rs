@@ -6,9 +6,10 @@
 //! unless nothing else is left), compute subgoal-to-subgoal distances through known space, find
 //! the order of least expected cost (exact branch and bound) and drive towards its first subgoal.
 //! It keeps the previous step's subgoal when the last step revealed nothing, and otherwise unless
-//! another saves more than two steps of expected cost. The learned planners also keep to the
+//! another saves more than two steps of expected cost. A learned planner may also keep to the
 //! subgoal Optimistic's route to the goal leaves known space through unless another order saves
-//! more than a margin (a fraction of the expected cost); heading for that subgoal, the robot
+//! more than a margin (a fraction of the expected cost; per environment and model, 0 for some);
+//! heading for that subgoal, the robot
 //! drives Optimistic's route, which crosses the frontier where the way on is shortest.
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
@@ -31,10 +32,6 @@ use crate::timing::{Stage, StageTimes, Stopwatch};
 
 /// Default number of subgoals the ordering search considers.
 pub const DEFAULT_MAX_SUBGOALS: usize = 8;
-/// The learned planners' optimistic margin: keeping to the subgoal Optimistic's route leaves
-/// through may cost up to this fraction more expected cost than the cheapest order (chosen on
-/// validation seeds, `docs/results.md`).
-pub const DEFAULT_OPTIMISTIC_MARGIN: f64 = 0.15;
 /// `ps` given to subgoals when every estimate is 0, so the robot still explores the cheapest.
 const FLOOR_PS: f32 = 1e-3;
 
@@ -980,9 +977,9 @@ mod tests {
                     ChoiceReason::KeptWithinMargin => {
                         assert!(e.expected_cost <= best + e.switch_margin + 1e-6)
                     }
-                    ChoiceReason::OptimisticWithinMargin => assert!(
-                        e.expected_cost <= best * (1.0 + e.optimistic_margin) + 1e-6
-                    ),
+                    ChoiceReason::OptimisticWithinMargin => {
+                        assert!(e.expected_cost <= best * (1.0 + e.optimistic_margin) + 1e-6)
+                    }
                     ChoiceReason::KeptNothingNew => assert!(e.expected_cost >= best - 1e-6),
                     ChoiceReason::NearestFallback => assert!(best.is_infinite()),
                 }

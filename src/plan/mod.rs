@@ -37,7 +37,7 @@ pub struct Models {
     /// ([`LearnedEstimator::with_fallback`]; none: off).
     pub gnn_fallback: Option<[f32; 2]>,
     /// The learned planners' optimistic margin ([`lsp::LspPlanner::with_optimistic_margin`];
-    /// none: [`lsp::DEFAULT_OPTIMISTIC_MARGIN`]).
+    /// none: the environment's, [`crate::estimate::models::optimistic_margin`]).
     pub optimistic_margin: Option<f64>,
 }
 
@@ -319,7 +319,7 @@ impl PlannerKind {
             }
             let margin = models
                 .optimistic_margin
-                .unwrap_or(lsp::DEFAULT_OPTIMISTIC_MARGIN);
+                .unwrap_or_else(|| crate::estimate::models::optimistic_margin(env, kind));
             Ok(Box::new(
                 lsp::LspPlanner::new(self.name(), world, config, Box::new(estimator))
                     .with_optimistic_margin(margin),
