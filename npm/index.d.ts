@@ -206,12 +206,7 @@ export interface Explanation {
   order: number[];
   /** Eq. 2 for that order, cells; null when infinite. */
   expectedCost: number | null;
-  reason:
-    | 'cheapest'
-    | 'kept-nothing-new'
-    | 'kept-within-margin'
-    | 'optimistic-within-margin'
-    | 'nearest-fallback';
+  reason: 'cheapest' | 'kept-nothing-new' | 'kept-within-margin' | 'optimistic-within-margin' | 'nearest-fallback';
   /** How much expected cost a switch of target must save, cells. */
   switchMargin: number;
   /** How much more expected cost (a fraction of the cheapest) keeping to Optimistic's way may cost. */
