@@ -341,7 +341,7 @@ struct ModelArgs {
     gnn_fallback: Option<String>,
     /// How much more expected cost, as a fraction of the cheapest order's, the learned planners
     /// accept to keep to the subgoal Optimistic's route leaves through (default: the
-    /// environment's, 0.15 or 0, see models/README.md; 0: off).
+    /// environment's, 0 to 0.5, see models/README.md; 0: off).
     #[arg(long, value_name = "FRACTION")]
     optimistic_margin: Option<f64>,
 }

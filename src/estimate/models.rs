@@ -16,12 +16,14 @@ static UNIVERSITY_LOCAL: &[u8] = include_bytes!("../../models/university-local.o
 static RANDOM_GNN: &[u8] = include_bytes!("../../models/random-gnn.onnx");
 
 /// The optimistic margin of `env`'s learned planner of `kind`
-/// ([`crate::plan::lsp::LspPlanner::with_optimistic_margin`]): 0.15 where it planned cheaper on
-/// both validation sets than 0, else 0 (docs/results.md, 2026-12-21); 0 without an environment.
+/// ([`crate::plan::lsp::LspPlanner::with_optimistic_margin`]), chosen by planning cost on
+/// validation seeds (docs/results.md, 2026-12-21); 0 without an environment. The wider the margin, the nearer the planner keeps to Optimistic's way: wide
+/// where the estimates beat Optimistic by little (random maps, the hallway's Local).
 pub fn optimistic_margin(env: Option<EnvKind>, kind: ModelKind) -> f64 {
     match (env, kind) {
-        (Some(EnvKind::ParallelHallway | EnvKind::Random), _) => 0.15,
-        (Some(EnvKind::University), ModelKind::Local) => 0.15,
+        (Some(EnvKind::Random), _) | (Some(EnvKind::ParallelHallway), ModelKind::Local) => 0.5,
+        (Some(EnvKind::ParallelHallway), ModelKind::Gnn)
+        | (Some(EnvKind::University), ModelKind::Local) => 0.15,
         _ => 0.0,
     }
 }
