@@ -194,6 +194,33 @@ impl IncrementalField {
         )
     }
 
+    /// [`field`](Self::field) when the caller knows what changed: since the last call, only the
+    /// cells in `closed` may have become impassable, and none became passable. Then no cell is
+    /// compared; otherwise (the first call, another grid or source) it searches afresh through
+    /// `passable`. The same field as [`field`](Self::field) whenever that promise holds.
+    pub fn field_closing(
+        &mut self,
+        width: usize,
+        height: usize,
+        passable: impl Fn(usize) -> bool,
+        source: usize,
+        closed: &[usize],
+    ) -> &[u32] {
+        let n = width * height;
+        let same_search = (width, height, source) == (self.width, self.height, self.source)
+            && self.distance.len() == n;
+        let mut now_closed = Vec::new();
+        if same_search {
+            for &c in closed {
+                if c < n && self.passable[c] && !passable(c) {
+                    self.passable[c] = false;
+                    now_closed.push(c);
+                }
+            }
+        }
+        self.finish(width, height, passable, source, same_search, &now_closed)
+    }
+
     /// [`field`](Self::field) for passability read from one value per cell, `passable(index,
     /// value)`: the same field, with the comparison against the last call's passability running
     /// over contiguous blocks of `cells` (which the compiler vectorises). Cells beyond `cells`
@@ -427,6 +454,34 @@ mod tests {
                     .distance_field(w, h, |i| !walls[i], &[source])
                     .to_vec();
                 assert_eq!(kept.field(w, h, |i| !walls[i], source), &expected[..]);
+            }
+        }
+    }
+
+    /// `field_closing` is `field` when told every cell that closed (and some twice or already
+    /// closed).
+    #[test]
+    fn field_closing_gives_what_field_gives_when_told_every_closed_cell() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..40 {
+            let (w, h) = (rng.random_range(1..40), rng.random_range(1..40));
+            let mut walls: Vec<bool> = (0..w * h).map(|_| rng.random_bool(0.15)).collect();
+            let source = rng.random_range(0..w * h);
+            let (mut told, mut scanned) = (IncrementalField::new(), IncrementalField::new());
+            for _ in 0..12 {
+                // New walls only, a few of them listed twice or already walls.
+                let mut closed = Vec::new();
+                for _ in 0..rng.random_range(0..8) {
+                    let cell = rng.random_range(0..w * h);
+                    walls[cell] = true;
+                    closed.push(cell);
+                    if rng.random_bool(0.2) {
+                        closed.push(cell);
+                    }
+                }
+                let expected = scanned.field(w, h, |i| !walls[i], source).to_vec();
+                let got = told.field_closing(w, h, |i| !walls[i], source, &closed);
+                assert_eq!(got, &expected[..], "{w} × {h}");
             }
         }
     }

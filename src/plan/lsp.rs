@@ -114,6 +114,8 @@ pub struct LspPlanner {
     route_mapper: DistanceMapper,
     route_field: Option<RouteField>,
     goal_field: IncrementalField,
+    /// Cells the inflation blocked since the goal field was last brought up to date.
+    newly_blocked: Vec<usize>,
     view: Vec<SubgoalView>,
     previous_target: Option<u32>,
     switch_margin: f64,
@@ -155,6 +157,7 @@ impl LspPlanner {
             route_mapper: DistanceMapper::new(),
             route_field: None,
             goal_field: IncrementalField::new(),
+            newly_blocked: Vec::new(),
             view: Vec::new(),
             previous_target: None,
             switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
@@ -331,11 +334,12 @@ impl LspPlanner {
                 .collect();
             changed = true;
         } else {
-            let known = &mut self.known;
+            let (known, newly_blocked) = (&mut self.known, &mut self.newly_blocked);
             for cell in partial.revealed_walls() {
                 self.inflation.add_obstacle_reporting(cell, |b| {
                     changed |= known[b];
                     known[b] = false;
+                    newly_blocked.push(b);
                 });
             }
             for &cell in &partial.newly_revealed {
@@ -387,18 +391,22 @@ impl LspPlanner {
     ) -> Option<(usize, Vec<usize>)> {
         let partial = &observation.partial.grid;
         let (inflation, goal_cell) = (&self.inflation, self.goal_cell);
-        let field = self.goal_field.field_over(
+        let passable = |i: usize| !inflation.is_blocked(i) || i == goal_cell;
+        // Inflation only grows, and `observe` lists the cells it blocks: the field is repaired
+        // around them without comparing the whole grid.
+        let field = self.goal_field.field_closing(
             self.width,
             self.height,
-            inflation.blocked(),
-            |i, &blocked| !blocked || i == goal_cell,
+            passable,
             goal_cell,
+            &self.newly_blocked,
         );
+        self.newly_blocked.clear();
         let path = route(
             field,
             self.width,
             self.height,
-            |i| !inflation.is_blocked(i) || i == goal_cell,
+            passable,
             |i| partial[i] == Cell::Wall,
             robot,
             self.radius,
