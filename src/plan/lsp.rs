@@ -9,8 +9,8 @@
 //! another saves more than two steps of expected cost. A learned planner may also keep to the
 //! subgoal Optimistic's route to the goal leaves known space through unless another order saves
 //! more than a margin (a fraction of the expected cost; per environment and model, 0 for some);
-//! heading for that subgoal, the robot
-//! drives Optimistic's route, which crosses the frontier where the way on is shortest.
+//! heading for that subgoal, the robot drives Optimistic's route, which crosses the frontier
+//! where the way on is shortest.
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
 
@@ -1011,9 +1011,9 @@ mod tests {
     #[test]
     fn heading_for_optimistics_subgoal_it_drives_optimistics_route_and_else_to_the_subgoal() {
         // Along a trial Optimistic drives, a second Optimistic planner, shown the same
-        // observations, gives the route through unknown space at each. Whenever LSP's target is the subgoal that route
-        // first leaves known space through, LSP's path must be that route; otherwise it must
-        // end at the target's cell.
+        // observations, gives the route through unknown space at each. Whenever LSP's target
+        // is the subgoal that route first leaves known space through, LSP's path must be that
+        // route; otherwise it must end at the target's cell.
         use crate::env::EnvKind;
         use crate::estimate::RandomEstimator;
         use crate::plan::optimistic::OptimisticPlanner;
