@@ -912,23 +912,45 @@ mod tests {
         best
     }
 
+    /// LSP with random estimates (`estimator_seed`, costs up to `max_cost`) and optimistic
+    /// `margin` beside a trial Optimistic drives on hallway `world_seed`.
+    fn random_lsp_beside_optimistic(
+        world_seed: u64,
+        estimator_seed: u64,
+        max_cost: f32,
+        margin: f64,
+    ) -> (LspPlanner, crate::trial::Trial) {
+        let world = crate::env::hallway::generate(world_seed);
+        let config = crate::env::EnvKind::ParallelHallway.sim_config();
+        let random = crate::estimate::RandomEstimator {
+            seed: estimator_seed,
+            max_cost,
+        };
+        let planner = LspPlanner::new("lsp", &world, &config, Box::new(random))
+            .with_optimistic_margin(margin);
+        let trial =
+            crate::trial::Trial::new(world, crate::plan::PlannerKind::Optimistic, config).unwrap();
+        (planner, trial)
+    }
+
+    /// What the trial's robot sees now.
+    fn observation_of(trial: &crate::trial::Trial) -> Observation<'_> {
+        Observation {
+            partial: trial.partial(),
+            robot: trial.pose(),
+            goal: trial.world().goal,
+            resolution: trial.world().resolution,
+        }
+    }
+
     #[test]
     fn the_explanation_gives_every_first_choice_its_true_best_cost_along_a_trial() {
         // Random estimates make the orders non-trivial; the planner plans on the observations of
         // a trial that Optimistic drives. Each alternative's cost must be the brute-force best
         // over the orders that start there, the chosen order's cost Eq. 2 of that order, and the
         // reason must agree with the numbers.
-        use crate::env::EnvKind;
-        use crate::estimate::{ConstantEstimator, RandomEstimator};
-        use crate::trial::Trial;
-        let world = crate::env::hallway::generate(3);
-        let config = EnvKind::ParallelHallway.sim_config();
-        let random = RandomEstimator {
-            seed: 7,
-            max_cost: 200.0,
-        };
-        let mut planner =
-            LspPlanner::new("lsp", &world, &config, Box::new(random)).with_optimistic_margin(0.2);
+        use crate::estimate::ConstantEstimator;
+        let (mut planner, mut trial) = random_lsp_beside_optimistic(3, 7, 200.0, 0.2);
         let second = SubgoalProperties {
             ps: 0.25,
             rs: 3.0,
@@ -937,16 +959,9 @@ mod tests {
         planner
             .set_second_opinion(Box::new(ConstantEstimator(second)))
             .unwrap();
-        let mut trial = Trial::new(world, crate::plan::PlannerKind::Optimistic, config).unwrap();
         let (mut explained, mut reasons) = (0, std::collections::HashSet::new());
         while !trial.stats().done {
-            let observation = Observation {
-                partial: trial.partial(),
-                robot: trial.pose(),
-                goal: trial.world().goal,
-                resolution: trial.world().resolution,
-            };
-            planner.plan(&observation).unwrap();
+            planner.plan(&observation_of(&trial)).unwrap();
             if let Some(e) = planner.explanation() {
                 let last = planner.last_choice.as_ref().unwrap();
                 let n = last.problem.len();
@@ -1014,28 +1029,13 @@ mod tests {
         // observations, gives the route through unknown space at each. Whenever LSP's target
         // is the subgoal that route first leaves known space through, LSP's path must be that
         // route; otherwise it must end at the target's cell.
-        use crate::env::EnvKind;
-        use crate::estimate::RandomEstimator;
-        use crate::plan::optimistic::OptimisticPlanner;
-        use crate::trial::Trial;
-        let world = crate::env::hallway::generate(5);
-        let config = EnvKind::ParallelHallway.sim_config();
-        let random = RandomEstimator {
-            seed: 11,
-            max_cost: 300.0,
-        };
-        let mut planner =
-            LspPlanner::new("lsp", &world, &config, Box::new(random)).with_optimistic_margin(0.1);
-        let mut optimistic = OptimisticPlanner::new(&world, &config);
-        let mut trial = Trial::new(world, crate::plan::PlannerKind::Optimistic, config).unwrap();
+        let (mut planner, mut trial) = random_lsp_beside_optimistic(5, 11, 300.0, 0.1);
+        let config = crate::env::EnvKind::ParallelHallway.sim_config();
+        let mut optimistic =
+            crate::plan::optimistic::OptimisticPlanner::new(trial.world(), &config);
         let (mut followed, mut own) = (0, 0);
         while !trial.stats().done {
-            let observation = Observation {
-                partial: trial.partial(),
-                robot: trial.pose(),
-                goal: trial.world().goal,
-                resolution: trial.world().resolution,
-            };
+            let observation = observation_of(&trial);
             let path = planner.plan(&observation).unwrap().path;
             let route = optimistic.plan(&observation).unwrap().path;
             if let Some(target) = planner.view.iter().find(|v| v.order == Some(0)) {
