@@ -14,6 +14,7 @@
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
 
+use super::optimistic::OptimisticRoute;
 use super::ordering::{best_ordering, best_ordering_from, expected_cost, OrderingProblem};
 use super::route::route;
 use super::{
@@ -25,7 +26,6 @@ use crate::estimate::{
 };
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
-use crate::grid::incremental::IncrementalField;
 use crate::grid::inflate::Inflation;
 use crate::sim::SimConfig;
 use crate::timing::{Stage, StageTimes, Stopwatch};
@@ -113,9 +113,7 @@ pub struct LspPlanner {
     scratch: DistanceMapper,
     route_mapper: DistanceMapper,
     route_field: Option<RouteField>,
-    goal_field: IncrementalField,
-    /// Cells the inflation blocked since the goal field was last brought up to date.
-    newly_blocked: Vec<usize>,
+    optimistic: OptimisticRoute,
     view: Vec<SubgoalView>,
     previous_target: Option<u32>,
     switch_margin: f64,
@@ -156,8 +154,7 @@ impl LspPlanner {
             scratch: DistanceMapper::new(),
             route_mapper: DistanceMapper::new(),
             route_field: None,
-            goal_field: IncrementalField::new(),
-            newly_blocked: Vec::new(),
+            optimistic: OptimisticRoute::new(),
             view: Vec::new(),
             previous_target: None,
             switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
@@ -334,12 +331,12 @@ impl LspPlanner {
                 .collect();
             changed = true;
         } else {
-            let (known, newly_blocked) = (&mut self.known, &mut self.newly_blocked);
+            let (known, optimistic) = (&mut self.known, &mut self.optimistic);
             for cell in partial.revealed_walls() {
                 self.inflation.add_obstacle_reporting(cell, |b| {
                     changed |= known[b];
                     known[b] = false;
-                    newly_blocked.push(b);
+                    optimistic.note_blocked(b);
                 });
             }
             for &cell in &partial.newly_revealed {
@@ -390,23 +387,11 @@ impl LspPlanner {
         subgoals: &[Subgoal],
     ) -> Option<(usize, Vec<usize>)> {
         let partial = &observation.partial.grid;
-        let (inflation, goal_cell) = (&self.inflation, self.goal_cell);
-        let passable = |i: usize| !inflation.is_blocked(i) || i == goal_cell;
-        // Inflation only grows, and `observe` lists the cells it blocks: the field is repaired
-        // around them without comparing the whole grid.
-        let field = self.goal_field.field_closing(
+        let path = self.optimistic.route(
+            &self.inflation,
+            self.goal_cell,
             self.width,
             self.height,
-            passable,
-            goal_cell,
-            &self.newly_blocked,
-        );
-        self.newly_blocked.clear();
-        let path = route(
-            field,
-            self.width,
-            self.height,
-            passable,
             |i| partial[i] == Cell::Wall,
             robot,
             self.radius,

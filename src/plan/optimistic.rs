@@ -9,6 +9,61 @@ use crate::grid::incremental::IncrementalField;
 use crate::grid::inflate::Inflation;
 use crate::sim::SimConfig;
 
+/// Optimistic's route to the goal through every cell the inflated walls leave open, unknown
+/// space included: the goal field is kept between steps and repaired around the cells the
+/// inflation newly blocks (walls are only ever added to a partial map, so inflation only grows).
+#[derive(Debug, Default)]
+pub struct OptimisticRoute {
+    goal_field: IncrementalField,
+    newly_blocked: Vec<usize>,
+}
+
+impl OptimisticRoute {
+    /// No field yet: the first route searches afresh.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Walls `cells` join `inflation`; the cells that blocks are noted for the next repair.
+    pub fn add_walls(&mut self, inflation: &mut Inflation, cells: impl IntoIterator<Item = usize>) {
+        for cell in cells {
+            inflation.add_obstacle_reporting(cell, |b| self.newly_blocked.push(b));
+        }
+    }
+
+    /// Notes that the inflation blocked `cell` (for callers that add walls themselves).
+    pub fn note_blocked(&mut self, cell: usize) {
+        self.newly_blocked.push(cell);
+    }
+
+    /// The route from `robot` to `goal_cell` (the goal itself always passable); `is_wall` marks
+    /// true obstacles, for escaping an inflated zone within `radius` cells. Every cell the
+    /// inflation blocked since the last call must have been noted.
+    #[allow(clippy::too_many_arguments)] // the grid's shape, the masks and the scratch space, as `route`
+    pub fn route(
+        &mut self,
+        inflation: &Inflation,
+        goal_cell: usize,
+        width: usize,
+        height: usize,
+        is_wall: impl Fn(usize) -> bool,
+        robot: usize,
+        radius: f32,
+        scratch: &mut DistanceMapper,
+    ) -> Option<Vec<usize>> {
+        let passable = |i: usize| !inflation.is_blocked(i) || i == goal_cell;
+        // The descent from the robot reads only cells nearer than it, so the path is the one a
+        // search stopped at the robot's cell gives.
+        let field =
+            self.goal_field
+                .field_closing(width, height, passable, goal_cell, &self.newly_blocked);
+        self.newly_blocked.clear();
+        route(
+            field, width, height, passable, is_wall, robot, radius, scratch,
+        )
+    }
+}
+
 /// Shortest path through known-free and unknown space, replanned every step.
 pub struct OptimisticPlanner {
     width: usize,
@@ -16,7 +71,7 @@ pub struct OptimisticPlanner {
     radius: f32,
     inflation: Inflation,
     goal_cell: usize,
-    goal_field: IncrementalField,
+    way: OptimisticRoute,
     scratch: DistanceMapper,
 }
 
@@ -31,7 +86,7 @@ impl OptimisticPlanner {
             radius,
             inflation: Inflation::new(width, height, radius),
             goal_cell: world.grid.index_of_point(world.goal).unwrap_or(0),
-            goal_field: IncrementalField::new(),
+            way: OptimisticRoute::new(),
             scratch: DistanceMapper::new(),
         }
     }
@@ -46,37 +101,24 @@ impl Planner for OptimisticPlanner {
         let partial = &observation.partial.grid;
         let p = observation.robot.position;
         let robot = observation.robot_cell()?;
-        // Walls are only ever added to a partial map, so inflation can grow incrementally.
-        for cell in observation.partial.revealed_walls() {
-            self.inflation.add_obstacle(cell);
-        }
-        let (inflation, goal_cell) = (&self.inflation, self.goal_cell);
-        let passable = |i: usize| !inflation.is_blocked(i) || i == goal_cell;
-        // The whole field, kept between steps and repaired where new walls cut paths (inflation
-        // only grows). The descent from the robot reads only cells nearer than it, so the path
-        // is the one a search stopped at the robot's cell gives.
-        let field = self.goal_field.field_over(
-            self.width,
-            self.height,
-            inflation.blocked(),
-            |i, &blocked| !blocked || i == goal_cell,
-            goal_cell,
-        );
-        route(
-            field,
-            self.width,
-            self.height,
-            passable,
-            |i| partial[i] == Cell::Wall,
-            robot,
-            self.radius,
-            &mut self.scratch,
-        )
-        .map(|path| Plan { path })
-        .ok_or(PlanError::NoPath {
-            planner: "optimistic",
-            x: p.x,
-            y: p.y,
-        })
+        self.way
+            .add_walls(&mut self.inflation, observation.partial.revealed_walls());
+        self.way
+            .route(
+                &self.inflation,
+                self.goal_cell,
+                self.width,
+                self.height,
+                |i| partial[i] == Cell::Wall,
+                robot,
+                self.radius,
+                &mut self.scratch,
+            )
+            .map(|path| Plan { path })
+            .ok_or(PlanError::NoPath {
+                planner: "optimistic",
+                x: p.x,
+                y: p.y,
+            })
     }
 }
