@@ -569,7 +569,7 @@ impl LspPlanner {
     /// otherwise the robot can swing between two subgoals forever as the nearest-two selection
     /// changes with its position), and else unless switching saves more than `switch_margin`
     /// cells of expected cost, so that small changes of the estimates or of the frontier do not
-    /// make it dither. Before that, the best order from the subgoal Optimistic's route leaves
+    /// make it dither; a switch to Optimistic's way needs no saving. Before that, the best order from the subgoal Optimistic's route leaves
     /// through (`optimistic_first`) replaces the cheapest when it costs at most
     /// `optimistic_margin` (a fraction) more: the estimates must promise a clear saving before
     /// the robot leaves the way a planner without them would take.
@@ -603,8 +603,10 @@ impl LspPlanner {
             if order[0] != j {
                 let (stay_cost, stay_order) = best_ordering_from(problem, j);
                 let nothing_new = observation.partial.newly_revealed.is_empty();
+                let to_optimistic = optimistic_first == Some(order[0]);
                 if !stay_order.is_empty()
-                    && (nothing_new || stay_cost <= best_cost + self.switch_margin)
+                    && (nothing_new
+                        || (!to_optimistic && stay_cost <= best_cost + self.switch_margin))
                 {
                     order = stay_order;
                     reason = if nothing_new {
@@ -1013,12 +1015,15 @@ mod tests {
         // Along a trial Optimistic drives, a second Optimistic planner, shown the same
         // observations, gives the route through unknown space at each. Whenever LSP's target
         // is the subgoal that route first leaves known space through, LSP's path must be that
-        // route; otherwise it must end at the target's cell.
-        let (mut planner, mut trial) = random_lsp_beside_optimistic(5, 11, 300.0, 0.1);
+        // route; otherwise it must end at the target's cell. And when new cells were seen and
+        // an order from that subgoal costs at most the margin more than the cheapest, LSP must
+        // head there (keeping its last target is no reason to leave Optimistic's way).
+        let margin = 0.1;
+        let (mut planner, mut trial) = random_lsp_beside_optimistic(5, 11, 300.0, margin);
         let config = crate::env::EnvKind::ParallelHallway.sim_config();
         let mut optimistic =
             crate::plan::optimistic::OptimisticPlanner::new(trial.world(), &config);
-        let (mut followed, mut own) = (0, 0);
+        let (mut followed, mut own, mut within) = (0, 0, 0);
         while !trial.stats().done {
             let observation = observation_of(&trial);
             let path = planner.plan(&observation).unwrap().path;
@@ -1026,6 +1031,18 @@ mod tests {
             if let Some(target) = planner.view.iter().find(|v| v.order == Some(0)) {
                 let partial = &observation.partial.grid;
                 let exit = route.iter().find(|&&c| !partial[c].is_free()).unwrap();
+                let e = planner.explanation().unwrap();
+                let exit_id = planner.view.iter().find(|v| v.subgoal.cells.contains(exit));
+                let exit_cost =
+                    exit_id.and_then(|v| e.alternatives.iter().find(|a| a.first == v.subgoal.id));
+                let best = e.alternatives[0].expected_cost;
+                if let Some(a) = exit_cost.filter(|a| {
+                    !observation.partial.newly_revealed.is_empty()
+                        && a.expected_cost <= best * (1.0 + margin)
+                }) {
+                    assert_eq!(e.order[0], a.first, "{:?}", e.reason);
+                    within += 1;
+                }
                 if target.subgoal.cells.contains(exit) {
                     assert_eq!(path, route, "Optimistic's route through its subgoal");
                     followed += 1;
@@ -1036,7 +1053,10 @@ mod tests {
             }
             trial.step();
         }
-        assert!(followed >= 10 && own >= 10, "{followed} and {own} steps");
+        assert!(
+            followed >= 10 && own >= 10 && within >= 10,
+            "{followed}, {own} and {within} steps"
+        );
     }
 
     #[test]
