@@ -21,6 +21,17 @@ pub fn to_cells(distance: u32) -> f64 {
 
 const BUCKETS: usize = DIAGONAL as usize + 1;
 
+/// How far past `slot` (1 to [`BUCKETS`], circularly) the next bucket whose bit is set in
+/// `occupied` lies: a bucket queue's jump over empty buckets. `occupied` must not be 0.
+pub(crate) fn to_next_occupied(occupied: u128, slot: usize) -> u32 {
+    let after = occupied >> (slot + 1);
+    if after != 0 {
+        after.trailing_zeros() + 1
+    } else {
+        occupied.trailing_zeros() + (BUCKETS - slot) as u32
+    }
+}
+
 /// The 8 moves as (dx, dy, cost); the 4 straight ones first.
 pub const MOVES: [(i64, i64, u32); 8] = [
     (1, 0, STRAIGHT),
@@ -217,10 +228,13 @@ impl DistanceMapper {
             bucket.clear();
         }
         let mut queued = 0usize;
+        // Bit k: bucket k may hold entries (set on every push, cleared when it is emptied).
+        let mut occupied = 0u128;
         for &s in sources {
             if s < n && self.distance[s] != 0 {
                 self.reach(s, 0);
                 self.buckets[0].push(s as u32);
+                occupied |= 1;
                 queued += 1;
             }
         }
@@ -251,7 +265,9 @@ impl DistanceMapper {
                     for (next, is_open) in straight.into_iter().zip(open) {
                         if is_open && candidate < self.distance[next] && candidate <= limit {
                             self.reach(next, candidate);
-                            self.buckets[candidate as usize % BUCKETS].push(next as u32);
+                            let to = candidate as usize % BUCKETS;
+                            self.buckets[to].push(next as u32);
+                            occupied |= 1 << to;
                             queued += 1;
                         }
                     }
@@ -271,7 +287,9 @@ impl DistanceMapper {
                             && passable(next)
                         {
                             self.reach(next, candidate);
-                            self.buckets[candidate as usize % BUCKETS].push(next as u32);
+                            let to = candidate as usize % BUCKETS;
+                            self.buckets[to].push(next as u32);
+                            occupied |= 1 << to;
                             queued += 1;
                         }
                     }
@@ -296,12 +314,18 @@ impl DistanceMapper {
                     let candidate = current + cost;
                     if candidate < self.distance[next] && candidate <= limit {
                         self.reach(next, candidate);
-                        self.buckets[candidate as usize % BUCKETS].push(next as u32);
+                        let to = candidate as usize % BUCKETS;
+                        self.buckets[to].push(next as u32);
+                        occupied |= 1 << to;
                         queued += 1;
                     }
                 }
             }
-            current += 1;
+            // This bucket is empty now (moves cost less than a full turn of the buckets).
+            occupied &= !(1 << slot);
+            if queued > 0 {
+                current += to_next_occupied(occupied, slot);
+            }
         }
     }
 }

@@ -8,7 +8,7 @@
 //! [`DistanceMapper::distance_field`] bit for bit; when a cell opens, the grid size changes or
 //! the source moves, the field is computed afresh.
 
-use super::distance::{DistanceMapper, DIAGONAL, MOVES, UNREACHABLE};
+use super::distance::{to_next_occupied, DistanceMapper, DIAGONAL, MOVES, UNREACHABLE};
 
 /// What the repair knows of a cell.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -51,6 +51,8 @@ struct SeededQueue {
     buckets: Vec<Vec<usize>>,
     queued: usize,
     current: u32,
+    /// Bit k: bucket k holds entries.
+    occupied: u128,
 }
 
 impl SeededQueue {
@@ -61,13 +63,20 @@ impl SeededQueue {
         self.buckets.resize(BUCKETS, Vec::new());
         self.buckets.iter_mut().for_each(Vec::clear);
         self.queued = 0;
+        self.occupied = 0;
         self.current = self.seeds.first().map_or(0, |s| s.0);
     }
 
     /// Queues `cell` at `key`, which must lie within [`DIAGONAL`] above the last key popped.
     fn push(&mut self, key: u32, cell: usize) {
         debug_assert!(key >= self.current && key - self.current <= DIAGONAL);
-        self.buckets[key as usize % BUCKETS].push(cell);
+        self.put(key, cell);
+    }
+
+    fn put(&mut self, key: u32, cell: usize) {
+        let slot = key as usize % BUCKETS;
+        self.buckets[slot].push(cell);
+        self.occupied |= 1 << slot;
         self.queued += 1;
     }
 
@@ -83,16 +92,26 @@ impl SeededQueue {
                 .get(self.next_seed)
                 .filter(|s| s.0 == self.current)
             {
-                self.buckets[key as usize % BUCKETS].push(cell);
-                self.queued += 1;
+                self.put(key, cell);
                 self.next_seed += 1;
             }
             let slot = self.current as usize % BUCKETS;
             if let Some(cell) = self.buckets[slot].pop() {
                 self.queued -= 1;
+                if self.buckets[slot].is_empty() {
+                    self.occupied &= !(1 << slot);
+                }
                 return Some((self.current, cell));
             }
-            self.current += 1;
+            // On to the next key with entries: the next full bucket or the next seed.
+            let mut step = u32::MAX;
+            if self.occupied != 0 {
+                step = to_next_occupied(self.occupied, slot);
+            }
+            if let Some(&(key, _)) = self.seeds.get(self.next_seed) {
+                step = step.min(key - self.current);
+            }
+            self.current += step;
         }
     }
 }
@@ -104,9 +123,11 @@ fn neighbours(
     cell: usize,
 ) -> impl Iterator<Item = (usize, i64, i64, u32)> {
     let (x, y) = ((cell % width) as i64, (cell / width) as i64);
+    // Away from the border every neighbour exists: one test for the cell, not one per move.
+    let interior = x > 0 && y > 0 && x + 1 < width as i64 && y + 1 < height as i64;
     MOVES.iter().filter_map(move |&(dx, dy, cost)| {
         let (nx, ny) = (x + dx, y + dy);
-        (nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height)
+        (interior || (nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height))
             .then(|| (ny as usize * width + nx as usize, dx, dy, cost))
     })
 }
