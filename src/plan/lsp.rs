@@ -15,7 +15,9 @@
 //! the map until the goal is known: that is the reliability guarantee.
 
 use super::optimistic::OptimisticRoute;
-use super::ordering::{best_ordering, best_ordering_from, expected_cost, OrderingProblem};
+use super::ordering::{
+    best_ordering, best_ordering_from, best_ordering_from_within, expected_cost, OrderingProblem,
+};
 use super::route::route;
 use super::{
     Alternative, ChoiceReason, Explanation, Observation, Plan, PlanError, Planner, SubgoalView,
@@ -590,8 +592,9 @@ impl LspPlanner {
             reason = ChoiceReason::NearestFallback;
         }
         if let Some(j) = optimistic_first.filter(|&j| order[0] != j) {
-            let (cost, from_j) = best_ordering_from(problem, j);
-            if !from_j.is_empty() && cost <= best_cost * (1.0 + self.optimistic_margin) {
+            let limit = best_cost * (1.0 + self.optimistic_margin);
+            let (_, from_j) = best_ordering_from_within(problem, j, limit);
+            if !from_j.is_empty() {
                 order = from_j;
                 reason = ChoiceReason::OptimisticWithinMargin;
             }
@@ -600,14 +603,16 @@ impl LspPlanner {
             .previous_target
             .and_then(|id| chosen.iter().position(|&i| subgoals[i].id == id));
         if let Some(j) = previous {
-            if order[0] != j {
-                let (stay_cost, stay_order) = best_ordering_from(problem, j);
-                let nothing_new = observation.partial.newly_revealed.is_empty();
-                let to_optimistic = optimistic_first == Some(order[0]);
-                if !stay_order.is_empty()
-                    && (nothing_new
-                        || (!to_optimistic && stay_cost <= best_cost + self.switch_margin))
-                {
+            let nothing_new = observation.partial.newly_revealed.is_empty();
+            let to_optimistic = optimistic_first == Some(order[0]);
+            if order[0] != j && (nothing_new || !to_optimistic) {
+                let limit = if nothing_new {
+                    f64::INFINITY
+                } else {
+                    best_cost + self.switch_margin
+                };
+                let (_, stay_order) = best_ordering_from_within(problem, j, limit);
+                if !stay_order.is_empty() {
                     order = stay_order;
                     reason = if nothing_new {
                         ChoiceReason::KeptNothingNew

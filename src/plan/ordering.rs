@@ -95,6 +95,7 @@ pub fn best_ordering(problem: &OrderingProblem) -> (f64, Vec<usize>) {
         prefix: Vec::with_capacity(n),
         used: vec![false; n],
         children: vec![Vec::with_capacity(n); n],
+        least_term: least_terms(problem),
     };
     search.extend(None, 0.0, 1.0);
     (search.best_cost, search.best)
@@ -103,19 +104,56 @@ pub fn best_ordering(problem: &OrderingProblem) -> (f64, Vec<usize>) {
 /// The cheapest order that starts with `first`, and its cost (`first` must be an index of the
 /// problem).
 pub fn best_ordering_from(problem: &OrderingProblem, first: usize) -> (f64, Vec<usize>) {
+    best_ordering_from_within(problem, first, f64::INFINITY)
+}
+
+/// [`best_ordering_from`] when only an order costing at most `limit` is of use: the same order
+/// and cost if it costs at most `limit`, else `(∞, [])` (the bound prunes the search).
+pub fn best_ordering_from_within(
+    problem: &OrderingProblem,
+    first: usize,
+    limit: f64,
+) -> (f64, Vec<usize>) {
     let n = problem.len();
     let mut search = Search {
         problem,
-        best_cost: f64::INFINITY,
+        // Orders are kept when strictly cheaper than the best so far: one step above `limit`
+        // keeps an order that costs exactly `limit`.
+        best_cost: if limit < f64::INFINITY {
+            limit.next_up()
+        } else {
+            f64::INFINITY
+        },
         best: Vec::new(),
         prefix: vec![first],
         used: vec![false; n],
         children: vec![Vec::with_capacity(n); n],
+        least_term: least_terms(problem),
     };
     search.used[first] = true;
     let reach = 1.0 - problem.properties[first].ps as f64;
     search.extend(Some(first), problem.term(None, first), reach);
+    if search.best.is_empty() {
+        return (f64::INFINITY, Vec::new());
+    }
     (search.best_cost, search.best)
+}
+
+/// Each subgoal's term (distance + expected cost past it) from the nearest place an order can
+/// come from: a lower bound on the term it adds wherever it comes in an order.
+fn least_terms(problem: &OrderingProblem) -> Vec<f64> {
+    let n = problem.len();
+    (0..n)
+        .map(|t| {
+            let nearest = (0..n)
+                .filter(|&u| u != t)
+                .map(|u| problem.between[u * n + t])
+                .fold(problem.robot_distance[t], f64::min);
+            let p = &problem.properties[t];
+            let (ps, rs, re) = (p.ps as f64, p.rs as f64, p.re as f64);
+            nearest + ps * rs + (1.0 - ps) * re
+        })
+        .collect()
 }
 
 struct Search<'a> {
@@ -126,6 +164,8 @@ struct Search<'a> {
     used: Vec<bool>,
     /// The candidates of each depth (`prefix.len()`), kept so the search allocates nothing.
     children: Vec<Vec<(f64, usize)>>,
+    /// For each subgoal, the least its term can be from anywhere (robot or another subgoal).
+    least_term: Vec<f64>,
 }
 
 impl Search<'_> {
@@ -149,19 +189,34 @@ impl Search<'_> {
                 .map(|s| (self.problem.term(last, s), s)),
         );
         children.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        // The two least `least_term`s among the candidates: after child s, some other candidate
+        // comes next unless the order ends, and adds at least the least of theirs.
+        let (mut least, mut second) = ((f64::INFINITY, usize::MAX), f64::INFINITY);
+        for &(_, s) in &children {
+            let t = self.least_term[s];
+            if t < least.0 {
+                (least, second) = ((t, s), least.0);
+            } else if t < second {
+                second = t;
+            }
+        }
         if cost + reach * children[0].0 < self.best_cost {
             for &(term, s) in &children {
                 let next_cost = cost + reach * term;
                 if next_cost >= self.best_cost {
                     break; // children are sorted: no later one is cheaper
                 }
+                let next_reach = reach * (1.0 - self.problem.properties[s].ps as f64);
+                if next_reach > 0.0 && children.len() > 1 {
+                    // Rounding is monotone, so this never exceeds any completion's cost.
+                    let rest = if s == least.1 { second } else { least.0 };
+                    if next_cost + next_reach * rest >= self.best_cost {
+                        continue;
+                    }
+                }
                 self.used[s] = true;
                 self.prefix.push(s);
-                self.extend(
-                    Some(s),
-                    next_cost,
-                    reach * (1.0 - self.problem.properties[s].ps as f64),
-                );
+                self.extend(Some(s), next_cost, next_reach);
                 self.prefix.pop();
                 self.used[s] = false;
             }
@@ -308,6 +363,26 @@ mod tests {
                 (cost - expected).abs() <= 1e-9 * expected.max(1.0),
                 "{cost} vs {expected}"
             );
+        }
+    }
+
+    #[test]
+    fn a_limit_keeps_the_order_it_admits_and_refuses_the_rest() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for trial in 0..200 {
+            let n = 1 + trial % 7;
+            let problem = random_problem(&mut rng, n);
+            let first = trial % n;
+            let (cost, order) = best_ordering_from(&problem, first);
+            for limit in [cost, cost * 1.5, f64::INFINITY] {
+                assert_eq!(
+                    best_ordering_from_within(&problem, first, limit),
+                    (cost, order.clone()),
+                    "limit {limit}"
+                );
+            }
+            let below = best_ordering_from_within(&problem, first, cost.next_down());
+            assert_eq!(below, (f64::INFINITY, vec![]));
         }
     }
 
