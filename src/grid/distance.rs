@@ -21,8 +21,32 @@ pub fn to_cells(distance: u32) -> f64 {
 
 const BUCKETS: usize = DIAGONAL as usize + 1;
 
+/// Bit `k` of a bucket mask: bucket `k`.
+pub(crate) const BUCKET_BIT: [u128; BUCKETS] = {
+    let mut bits = [0u128; BUCKETS];
+    let mut k = 0;
+    while k < BUCKETS {
+        bits[k] = 1 << k;
+        k += 1;
+    }
+    bits
+};
+
+/// The buckets a search's moves from bucket `k` push into: one straight and one diagonal move on.
+const MOVED_TO: [u128; BUCKETS] = {
+    let mut bits = [0u128; BUCKETS];
+    let mut k = 0;
+    while k < BUCKETS {
+        bits[k] =
+            (1 << ((k + STRAIGHT as usize) % BUCKETS)) | (1 << ((k + DIAGONAL as usize) % BUCKETS));
+        k += 1;
+    }
+    bits
+};
+
 /// How far past `slot` (1 to [`BUCKETS`], circularly) the next bucket whose bit is set in
-/// `occupied` lies: a bucket queue's jump over empty buckets. `occupied` must not be 0.
+/// `occupied` lies: a bucket queue's jump over empty buckets. `occupied` must not be 0 and must
+/// not have `slot`'s bit set.
 pub(crate) fn to_next_occupied(occupied: u128, slot: usize) -> u32 {
     let after = occupied >> (slot + 1);
     if after != 0 {
@@ -228,8 +252,10 @@ impl DistanceMapper {
             bucket.clear();
         }
         let mut queued = 0usize;
-        // Bit k: bucket k may hold entries (set on every push, cleared when it is emptied).
+        // Bit k: bucket k may hold entries (every bucket that does has its bit; set for the two
+        // buckets a bucket's moves reach once it pushed anything, cleared once emptied).
         let mut occupied = 0u128;
+        let mut pushed = false;
         for &s in sources {
             if s < n && self.distance[s] != 0 {
                 self.reach(s, 0);
@@ -267,7 +293,7 @@ impl DistanceMapper {
                             self.reach(next, candidate);
                             let to = candidate as usize % BUCKETS;
                             self.buckets[to].push(next as u32);
-                            occupied |= 1 << to;
+                            pushed = true;
                             queued += 1;
                         }
                     }
@@ -289,7 +315,7 @@ impl DistanceMapper {
                             self.reach(next, candidate);
                             let to = candidate as usize % BUCKETS;
                             self.buckets[to].push(next as u32);
-                            occupied |= 1 << to;
+                            pushed = true;
                             queued += 1;
                         }
                     }
@@ -316,13 +342,17 @@ impl DistanceMapper {
                         self.reach(next, candidate);
                         let to = candidate as usize % BUCKETS;
                         self.buckets[to].push(next as u32);
-                        occupied |= 1 << to;
+                        pushed = true;
                         queued += 1;
                     }
                 }
             }
+            if pushed {
+                occupied |= MOVED_TO[slot];
+                pushed = false;
+            }
             // This bucket is empty now (moves cost less than a full turn of the buckets).
-            occupied &= !(1 << slot);
+            occupied &= !BUCKET_BIT[slot];
             if queued > 0 {
                 current += to_next_occupied(occupied, slot);
             }

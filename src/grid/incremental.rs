@@ -8,7 +8,7 @@
 //! [`DistanceMapper::distance_field`] bit for bit; when a cell opens, the grid size changes or
 //! the source moves, the field is computed afresh.
 
-use super::distance::{to_next_occupied, DistanceMapper, DIAGONAL, MOVES, UNREACHABLE};
+use super::distance::{to_next_occupied, DistanceMapper, BUCKET_BIT, DIAGONAL, MOVES, UNREACHABLE};
 
 /// What the repair knows of a cell.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -51,7 +51,7 @@ struct SeededQueue {
     buckets: Vec<Vec<usize>>,
     queued: usize,
     current: u32,
-    /// Bit k: bucket k holds entries.
+    /// Bit k: bucket k may hold entries (every bucket that does has its bit).
     occupied: u128,
 }
 
@@ -76,7 +76,7 @@ impl SeededQueue {
     fn put(&mut self, key: u32, cell: usize) {
         let slot = key as usize % BUCKETS;
         self.buckets[slot].push(cell);
-        self.occupied |= 1 << slot;
+        self.occupied |= BUCKET_BIT[slot];
         self.queued += 1;
     }
 
@@ -98,12 +98,10 @@ impl SeededQueue {
             let slot = self.current as usize % BUCKETS;
             if let Some(cell) = self.buckets[slot].pop() {
                 self.queued -= 1;
-                if self.buckets[slot].is_empty() {
-                    self.occupied &= !(1 << slot);
-                }
                 return Some((self.current, cell));
             }
             // On to the next key with entries: the next full bucket or the next seed.
+            self.occupied &= !BUCKET_BIT[slot];
             let mut step = u32::MAX;
             if self.occupied != 0 {
                 step = to_next_occupied(self.occupied, slot);
