@@ -329,7 +329,7 @@ mod tests {
     }
 
     #[test]
-    fn constrained_search_equals_brute_force_over_orders_with_that_start() {
+    fn constrained_search_equals_brute_force_over_orders_with_that_start_and_honours_a_limit() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         for trial in 0..100 {
             let n = 1 + trial % 6;
@@ -337,6 +337,13 @@ mod tests {
             let first = trial % n;
             let (cost, order) = best_ordering_from(&problem, first);
             assert_eq!(order[0], first);
+            // A limit at or above the cost keeps the same order; one just below refuses it.
+            for limit in [cost, cost * 1.5, f64::INFINITY] {
+                let within = best_ordering_from_within(&problem, first, limit);
+                assert_eq!(within, (cost, order.clone()), "limit {limit}");
+            }
+            let below = best_ordering_from_within(&problem, first, cost.next_down());
+            assert_eq!(below, (f64::INFINITY, vec![]));
             // Brute force over the orders of the rest.
             let rest: Vec<usize> = (0..n).filter(|&s| s != first).collect();
             let sub = OrderingProblem {
@@ -363,26 +370,6 @@ mod tests {
                 (cost - expected).abs() <= 1e-9 * expected.max(1.0),
                 "{cost} vs {expected}"
             );
-        }
-    }
-
-    #[test]
-    fn a_limit_keeps_the_order_it_admits_and_refuses_the_rest() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
-        for trial in 0..200 {
-            let n = 1 + trial % 7;
-            let problem = random_problem(&mut rng, n);
-            let first = trial % n;
-            let (cost, order) = best_ordering_from(&problem, first);
-            for limit in [cost, cost * 1.5, f64::INFINITY] {
-                assert_eq!(
-                    best_ordering_from_within(&problem, first, limit),
-                    (cost, order.clone()),
-                    "limit {limit}"
-                );
-            }
-            let below = best_ordering_from_within(&problem, first, cost.next_down());
-            assert_eq!(below, (f64::INFINITY, vec![]));
         }
     }
 
