@@ -571,10 +571,10 @@ impl LspPlanner {
     /// otherwise the robot can swing between two subgoals forever as the nearest-two selection
     /// changes with its position), and else unless switching saves more than `switch_margin`
     /// cells of expected cost, so that small changes of the estimates or of the frontier do not
-    /// make it dither; a switch to Optimistic's way needs no saving. Before that, the best order from the subgoal Optimistic's route leaves
-    /// through (`optimistic_first`) replaces the cheapest when it costs at most
-    /// `optimistic_margin` (a fraction) more: the estimates must promise a clear saving before
-    /// the robot leaves the way a planner without them would take.
+    /// make it dither; a switch to Optimistic's way needs no saving. Before that, the best order
+    /// from the subgoal Optimistic's route leaves through (`optimistic_first`) replaces the
+    /// cheapest when it costs at most `optimistic_margin` (a fraction) more: the estimates must
+    /// promise a clear saving before the robot leaves the way a planner without them would take.
     fn order(
         &self,
         problem: &OrderingProblem,
