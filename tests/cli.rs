@@ -654,7 +654,7 @@ fn eval_by_floor_splits_the_summary_by_floor() {
 }
 
 #[test]
-fn bad_platt_scaling_or_fallback_is_an_error_naming_the_flag() {
+fn bad_model_options_are_errors_naming_the_flag() {
     for (value, expected) in [
         ("0.5", "expected two numbers"),
         ("a,b", "expected A,B"),
@@ -696,6 +696,22 @@ fn bad_platt_scaling_or_fallback_is_an_error_naming_the_flag() {
             "--gnn-fallback {value}: {stderr}"
         );
     }
+    let out = cli(&[
+        "eval",
+        "--env",
+        "hallway",
+        "--planners",
+        "lsp-gnn",
+        "--seeds",
+        "0..1",
+        "--oracle-ps=rooms",
+    ]);
+    assert!(!out.status.success(), "--oracle-ps rooms was accepted");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--oracle-ps rooms: expected all, room or other"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -344,6 +344,11 @@ struct ModelArgs {
     /// environment's, 0 to 0.5, see models/README.md; 0: off).
     #[arg(long, value_name = "FRACTION")]
     optimistic_margin: Option<f64>,
+    /// Diagnosis: the learned planners get the oracle's ps (from the true map) for the subgoals
+    /// in SCOPE — all, room (the frontier borders mostly room cells) or other — and keep their
+    /// own rs and re.
+    #[arg(long, value_name = "SCOPE")]
+    oracle_ps: Option<String>,
 }
 
 impl ModelArgs {
@@ -375,7 +380,15 @@ impl ModelArgs {
                 bail!("--optimistic-margin {m}: expected a finite fraction, 0 or more");
             }
         }
+        let oracle_ps = match &self.oracle_ps {
+            None => None,
+            Some(name) => Some(
+                lsp_gnn::estimate::diagnostic::PsScope::parse(name)
+                    .with_context(|| format!("--oracle-ps {name}: expected all, room or other"))?,
+            ),
+        };
         Ok(Models {
+            oracle_ps,
             optimistic_margin: self.optimistic_margin,
             gnn: read(&self.gnn_model)?,
             local: read(&self.local_model)?,

@@ -6,6 +6,7 @@
 //! space (not an excess over the optimistic distance); `re` is the whole exploration round trip.
 //! Both are in cells. The planner adds `D(robot, subgoal)` itself.
 
+pub mod diagnostic;
 pub mod learned;
 pub mod models;
 pub mod onnx;

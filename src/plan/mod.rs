@@ -39,6 +39,9 @@ pub struct Models {
     /// The learned planners' optimistic margin ([`lsp::LspPlanner::with_optimistic_margin`];
     /// none: the environment's, [`crate::estimate::models::optimistic_margin`]).
     pub optimistic_margin: Option<f64>,
+    /// Diagnosis only: the learned planners get the oracle's `ps` for the subgoals in this
+    /// scope ([`crate::estimate::diagnostic::OraclePs`]; none: off).
+    pub oracle_ps: Option<crate::estimate::diagnostic::PsScope>,
 }
 
 impl Models {
@@ -320,8 +323,16 @@ impl PlannerKind {
             let margin = models
                 .optimistic_margin
                 .unwrap_or_else(|| crate::estimate::models::optimistic_margin(env, kind));
+            let estimator: Box<dyn SubgoalEstimator> = match models.oracle_ps {
+                None => Box::new(estimator),
+                Some(scope) => Box::new(crate::estimate::diagnostic::OraclePs::new(
+                    scope,
+                    Box::new(estimator),
+                    OracleEstimator::new(world, config.inflation_m),
+                )),
+            };
             Ok(Box::new(
-                lsp::LspPlanner::new(self.name(), world, config, Box::new(estimator))
+                lsp::LspPlanner::new(self.name(), world, config, estimator)
                     .with_optimistic_margin(margin),
             ))
         };
