@@ -113,20 +113,8 @@ impl SubgoalEstimator for OraclePs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::env::map_json::char_cell;
-    use crate::env::{Pose, World};
+    use crate::estimate::oracle::tests::Scene;
     use crate::estimate::ConstantEstimator;
-    use crate::frontier::SubgoalTracker;
-    use crate::grid::distance::DistanceMapper;
-    use glam::Vec2;
-
-    fn grid(rows: &[&str]) -> Grid<Cell> {
-        let cells = rows
-            .iter()
-            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
-            .collect();
-        Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
-    }
 
     #[test]
     fn only_the_subgoals_in_scope_get_the_oracles_ps() {
@@ -139,44 +127,12 @@ mod tests {
             "#rrrrrrrrr..............",
             "########################",
         ];
-        let truth = grid(&rows);
-        let world = World {
-            grid: truth.clone(),
-            resolution: 0.4,
-            start: Pose::at(Vec2::new(11.5, 2.5)),
-            goal: Vec2::new(21.5, 2.5),
-        };
-        let mut partial = Grid::new(truth.width(), truth.height(), Cell::Unknown);
-        for y in 0..5 {
-            for x in 8..=14 {
-                partial[y * truth.width() + x] = truth[y * truth.width() + x];
-            }
-        }
-        let robot = partial.index(11, 2).unwrap();
-        let field = DistanceMapper::new()
-            .distance_field(
-                partial.width(),
-                partial.height(),
-                |i| partial[i].is_free(),
-                &[robot],
-            )
-            .to_vec();
-        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
-        assert_eq!(subgoals.len(), 2);
-        let left = usize::from(subgoals[0].point.x > 11.5);
-        let right = 1 - left;
+        let scene = Scene::new(&rows, (11, 2), (21, 2), 8..=14);
+        let (left, right) = scene.left_right();
         // The left frontier (column 7) borders room cells (column 8), the right one (column 15)
         // hallway cells (column 14).
-        assert!(on_room_side(&partial, &subgoals[left]));
-        assert!(!on_room_side(&partial, &subgoals[right]));
-        let input = EstimatorInput {
-            partial: &partial,
-            robot: world.start,
-            goal: world.goal,
-            subgoals: &subgoals,
-            resolution: 0.4,
-            frontier: None,
-        };
+        assert!(on_room_side(&scene.partial, &scene.subgoals[left]));
+        assert!(!on_room_side(&scene.partial, &scene.subgoals[right]));
         let learned = SubgoalProperties {
             ps: 0.3,
             rs: 7.0,
@@ -186,9 +142,9 @@ mod tests {
             OraclePs::new(
                 scope,
                 Box::new(ConstantEstimator(learned)),
-                OracleEstimator::new(&world, 0.3),
+                OracleEstimator::new(&scene.world, 0.3),
             )
-            .estimate(&input)
+            .estimate(&scene.input())
             .unwrap()
         };
         let all = run(PsScope::All);

@@ -205,72 +205,110 @@ pub fn class_weights(ps_labels: &[f32]) -> Vec<f32> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::env::map_json::char_cell;
     use crate::env::Pose;
-    use crate::frontier::SubgoalTracker;
+    use crate::frontier::{Subgoal, SubgoalTracker};
     use glam::Vec2;
+    use std::ops::RangeInclusive;
 
-    fn grid(rows: &[&str]) -> Grid<Cell> {
-        let cells = rows
-            .iter()
-            .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
-            .collect();
-        Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
+    /// The corridor of these tests: 3 wide, columns 2..=22; the goal at column 19.
+    const CORRIDOR: [&str; 5] = [
+        "#######################",
+        "##.....................",
+        "##.....................",
+        "##.....................",
+        "#######################",
+    ];
+
+    /// A true map, what the robot has seen of it (whole columns) and the subgoals there.
+    pub(crate) struct Scene {
+        pub world: World,
+        pub partial: Grid<Cell>,
+        pub subgoals: Vec<Subgoal>,
+    }
+
+    impl Scene {
+        /// `rows` (map characters), the robot at cell `robot` and the goal at cell `goal`,
+        /// the robot having seen the columns `seen` of every row.
+        pub fn new(
+            rows: &[&str],
+            robot: (usize, usize),
+            goal: (usize, usize),
+            seen: RangeInclusive<usize>,
+        ) -> Self {
+            let cells = rows
+                .iter()
+                .flat_map(|r| r.chars().map(|c| char_cell(c).unwrap()))
+                .collect();
+            let truth = Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap();
+            let centre = |(x, y): (usize, usize)| Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+            let partial = Grid::new(truth.width(), truth.height(), Cell::Unknown);
+            let mut scene = Self {
+                world: World {
+                    grid: truth,
+                    resolution: 0.4,
+                    start: Pose::at(centre(robot)),
+                    goal: centre(goal),
+                },
+                partial,
+                subgoals: Vec::new(),
+            };
+            scene.reveal(seen);
+            scene
+        }
+
+        /// Shows the robot the columns `columns` of every row and finds the subgoals again.
+        pub fn reveal(&mut self, columns: RangeInclusive<usize>) {
+            let w = self.partial.width();
+            for y in 0..self.partial.height() {
+                for x in columns.clone() {
+                    self.partial[y * w + x] = self.world.grid[y * w + x];
+                }
+            }
+            let partial = &self.partial;
+            let robot = partial.index_of_point(self.world.start.position).unwrap();
+            let field = DistanceMapper::new()
+                .distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot])
+                .to_vec();
+            self.subgoals = SubgoalTracker::new().update(partial, &field, |i| partial[i].is_free());
+        }
+
+        /// The estimators' question for the robot at its start.
+        pub fn input(&self) -> EstimatorInput<'_> {
+            self.input_at(&self.partial, self.world.start.position)
+        }
+
+        /// The question for the robot at `robot` on `partial`, with this scene's subgoals.
+        pub fn input_at<'a>(&'a self, partial: &'a Grid<Cell>, robot: Vec2) -> EstimatorInput<'a> {
+            EstimatorInput {
+                partial,
+                robot: Pose::at(robot),
+                goal: self.world.goal,
+                subgoals: &self.subgoals,
+                resolution: self.world.resolution,
+                frontier: None,
+            }
+        }
+
+        /// The indices of the subgoals left and right of the robot (two of them).
+        pub fn left_right(&self) -> (usize, usize) {
+            assert_eq!(self.subgoals.len(), 2);
+            let left = usize::from(self.subgoals[0].point.x > self.world.start.position.x);
+            (left, 1 - left)
+        }
     }
 
     #[test]
     fn labels_of_a_corridor_with_a_dead_end_and_the_goal() {
-        // A 3-wide corridor, 21 long; the robot has seen the middle (columns 7..=13).
-        // Left of it a dead end 6 cells deep, right of it 7 cells to the goal at column 19.
-        let rows = [
-            "#######################",
-            "##.....................",
-            "##.....................",
-            "##.....................",
-            "#######################",
-        ];
-        let truth = grid(&rows);
-        let world = World {
-            grid: truth.clone(),
-            resolution: 0.4,
-            start: Pose::at(Vec2::new(10.5, 2.5)),
-            goal: Vec2::new(19.5, 2.5),
-        };
-        let mut partial = Grid::new(truth.width(), truth.height(), Cell::Unknown);
-        for y in 0..5 {
-            for x in 7..=13 {
-                partial[y * truth.width() + x] = truth[y * truth.width() + x];
-            }
-        }
-        let mut mapper = DistanceMapper::new();
-        let robot = partial.index(10, 2).unwrap();
-        let field = mapper
-            .distance_field(
-                partial.width(),
-                partial.height(),
-                |i| partial[i].is_free(),
-                &[robot],
-            )
-            .to_vec();
-        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
-        assert_eq!(subgoals.len(), 2);
-        let (left, right) = if subgoals[0].point.x < 10.0 {
-            (0, 1)
-        } else {
-            (1, 0)
-        };
+        // The robot has seen the middle (columns 7..=13). Left of it a dead end 6 cells deep,
+        // right of it 7 cells to the goal at column 19.
+        let scene = Scene::new(&CORRIDOR, (10, 2), (19, 2), 7..=13);
+        let (left, right) = scene.left_right();
         // A robot of radius 0.3 m (0.75 cells) fits through the 3-wide corridor anywhere.
-        let mut oracle = OracleEstimator::new(&world, 0.3);
-        let input = EstimatorInput {
-            partial: &partial,
-            robot: world.start,
-            goal: world.goal,
-            subgoals: &subgoals,
-            resolution: 0.4,
-            frontier: None,
-        };
+        let mut oracle = OracleEstimator::new(&scene.world, 0.3);
+        let input = scene.input();
         let labels = oracle.labels(&input);
         assert_eq!(labels[left].ps, 0.0);
         // From the left frontier (column 6) the farthest unknown cell is column 2: 4 cells.
@@ -278,7 +316,7 @@ mod tests {
         assert_eq!(labels[right].ps, 1.0);
         // From the right frontier (column 14, row 2) straight to the goal at column 19: 5 cells.
         assert!((labels[right].rs - 5.0).abs() < 1e-4, "{:?}", labels[right]);
-        let flipped = OracleEstimator::inverted(&world, 0.3)
+        let flipped = OracleEstimator::inverted(&scene.world, 0.3)
             .estimate(&input)
             .unwrap();
         assert_eq!((flipped[left].ps, flipped[right].ps), (1.0, 0.0));
@@ -286,56 +324,14 @@ mod tests {
 
     #[test]
     fn a_goal_seen_beyond_unknown_cells_is_behind_the_frontier_that_leads_there() {
-        // The corridor of the test above; besides the middle (columns 7..=13) the robot has
-        // glimpsed columns 17..=20 around the goal (column 19), cut off by unknown columns 14..=16.
-        let rows = [
-            "#######################",
-            "##.....................",
-            "##.....................",
-            "##.....................",
-            "#######################",
-        ];
-        let truth = grid(&rows);
-        let world = World {
-            grid: truth.clone(),
-            resolution: 0.4,
-            start: Pose::at(Vec2::new(10.5, 2.5)),
-            goal: Vec2::new(19.5, 2.5),
-        };
-        let w = truth.width();
-        let reveal = |partial: &mut Grid<Cell>, columns: std::ops::RangeInclusive<usize>| {
-            for y in 0..5 {
-                for x in columns.clone() {
-                    partial[y * w + x] = truth[y * w + x];
-                }
-            }
-        };
-        let mut partial = Grid::new(w, truth.height(), Cell::Unknown);
-        reveal(&mut partial, 7..=13);
-        reveal(&mut partial, 17..=20);
-        let mut mapper = DistanceMapper::new();
-        let robot = partial.index(10, 2).unwrap();
-        let field = mapper
-            .distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot])
-            .to_vec();
-        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
-        assert_eq!(subgoals.len(), 2);
-        let (left, right) = if subgoals[0].point.x < 10.0 {
-            (0, 1)
-        } else {
-            (1, 0)
-        };
-        let mut oracle = OracleEstimator::new(&world, 0.3);
-        let input = EstimatorInput {
-            partial: &partial,
-            robot: world.start,
-            goal: world.goal,
-            subgoals: &subgoals,
-            resolution: 0.4,
-            frontier: None,
-        };
-        assert!(!oracle.goal_in_known_reach(&input));
-        let labels = oracle.labels(&input);
+        // Besides the middle (columns 7..=13) the robot has glimpsed columns 17..=20 around the
+        // goal (column 19), cut off by unknown columns 14..=16.
+        let mut scene = Scene::new(&CORRIDOR, (10, 2), (19, 2), 7..=13);
+        scene.reveal(17..=20);
+        let (left, right) = scene.left_right();
+        let mut oracle = OracleEstimator::new(&scene.world, 0.3);
+        assert!(!oracle.goal_in_known_reach(&scene.input()));
+        let labels = oracle.labels(&scene.input());
         assert_eq!(
             (labels[left].ps, labels[right].ps),
             (0.0, 1.0),
@@ -351,85 +347,43 @@ mod tests {
         );
 
         // Once the gap is seen, the goal is in known reach and no subgoal leads to it.
-        reveal(&mut partial, 14..=16);
-        let field = mapper
-            .distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot])
-            .to_vec();
-        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
-        let input = EstimatorInput {
-            partial: &partial,
-            robot: world.start,
-            goal: world.goal,
-            subgoals: &subgoals,
-            resolution: 0.4,
-            frontier: None,
-        };
-        assert!(oracle.goal_in_known_reach(&input));
-        assert!(oracle.labels(&input).iter().all(|l| l.ps == 0.0));
+        scene.reveal(14..=16);
+        assert!(oracle.goal_in_known_reach(&scene.input()));
+        assert!(oracle.labels(&scene.input()).iter().all(|l| l.ps == 0.0));
     }
 
     #[test]
     fn a_repeated_question_gets_the_same_labels_and_a_changed_map_new_ones() {
-        // The corridor of the tests above, the robot seeing columns 7..=13.
-        let rows = [
-            "#######################",
-            "##.....................",
-            "##.....................",
-            "##.....................",
-            "#######################",
-        ];
-        let truth = grid(&rows);
-        let world = World {
-            grid: truth.clone(),
-            resolution: 0.4,
-            start: Pose::at(Vec2::new(10.5, 2.5)),
-            goal: Vec2::new(19.5, 2.5),
-        };
-        let w = truth.width();
-        let mut partial = Grid::new(w, truth.height(), Cell::Unknown);
-        for y in 0..5 {
-            for x in 7..=13 {
-                partial[y * w + x] = truth[y * w + x];
-            }
-        }
-        let mut mapper = DistanceMapper::new();
-        let robot = partial.index(10, 2).unwrap();
-        let field = mapper
-            .distance_field(w, partial.height(), |i| partial[i].is_free(), &[robot])
-            .to_vec();
-        let subgoals = SubgoalTracker::new().update(&partial, &field, |i| partial[i].is_free());
-        let mut oracle = OracleEstimator::new(&world, 0.3);
+        // The robot seeing columns 7..=13.
+        let scene = Scene::new(&CORRIDOR, (10, 2), (19, 2), 7..=13);
+        let world = &scene.world;
+        let mut oracle = OracleEstimator::new(world, 0.3);
         let ask = |oracle: &mut OracleEstimator, partial: &Grid<Cell>, at: Vec2| {
-            oracle.labels(&EstimatorInput {
-                partial,
-                robot: Pose::at(at),
-                goal: world.goal,
-                subgoals: &subgoals,
-                resolution: 0.4,
-                frontier: None,
-            })
+            oracle.labels(&scene.input_at(partial, at))
         };
-        let first = ask(&mut oracle, &partial, world.start.position);
+        let partial = &scene.partial;
+        let first = ask(&mut oracle, partial, world.start.position);
         assert!(first.iter().any(|l| l.ps == 1.0));
         // The robot moved within what it has seen: the answer a fresh oracle gives.
         let moved = Vec2::new(8.5, 1.5);
         assert_eq!(
-            ask(&mut oracle, &partial, moved),
-            ask(&mut OracleEstimator::new(&world, 0.3), &partial, moved)
+            ask(&mut oracle, partial, moved),
+            ask(&mut OracleEstimator::new(world, 0.3), partial, moved)
         );
-        assert_eq!(ask(&mut oracle, &partial, moved), first);
+        assert_eq!(ask(&mut oracle, partial, moved), first);
         // The same subgoals on a map where the goal is in known reach: every ps is 0 now.
+        let (w, h) = (partial.width(), partial.height());
         let mut seen = partial.clone();
-        for y in 0..5 {
+        for y in 0..h {
             for x in 14..w {
-                seen[y * w + x] = truth[y * w + x];
+                seen[y * w + x] = world.grid[y * w + x];
             }
         }
         let changed = ask(&mut oracle, &seen, moved);
         assert!(changed.iter().all(|l| l.ps == 0.0), "{changed:?}");
         assert_eq!(
             changed,
-            ask(&mut OracleEstimator::new(&world, 0.3), &seen, moved)
+            ask(&mut OracleEstimator::new(world, 0.3), &seen, moved)
         );
     }
 }
