@@ -13,7 +13,7 @@ import torch
 from export import example_graph
 from train import export, weights_path
 
-from models import GnnEnsemble, load_gnn
+from models import GnnEnsemble, load_gnn, saved_inputs
 
 
 def main():
@@ -24,7 +24,10 @@ def main():
     states = [torch.load(path) for path in a.members]
     model = GnnEnsemble([load_gnn(state) for state in states]).eval()
     torch.save({"members": states}, weights_path(a.out))
-    export(model, "gnn", example_graph(), a.out)
+    inputs = {saved_inputs(state) for state in states}
+    if len(inputs) != 1:
+        raise SystemExit(f"members take different node feature counts: {sorted(inputs)}")
+    export(model, "gnn", example_graph(inputs.pop()), a.out)
     print(f"{len(states)} members -> {a.out}")
 
 

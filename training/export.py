@@ -10,17 +10,17 @@ import torch
 from torch_geometric.data import Data
 from train import export
 
-from models import LspGnn, LspLocal, saved_width
+from models import LspGnn, LspLocal, saved_inputs, saved_width
 
 
-def example_graph():
+def example_graph(node_features=6):
     """A small graph with the data format's feature sizes (a ring of 5 nodes plus a chord), only
-    to trace the model: the exported sizes stay symbolic."""
+    to trace the model: the exported sizes stay symbolic, but for the node feature count."""
     src = [0, 1, 2, 3, 4, 0]
     dst = [1, 2, 3, 4, 0, 2]
     edge_index = torch.tensor([src + dst, dst + src], dtype=torch.long)
     return Data(
-        x=torch.rand(5, 6),
+        x=torch.rand(5, node_features),
         local_x=torch.rand(5, 7),
         edge_index=edge_index,
         edge_attr=torch.rand(edge_index.shape[1], 1),
@@ -35,9 +35,12 @@ def main():
     p.add_argument("--out", required=True)
     a = p.parse_args()
     weights = torch.load(a.weights)
-    model = (LspGnn if a.model == "gnn" else LspLocal)(width=saved_width(weights))
+    if a.model == "gnn":
+        model = LspGnn(n_in=saved_inputs(weights), width=saved_width(weights))
+    else:
+        model = LspLocal(width=saved_width(weights))
     model.load_state_dict(weights)
-    export(model, a.model, example_graph(), a.out)
+    export(model, a.model, example_graph(saved_inputs(weights) if a.model == "gnn" else 6), a.out)
     print(f"{a.weights} -> {a.out}")
 
 

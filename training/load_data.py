@@ -41,6 +41,28 @@ def load(path):
     return graphs
 
 
+# The node features of the two GNN input forms (src/graph/features.rs): the paper's 6, or those
+# and 3 about the goal ("goal").
+NODE_FEATURES = {"paper": 6, "goal": 9}
+
+
+def with_goal_features(g):
+    """`g` with x extended by 3 features (as src/graph/features.rs computes them): the node's
+    goal distance (local_x's last column, / 100 cells), its excess over the nearest subgoal's
+    (over every node's when there is no subgoal) and the straight-line distance to the goal node
+    (the last node) / 100 cells."""
+    goal_distance = g.local_x[:, 6:7]
+    pool = goal_distance[g.is_subgoal] if g.is_subgoal.any() else goal_distance
+    straight = (g.pos - g.pos[-1]).norm(dim=1, keepdim=True) / 100.0
+    g.x = torch.cat([g.x, goal_distance, goal_distance - pool.min(), straight], dim=1)
+    return g
+
+
+def with_node_features(graphs, form):
+    """`graphs` with the node features of `form` (a key of NODE_FEATURES)."""
+    return graphs if form == "paper" else [with_goal_features(g) for g in graphs]
+
+
 if __name__ == "__main__":
     graphs = load(sys.argv[1])
     sizes = sorted(g.num_nodes for g in graphs)

@@ -6,9 +6,9 @@ import json
 import sys
 
 import torch
-from load_data import load
+from load_data import load, with_goal_features
 
-from models import LspLocal, load_gnn, saved_width
+from models import LspLocal, load_gnn, saved_inputs, saved_width
 
 env, val = sys.argv[1], sys.argv[2]
 # Random maps use the university Local (src/estimate/models.rs).
@@ -22,17 +22,20 @@ local.load_state_dict(local_weights)
 gnn.eval()
 local.eval()
 graphs = load(val)
+first = gnn_weights["members"][0] if "members" in gnn_weights else gnn_weights
+goal_features = saved_inputs(first) == 9
 chosen = [graphs[i] for i in range(0, len(graphs), max(1, len(graphs) // 6))][:6]
 out = []
 with torch.no_grad():
     for g in chosen:
+        x = with_goal_features(g.clone()).x if goal_features else g.x
         out.append(
             {
-                "x": g.x.tolist(),
+                "x": x.tolist(),
                 "local_x": g.local_x.tolist(),
                 "edge_index": g.edge_index.tolist(),
                 "edge_attr": g.edge_attr.reshape(-1).tolist(),
-                "gnn_out": gnn(g.x, g.edge_index, g.edge_attr).tolist(),
+                "gnn_out": gnn(x, g.edge_index, g.edge_attr).tolist(),
                 "local_out": local(g.local_x).tolist(),
             }
         )

@@ -52,6 +52,11 @@ def saved_width(state_dict):
     return state_dict["out.weight"].shape[1]
 
 
+def saved_inputs(state_dict):
+    """The node feature count of saved LspGnn weights (the first layer's input size)."""
+    return state_dict["local.0.0.weight"].shape[1]
+
+
 def mean_of(outputs):
     """The members' outputs summed in order, then divided by their number (the order the Rust
     runtime's fused ensemble adds them in)."""
@@ -77,7 +82,7 @@ def load_gnn(saved):
     if "members" in saved:
         members = [load_gnn(weights) for weights in saved["members"]]
         return GnnEnsemble(members)
-    model = LspGnn(width=saved_width(saved))
+    model = LspGnn(n_in=saved_inputs(saved), width=saved_width(saved))
     model.load_state_dict(saved)
     return model
 

@@ -18,7 +18,7 @@ import torch
 from export import example_graph
 from train import export, weights_path
 
-from models import LspGnn, LspLocal, saved_width
+from models import LspGnn, LspLocal, saved_inputs, saved_width
 
 
 def planning_cost(cli, kind, onnx, env, seeds, threads, floor=None):
@@ -90,9 +90,13 @@ def main():
         onnx = path[:-3] + ".onnx"
         if not os.path.exists(onnx):
             state = torch.load(path)
-            model = (LspGnn if a.model == "gnn" else LspLocal)(width=saved_width(state))
+            if a.model == "gnn":
+                model = LspGnn(n_in=saved_inputs(state), width=saved_width(state))
+                example = example_graph(saved_inputs(state))
+            else:
+                model, example = LspLocal(width=saved_width(state)), example_graph()
             model.load_state_dict(state)
-            export(model, a.model, example_graph(), onnx)
+            export(model, a.model, example, onnx)
         cells, metres = planning_cost(a.cli, a.model, onnx, a.env, a.seeds, a.threads, a.floor)
         results.append({"checkpoint": path, "avg_cost_cells": cells, "avg_cost_m": metres})
         print(json.dumps(results[-1]), flush=True)

@@ -10,7 +10,7 @@ import os
 import time
 
 import torch
-from load_data import load
+from load_data import NODE_FEATURES, load, with_node_features
 from torch import nn
 from torch_geometric.loader import DataLoader
 
@@ -101,6 +101,12 @@ def main():
     p.add_argument(
         "--width", type=int, default=8, help="hidden width of every layer (the paper: 8)"
     )
+    p.add_argument(
+        "--node-features",
+        choices=sorted(NODE_FEATURES),
+        default="paper",
+        help="the GNN's inputs: the paper's 6 node features, or those and 3 about the goal",
+    )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
@@ -113,11 +119,18 @@ def main():
     if a.threads:
         torch.set_num_threads(a.threads)
     train, val = load(a.train), load(a.val)
+    if a.model == "gnn":
+        train = with_node_features(train, a.node_features)
+        val = with_node_features(val, a.node_features)
     if a.checkpoints:
         os.makedirs(a.checkpoints, exist_ok=True)
     loader = DataLoader(train, batch_size=a.batch, shuffle=True)
     val_loader = DataLoader(val, batch_size=256)
-    model = LspGnn(width=a.width) if a.model == "gnn" else LspLocal(width=a.width)
+    model = (
+        LspGnn(n_in=NODE_FEATURES[a.node_features], width=a.width)
+        if a.model == "gnn"
+        else LspLocal(width=a.width)
+    )
     opt = torch.optim.Adam(model.parameters(), lr=1e-3)
     # The paper: ×0.6 every 10k of 50k steps; scaled to the run's length.
     sched = torch.optim.lr_scheduler.StepLR(opt, step_size=max(1, a.steps // 5), gamma=0.6)

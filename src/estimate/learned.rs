@@ -49,6 +49,8 @@ const NEIGHBOUR_TABLE_INPUTS: [&str; 4] = ["x", "nbr", "eattr", "mask"];
 pub struct LearnedEstimator {
     kind: ModelKind,
     inputs: ModelInputs,
+    /// The GNN's node features (from the width of its input `x`).
+    node_features: graph::NodeFeatures,
     model: OnnxModel,
     times: StageTimes,
     last: Option<LastEstimate>,
@@ -112,9 +114,28 @@ impl LearnedEstimator {
                 names.join(", ")
             )));
         };
+        let width = model
+            .input_dims("x")
+            .and_then(|d| d.last().copied().flatten());
+        let node_features = match (kind, width) {
+            (ModelKind::Gnn, None | Some(6)) | (ModelKind::Local, None | Some(7)) => {
+                graph::NodeFeatures::Paper
+            }
+            (ModelKind::Gnn, Some(9)) => graph::NodeFeatures::Goal,
+            (_, Some(width)) => {
+                let needs = match kind {
+                    ModelKind::Gnn => "a GNN takes 6 (the paper's) or 9 (with the goal features)",
+                    ModelKind::Local => "a Local model takes 7",
+                };
+                return Err(ModelError::Interface(format!(
+                    "input x has {width} features per node; {needs}"
+                )));
+            }
+        };
         Ok(Self {
             kind,
             inputs,
+            node_features,
             model,
             times: StageTimes::default(),
             last: None,
@@ -166,7 +187,7 @@ impl LearnedEstimator {
     pub fn outputs(&self, graph: &Graph) -> Result<Vec<[f32; 3]>, ModelError> {
         let (src, dst, attr) = graph.directed_edges();
         self.outputs_of(
-            &graph.node_features(),
+            &graph.gnn_features(self.node_features),
             &graph.local_features(),
             &src,
             &dst,
@@ -174,21 +195,34 @@ impl LearnedEstimator {
         )
     }
 
-    /// Raw outputs `[N][3]` on graph tensors (node features, LSP-Local features, directed edges).
+    /// The GNN's node features (the width of its input `x`).
+    pub fn node_features(&self) -> graph::NodeFeatures {
+        self.node_features
+    }
+
+    /// Raw outputs `[N][3]` on graph tensors (the GNN's node features row-major, `[N][6]` or
+    /// `[N][9]` as [`Self::node_features`] says, LSP-Local features, directed edges).
     pub fn outputs_of(
         &self,
-        x: &[[f32; 6]],
+        x: &[f32],
         local_x: &[[f32; 7]],
         src: &[usize],
         dst: &[usize],
         attr: &[f32],
     ) -> Result<Vec<[f32; 3]>, ModelError> {
+        let n = local_x.len();
+        if x.len() != n * self.node_features.count() {
+            return Err(ModelError::Interface(format!(
+                "{} node features for {n} nodes, the model takes {} per node",
+                x.len(),
+                self.node_features.count()
+            )));
+        }
         let inputs = self.inputs_of(x, local_x, src, dst, attr);
         let out = self.model.run_mixed(&inputs)?;
         let out = out
             .first()
             .ok_or_else(|| ModelError::Interface("the model has no output".into()))?;
-        let n = x.len();
         if out.shape != [n, 3] {
             return Err(ModelError::Interface(format!(
                 "output shape {:?}, expected [{n}, 3]",
@@ -206,8 +240,11 @@ impl LearnedEstimator {
         graph: &Graph,
     ) -> Result<(Vec<[f32; 3]>, Vec<f32>), ModelError> {
         let (src, dst, attr) = graph.directed_edges();
-        let (x, local_x) = (graph.node_features(), graph.local_features());
-        let n = x.len();
+        let (x, local_x) = (
+            graph.gnn_features(self.node_features),
+            graph.local_features(),
+        );
+        let n = local_x.len();
         let members = (self.fallback[0] > 0.0)
             .then(|| {
                 self.model
@@ -253,17 +290,17 @@ impl LearnedEstimator {
     /// The model's inputs for graph tensors (node features, LSP-Local features, directed edges).
     fn inputs_of(
         &self,
-        x: &[[f32; 6]],
+        x: &[f32],
         local_x: &[[f32; 7]],
         src: &[usize],
         dst: &[usize],
         attr: &[f32],
     ) -> Vec<InputTensor> {
-        let n = x.len();
+        let n = local_x.len();
         let features = || {
             InputTensor::F32(FloatTensor {
-                shape: vec![n, 6],
-                values: x.iter().flatten().copied().collect(),
+                shape: vec![n, self.node_features.count()],
+                values: x.to_vec(),
             })
         };
         let inputs = match self.inputs {
@@ -521,6 +558,29 @@ mod tests {
             })
             .collect();
         Grid::from_cells(rows[0].len(), rows.len(), cells).unwrap()
+    }
+
+    #[test]
+    fn the_node_feature_form_comes_from_the_models_input_width() {
+        use crate::env::EnvKind;
+        use crate::estimate::models::embedded;
+        let gnn = |env| {
+            LearnedEstimator::from_bytes(ModelKind::Gnn, embedded(env, ModelKind::Gnn).unwrap())
+        };
+        assert_eq!(
+            gnn(EnvKind::ParallelHallway).unwrap().node_features(),
+            graph::NodeFeatures::Paper
+        );
+        // A Local model whose x has 3 features per node (the affine test model).
+        let affine = include_bytes!("../../tests/fixtures/affine.onnx");
+        let error = LearnedEstimator::from_bytes(ModelKind::Local, affine)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            error.contains("input x has 3 features per node; a Local model takes 7"),
+            "{error}"
+        );
     }
 
     #[test]

@@ -30,7 +30,7 @@ mod pruning;
 pub mod skeleton;
 
 use building::PixelScratch;
-pub use features::class_one_hot;
+pub use features::{class_one_hot, NodeFeatures};
 
 use crate::env::{Cell, SemanticClass};
 use crate::frontier::{frontier_cells, Subgoal};
@@ -451,6 +451,38 @@ mod tests {
             .position(|n| n.kind == NodeKind::Subgoal && n.position.x > 7.0)
             .unwrap();
         assert!(local[right][6] < 0.02, "{:?}", local[right]);
+
+        // The goal features: the right subgoal is the nearest to the goal, so its excess is 0;
+        // the left one's is its 13 or so more cells; the goal node's straight-line distance is 0.
+        let left = graph
+            .nodes
+            .iter()
+            .position(|n| n.kind == NodeKind::Subgoal && n.position.x < 7.0)
+            .unwrap();
+        let goal_features = graph.goal_features();
+        assert_eq!(goal_features[right][1], 0.0, "{:?}", goal_features[right]);
+        assert!(
+            (0.11..0.15).contains(&goal_features[left][1]),
+            "{:?}",
+            goal_features[left]
+        );
+        assert!(
+            (0.12..0.15).contains(&goal_features[left][2]),
+            "{:?}",
+            goal_features[left]
+        );
+        assert_eq!(goal_features[goal][0], 0.0);
+        assert_eq!(goal_features[goal][2], 0.0);
+        assert_eq!(goal_features[left][0], local[left][6]);
+        // The two input forms: the paper's 6 per node, or those and the goal features.
+        let paper: Vec<f32> = features.concat();
+        assert_eq!(graph.gnn_features(NodeFeatures::Paper), paper);
+        let with_goal = graph.gnn_features(NodeFeatures::Goal);
+        for (i, row) in with_goal.chunks(9).enumerate() {
+            assert_eq!(row[..6], features[i]);
+            assert_eq!(row[6..], goal_features[i]);
+        }
+        assert_eq!(with_goal.len(), 9 * graph.nodes.len());
     }
 
     #[test]

@@ -188,6 +188,15 @@ impl OnnxModel {
         self.fused.as_ref().map_or(1, |f| f.member_count())
     }
 
+    /// The declared dimensions of input `name` (`None` for a symbolic one), if it has a shape.
+    pub fn input_dims(&self, name: &str) -> Option<&[Option<usize>]> {
+        self.plan
+            .inputs
+            .iter()
+            .find(|i| i.name == name)
+            .and_then(|i| i.dims.as_deref())
+    }
+
     /// Names of the model's inputs, in order.
     pub fn input_names(&self) -> &[String] {
         &self.input_names
