@@ -22,7 +22,8 @@
 //! is_goal]`, the class read from the *partial* map (as observed): red or blue paint in the
 //! generated environments, room (first channel) or hallway (`other`) on university floors;
 //! degree counts graph neighbours other than the goal node. Edge feature: length / [`EDGE_SCALE`]. LSP-Local's inputs add the distance to the
-//! goal / [`EDGE_SCALE`].
+//! goal / [`EDGE_SCALE`]. A GNN may take 3 goal features more ([`NodeFeatures::Goal`],
+//! [`Graph::goal_features`]).
 
 mod building;
 mod features;
