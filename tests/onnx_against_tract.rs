@@ -33,9 +33,9 @@ fn tract_outputs(bytes: &[u8], inputs: &[InputTensor]) -> Vec<f32> {
         .collect()
 }
 
-/// Random node features and undirected edges of `n` nodes, in the inputs `model` names.
-fn random_inputs(rng: &mut impl Rng, names: &[String], n: usize) -> Vec<InputTensor> {
-    let width = if names.len() == 1 { 7 } else { 6 };
+/// Random node features (`width` per node) and undirected edges of `n` nodes, in the inputs
+/// `names`.
+fn random_inputs(rng: &mut impl Rng, names: &[String], width: usize, n: usize) -> Vec<InputTensor> {
     let x = InputTensor::F32(FloatTensor {
         shape: vec![n, width],
         values: (0..n * width)
@@ -131,7 +131,9 @@ fn every_model_gives_tracts_outputs_within_rounding() {
                     values: (0..n * 3).map(|_| rng.random_range(-5.0f32..5.0)).collect(),
                 })]
             } else {
-                random_inputs(&mut rng, ours.input_names(), n)
+                // The width the model declares for x (6 or 9 for a GNN, 7 for a Local).
+                let width = ours.input_dims("x").and_then(|d| d[1]).unwrap();
+                random_inputs(&mut rng, ours.input_names(), width, n)
             };
             let got = &ours.run_mixed(&inputs).unwrap()[0].values;
             let expected = tract_outputs(bytes, &inputs);

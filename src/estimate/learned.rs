@@ -1,6 +1,6 @@
 //! Learned subgoal properties: LSP-GNN (graph network over the skeleton graph) and LSP-Local
 //! (per-node network) run by [`super::onnx`] from ONNX bytes. The model contract (see `training/`):
-//! - GNN inputs `x [N,6]` f32 node features and the graph as an edge list: `src [E]`, `dst [E]`
+//! - GNN inputs `x [N,6]` (the paper's node features) or `x [N,9]` (and the goal features, [`graph::Graph::goal_features`]) f32, and the graph as an edge list: `src [E]`, `dst [E]`
 //!   i64 (edges `src → dst`, the N self loops first), `eattr [E]` f32 edge features (a self loop
 //!   gets the mean of the node's incoming edge features); or, the form models exported before
 //!   2026-12-15 take, a padded table of incoming neighbours: `nbr [N,K]` i64 (entry 0 the node
@@ -201,7 +201,8 @@ impl LearnedEstimator {
     }
 
     /// Raw outputs `[N][3]` on graph tensors (the GNN's node features row-major, `[N][6]` or
-    /// `[N][9]` as [`Self::node_features`] says, LSP-Local features, directed edges).
+    /// `[N][9]` as [`Self::node_features`] says — a Local model ignores them —, LSP-Local
+    /// features, directed edges).
     pub fn outputs_of(
         &self,
         x: &[f32],
@@ -211,7 +212,7 @@ impl LearnedEstimator {
         attr: &[f32],
     ) -> Result<Vec<[f32; 3]>, ModelError> {
         let n = local_x.len();
-        if x.len() != n * self.node_features.count() {
+        if self.kind == ModelKind::Gnn && x.len() != n * self.node_features.count() {
             return Err(ModelError::Interface(format!(
                 "{} node features for {n} nodes, the model takes {} per node",
                 x.len(),

@@ -58,9 +58,11 @@ pub fn check_model(env: EnvKind, kind: ModelKind, bytes: &[u8], fixture: &str) -
         let model = LearnedEstimator::from_bytes(kind, bytes).unwrap();
         for g in graphs {
             let x: Vec<Vec<f32>> = serde_json::from_value(g["x"].clone()).unwrap();
-            assert!(x
-                .iter()
-                .all(|row| row.len() == model.node_features().count()));
+            if kind == ModelKind::Gnn {
+                assert!(x
+                    .iter()
+                    .all(|row| row.len() == model.node_features().count()));
+            }
             let x: Vec<f32> = x.concat();
             let local_x: Vec<[f32; 7]> = serde_json::from_value(g["local_x"].clone()).unwrap();
             let edges: [Vec<usize>; 2] = serde_json::from_value(g["edge_index"].clone()).unwrap();
