@@ -694,8 +694,10 @@ mod tests {
             let model =
                 OnnxModel::from_bytes(models::embedded(env, ModelKind::Gnn).unwrap()).unwrap();
             assert!(model.is_fused(), "{env:?}");
+            // The paper's 6 node features, or 9 with the goal features (the university GNN).
+            let width = model.input_dims("x").and_then(|d| d[1]).unwrap();
             for n in [1usize, 2, 5, 40, 130] {
-                let inputs = random_graph(&mut rng, n, 6);
+                let inputs = random_graph(&mut rng, n, width);
                 let fused = model.run_fused(&inputs).unwrap().unwrap();
                 let plan = model.run_plan(&inputs).unwrap();
                 let bits = |t: &[Tensor]| -> Vec<u32> {
@@ -707,7 +709,7 @@ mod tests {
                 assert_eq!(bits(&fused), bits(&plan), "{env:?}, {n} nodes");
             }
             // Bad indices are errors either way, never a panic.
-            let mut bad = random_graph(&mut rng, 4, 6);
+            let mut bad = random_graph(&mut rng, 4, width);
             bad[1] = InputTensor::I64(vec![4], vec![0, 1, 2, 9]);
             bad[2] = InputTensor::I64(vec![4], vec![0, 1, 2, 3]);
             bad[3] = InputTensor::F32(FloatTensor {
