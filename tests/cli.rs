@@ -655,29 +655,22 @@ fn eval_by_floor_splits_the_summary_by_floor() {
 
 #[test]
 fn bad_model_options_are_errors_naming_the_flag() {
-    for (value, expected) in [
-        ("0.5", "expected two numbers"),
-        ("a,b", "expected A,B"),
-        ("-1,0", "a must be finite and positive"),
-    ] {
-        let out = cli(&[
-            "eval",
-            "--env",
-            "jintersection",
-            "--planners",
-            "lsp-gnn",
-            "--seeds",
-            "0..1",
-            &format!("--gnn-platt={value}"),
-        ]);
-        assert!(!out.status.success(), "--gnn-platt {value} was accepted");
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(stderr.contains(expected), "--gnn-platt {value}: {stderr}");
-    }
-    for (value, expected) in [
-        ("5", "expected two numbers K,T"),
-        ("a,0.3", "expected K,T"),
-        ("5,-0.3", "K and T must be finite and non-negative"),
+    for (flag, value, expected) in [
+        ("gnn-platt", "0.5", "expected two numbers"),
+        ("gnn-platt", "a,b", "expected A,B"),
+        ("gnn-platt", "-1,0", "a must be finite and positive"),
+        ("gnn-fallback", "5", "expected two numbers K,T"),
+        ("gnn-fallback", "a,0.3", "expected K,T"),
+        (
+            "gnn-fallback",
+            "5,-0.3",
+            "K and T must be finite and non-negative",
+        ),
+        (
+            "oracle-ps",
+            "rooms",
+            "--oracle-ps rooms: expected all, room or other",
+        ),
     ] {
         let out = cli(&[
             "eval",
@@ -687,31 +680,12 @@ fn bad_model_options_are_errors_naming_the_flag() {
             "lsp-gnn",
             "--seeds",
             "0..1",
-            &format!("--gnn-fallback={value}"),
+            &format!("--{flag}={value}"),
         ]);
-        assert!(!out.status.success(), "--gnn-fallback {value} was accepted");
+        assert!(!out.status.success(), "--{flag} {value} was accepted");
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            stderr.contains(expected),
-            "--gnn-fallback {value}: {stderr}"
-        );
+        assert!(stderr.contains(expected), "--{flag} {value}: {stderr}");
     }
-    let out = cli(&[
-        "eval",
-        "--env",
-        "hallway",
-        "--planners",
-        "lsp-gnn",
-        "--seeds",
-        "0..1",
-        "--oracle-ps=rooms",
-    ]);
-    assert!(!out.status.success(), "--oracle-ps rooms was accepted");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        stderr.contains("--oracle-ps rooms: expected all, room or other"),
-        "{stderr}"
-    );
 }
 
 #[test]
