@@ -1,6 +1,7 @@
 //! Learned subgoal properties: LSP-GNN (graph network over the skeleton graph) and LSP-Local
 //! (per-node network) run by [`super::onnx`] from ONNX bytes. The model contract (see `training/`):
-//! - GNN inputs `x [N,6]` (the paper's node features) or `x [N,9]` (and the goal features, [`graph::Graph::goal_features`]) f32, and the graph as an edge list: `src [E]`, `dst [E]`
+//! - GNN inputs `x [N,6]` f32 (the paper's node features) or `x [N,9]` (those and the goal
+//!   features, [`graph::Graph::goal_features`]) and the graph as an edge list: `src [E]`, `dst [E]`
 //!   i64 (edges `src → dst`, the N self loops first), `eattr [E]` f32 edge features (a self loop
 //!   gets the mean of the node's incoming edge features); or, the form models exported before
 //!   2026-12-15 take, a padded table of incoming neighbours: `nbr [N,K]` i64 (entry 0 the node
@@ -571,6 +572,11 @@ mod tests {
         assert_eq!(
             gnn(EnvKind::ParallelHallway).unwrap().node_features(),
             graph::NodeFeatures::Paper
+        );
+        // The university GNN takes the goal features (models/README.md).
+        assert_eq!(
+            gnn(EnvKind::University).unwrap().node_features(),
+            graph::NodeFeatures::Goal
         );
         // A Local model whose x has 3 features per node (the affine test model).
         let affine = include_bytes!("../../tests/fixtures/affine.onnx");
