@@ -49,6 +49,10 @@ pub struct Sample {
     pub weight: Vec<f32>,
     /// `[num_nodes][2]`: node positions, cell units (for plots).
     pub pos: Vec<[f32; 2]>,
+    /// `[num_nodes][2]`: the straight line to the goal against the known walls
+    /// ([`graph::goal_sight`]); absent from data written before it.
+    #[serde(default)]
+    pub goal_sight: Vec<[f32; 2]>,
 }
 
 /// The planner that drives the data trial of `seed`: Known for even seeds, Optimistic for odd.
@@ -134,6 +138,7 @@ pub fn samples(
                         .iter()
                         .map(|n| [n.position.x, n.position.y])
                         .collect(),
+                    goal_sight: graph.nodes.iter().map(|n| n.goal_sight).collect(),
                 });
             }
         }

@@ -1,5 +1,6 @@
 """How well does a GNN rank subgoals by ps? Trains LspGnn on gen-data graphs with the paper's 6
-node features or with the 3 goal features added (load_data.with_goal_features), and prints the
+node features, with the 3 goal features added (load_data.with_goal_features) or with the goal
+sight too (with_sight_features), and prints the
 validation loss and the ps AUC overall and on room-side and other subgoals (by the node's class)
 every tenth of the run; or scores saved weights. No model is written.
 

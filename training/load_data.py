@@ -34,6 +34,8 @@ def load(path):
                     re=torch.tensor(s["re"], dtype=torch.float32),
                     weight=torch.tensor(s["weight"], dtype=torch.float32),
                     pos=torch.tensor(s["pos"], dtype=torch.float32),
+                    # Absent from data written before it (read as an empty tensor).
+                    goal_sight=torch.tensor(s.get("goal_sight", []), dtype=torch.float32),
                     seed=s["seed"],
                     step=s["step"],
                 )
@@ -41,9 +43,9 @@ def load(path):
     return graphs
 
 
-# The node features of the two GNN input forms (src/graph/features.rs): the paper's 6, or those
-# and 3 about the goal ("goal").
-NODE_FEATURES = {"paper": 6, "goal": 9}
+# The node features of the GNN input forms (src/graph/features.rs): the paper's 6, those and 3
+# about the goal ("goal"), or those 9 and the 2 of the straight line to the goal ("sight").
+NODE_FEATURES = {"paper": 6, "goal": 9, "sight": 11}
 
 
 def with_goal_features(g):
@@ -58,9 +60,22 @@ def with_goal_features(g):
     return g
 
 
+def with_sight_features(g):
+    """`g` with the goal features and then the data's goal_sight (2 per node) appended to x."""
+    if g.goal_sight.shape != (g.num_nodes, 2):
+        raise ValueError(
+            f"seed {g.seed} step {g.step}: no goal_sight per node in the data "
+            "(written before it: run gen-data again)"
+        )
+    g = with_goal_features(g)
+    g.x = torch.cat([g.x, g.goal_sight], dim=1)
+    return g
+
+
 def with_node_features(graphs, form):
     """`graphs` with the node features of `form` (a key of NODE_FEATURES)."""
-    return graphs if form == "paper" else [with_goal_features(g) for g in graphs]
+    extend = {"paper": lambda g: g, "goal": with_goal_features, "sight": with_sight_features}[form]
+    return [extend(g) for g in graphs]
 
 
 if __name__ == "__main__":

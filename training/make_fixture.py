@@ -6,7 +6,7 @@ import json
 import sys
 
 import torch
-from load_data import load, with_goal_features
+from load_data import NODE_FEATURES, load, with_node_features
 
 from models import LspLocal, load_gnn, saved_inputs, saved_width
 
@@ -23,12 +23,12 @@ gnn.eval()
 local.eval()
 graphs = load(val)
 first = gnn_weights["members"][0] if "members" in gnn_weights else gnn_weights
-goal_features = saved_inputs(first) == 9
+form = {n: name for name, n in NODE_FEATURES.items()}[saved_inputs(first)]
 chosen = [graphs[i] for i in range(0, len(graphs), max(1, len(graphs) // 6))][:6]
 out = []
 with torch.no_grad():
     for g in chosen:
-        x = with_goal_features(g.clone()).x if goal_features else g.x
+        x = with_node_features([g.clone()], form)[0].x
         out.append(
             {
                 "x": x.tolist(),

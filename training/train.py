@@ -105,7 +105,8 @@ def main():
         "--node-features",
         choices=sorted(NODE_FEATURES),
         default="paper",
-        help="the GNN's inputs: the paper's 6 node features, or those and 3 about the goal",
+        help="the GNN's inputs: the paper's 6 node features, those and 3 about the goal (goal), "
+        "or those 9 and the 2 of the goal sight (sight)",
     )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)

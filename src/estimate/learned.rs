@@ -123,9 +123,12 @@ impl LearnedEstimator {
                 graph::NodeFeatures::Paper
             }
             (ModelKind::Gnn, Some(9)) => graph::NodeFeatures::Goal,
+            (ModelKind::Gnn, Some(11)) => graph::NodeFeatures::Sight,
             (_, Some(width)) => {
                 let needs = match kind {
-                    ModelKind::Gnn => "a GNN takes 6 (the paper's) or 9 (with the goal features)",
+                    ModelKind::Gnn => {
+                        "a GNN takes 6 (the paper's), 9 (with the goal features) or 11 (and the goal sight)"
+                    }
                     ModelKind::Local => "a Local model takes 7",
                 };
                 return Err(ModelError::Interface(format!(

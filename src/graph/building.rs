@@ -1,6 +1,7 @@
 //! Steps 1–5 of the module documentation of [`super`]: the thinned skeleton of observed space,
 //! its structural nodes and edges, the subgoal nodes and the goal node.
 
+use super::features::goal_sight;
 use super::skeleton::BitImage;
 use super::{Edge, Graph, Node, NodeKind, MARGIN};
 use crate::env::{Cell, SemanticClass};
@@ -52,6 +53,7 @@ pub(super) fn build_from_parts(
         } else {
             to_cells(d) as f32
         };
+        node.goal_sight = goal_sight(partial, node.position, goal);
     }
     let goal_index = graph.nodes.len();
     let goal_class = goal_cell.and_then(|c| match partial[c] {
@@ -75,6 +77,7 @@ pub(super) fn build_from_parts(
         class: goal_class,
         subgoal_id: None,
         goal_distance: 0.0,
+        goal_sight: [1.0, 0.0],
     });
     graph
 }
@@ -275,6 +278,7 @@ impl Builder<'_> {
             class,
             subgoal_id,
             goal_distance: 0.0,
+            goal_sight: [1.0, 0.0],
         });
         self.nodes.len() - 1
     }

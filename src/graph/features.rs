@@ -2,7 +2,8 @@
 //! features, and the one-hot semantic class.
 
 use super::{Graph, NodeKind, DEGREE_SCALE, EDGE_SCALE};
-use crate::env::SemanticClass;
+use crate::env::{Cell, SemanticClass};
+use crate::grid::Grid;
 use glam::Vec2;
 
 /// Which node features a GNN takes.
@@ -12,6 +13,8 @@ pub enum NodeFeatures {
     Paper,
     /// The paper's 6 and 3 about the goal ([`Graph::goal_features`]).
     Goal,
+    /// Those 9 and the 2 of [`goal_sight`].
+    Sight,
 }
 
 impl NodeFeatures {
@@ -20,6 +23,7 @@ impl NodeFeatures {
         match self {
             Self::Paper => 6,
             Self::Goal => 9,
+            Self::Sight => 11,
         }
     }
 }
@@ -46,18 +50,24 @@ impl Graph {
             .collect()
     }
 
-    /// The GNN's node features in `form`, row-major `[N][form.count()]`: the paper's 6, or those
-    /// and [`Self::goal_features`].
+    /// The GNN's node features in `form`, row-major `[N][form.count()]`: the paper's 6, those
+    /// and [`Self::goal_features`], or those 9 and each node's [`goal_sight`].
     pub fn gnn_features(&self, form: NodeFeatures) -> Vec<f32> {
         let paper = self.node_features();
-        match form {
-            NodeFeatures::Paper => paper.into_iter().flatten().collect(),
-            NodeFeatures::Goal => paper
-                .iter()
-                .zip(self.goal_features())
-                .flat_map(|(p, g)| p.iter().chain(&g).copied().collect::<Vec<_>>())
-                .collect(),
+        let goal = match form {
+            NodeFeatures::Paper => return paper.into_iter().flatten().collect(),
+            NodeFeatures::Goal | NodeFeatures::Sight => self.goal_features(),
+        };
+        let sight = form == NodeFeatures::Sight;
+        let mut out = Vec::with_capacity(form.count() * self.nodes.len());
+        for ((p, g), node) in paper.iter().zip(&goal).zip(&self.nodes) {
+            out.extend_from_slice(p);
+            out.extend_from_slice(g);
+            if sight {
+                out.extend_from_slice(&node.goal_sight);
+            }
         }
+        out
     }
 
     /// Per node, what it has to do with the goal: its distance to the goal (as LSP-Local's
@@ -121,5 +131,170 @@ pub fn class_one_hot(class: Option<SemanticClass>) -> [f32; 3] {
         Some(SemanticClass::Red | SemanticClass::Room) => [1.0, 0.0, 0.0],
         Some(SemanticClass::Blue) => [0.0, 1.0, 0.0],
         _ => [0.0, 0.0, 1.0],
+    }
+}
+
+/// Known wall runs [`goal_sight`] counts at most.
+const MAX_WALL_RUNS: u32 = 5;
+
+/// The straight line from `from` to `goal` (cell units) against the known walls of `partial`:
+/// `[fraction of its length before its first known wall cell (1 when none), the runs of known
+/// wall cells it crosses (at most` [`MAX_WALL_RUNS`]`) / 10]`. Every cell the segment touches is
+/// visited (a grid traversal), so no wall, one cell thick or diagonal, is stepped over. Tells a
+/// room whose door faces the goal from one whose walls stand between.
+pub fn goal_sight(partial: &Grid<Cell>, from: Vec2, goal: Vec2) -> [f32; 2] {
+    let length = from.distance(goal);
+    if !(length > 1e-6) {
+        return [1.0, 0.0];
+    }
+    let dir = (goal - from) / length;
+    let (mut x, mut y) = (from.x.floor() as i64, from.y.floor() as i64);
+    let (gx, gy) = (goal.x.floor() as i64, goal.y.floor() as i64);
+    let step_x: i64 = if dir.x > 0.0 { 1 } else { -1 };
+    let step_y: i64 = if dir.y > 0.0 { 1 } else { -1 };
+    let next_boundary = |p: f32, cell: i64, step: i64| {
+        if step > 0 {
+            (cell + 1) as f32 - p
+        } else {
+            p - cell as f32
+        }
+    };
+    let t_delta_x = if dir.x != 0.0 {
+        1.0 / dir.x.abs()
+    } else {
+        f32::INFINITY
+    };
+    let t_delta_y = if dir.y != 0.0 {
+        1.0 / dir.y.abs()
+    } else {
+        f32::INFINITY
+    };
+    let mut t_max_x = if dir.x != 0.0 {
+        next_boundary(from.x, x, step_x) * t_delta_x
+    } else {
+        f32::INFINITY
+    };
+    let mut t_max_y = if dir.y != 0.0 {
+        next_boundary(from.y, y, step_y) * t_delta_y
+    } else {
+        f32::INFINITY
+    };
+    let mut t = 0.0f32;
+    let mut first_wall: Option<f32> = None;
+    let mut runs = 0u32;
+    let mut in_wall = false;
+    loop {
+        let wall = matches!(partial.get(x, y), Some(Cell::Wall));
+        if wall && !in_wall {
+            runs += 1;
+            first_wall.get_or_insert(t);
+        }
+        in_wall = wall;
+        if (x, y) == (gx, gy) || t > length || runs == MAX_WALL_RUNS {
+            break;
+        }
+        if t_max_x < t_max_y {
+            t = t_max_x;
+            t_max_x += t_delta_x;
+            x += step_x;
+        } else {
+            t = t_max_y;
+            t_max_y += t_delta_y;
+            y += step_y;
+        }
+    }
+    [
+        first_wall.map_or(1.0, |t| (t / length).min(1.0)),
+        runs as f32 / 10.0,
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    fn grid_with_walls(w: usize, h: usize, walls: &[(usize, usize)]) -> Grid<Cell> {
+        let mut g = Grid::new(w, h, Cell::Unknown);
+        for &(x, y) in walls {
+            g[y * w + x] = Cell::Wall;
+        }
+        g
+    }
+
+    #[test]
+    fn goal_sight_measures_the_way_to_the_first_wall_and_counts_walls_crossed() {
+        let open = grid_with_walls(12, 5, &[]);
+        let (from, goal) = (Vec2::new(1.5, 2.5), Vec2::new(9.5, 2.5));
+        assert_eq!(goal_sight(&open, from, goal), [1.0, 0.0]);
+        assert_eq!(goal_sight(&open, from, from), [1.0, 0.0]);
+        // A wall in column 5: entered 3.5 cells along a line 8 long.
+        let one: Vec<_> = (0..5).map(|y| (5, y)).collect();
+        assert_eq!(
+            goal_sight(&grid_with_walls(12, 5, &one), from, goal),
+            [0.4375, 0.1]
+        );
+        // Two columns side by side are one run; another column further on is a second.
+        let mut two = one.clone();
+        two.extend((0..5).map(|y| (6, y)));
+        two.extend((0..5).map(|y| (8, y)));
+        assert_eq!(
+            goal_sight(&grid_with_walls(12, 5, &two), from, goal),
+            [0.4375, 0.2]
+        );
+        // Counting stops at the cap.
+        let many: Vec<_> = (1..12)
+            .step_by(2)
+            .flat_map(|x| (0..5).map(move |y| (x, y)))
+            .collect();
+        let capped = goal_sight(
+            &grid_with_walls(12, 5, &many),
+            Vec2::new(0.5, 2.5),
+            Vec2::new(11.9, 2.5),
+        );
+        assert_eq!(capped[1], MAX_WALL_RUNS as f32 / 10.0);
+        // From the goal's side: the third column comes first.
+        let back = goal_sight(&grid_with_walls(12, 5, &two), goal, from);
+        assert_eq!(back, [0.0625, 0.2]); // column 8 is entered at x = 9, 0.5 along
+    }
+
+    #[test]
+    fn no_line_crosses_a_one_cell_diagonal_wall_unseen() {
+        // Walls on the diagonal x = y (and one beside it, x + y = 29): any segment from one side
+        // to the other must meet one of its cells.
+        let n = 30;
+        let walls: Vec<_> = (0..n).map(|i| (i, i)).collect();
+        let anti: Vec<_> = (0..n).map(|i| (i, n - 1 - i)).collect();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for (cells, side) in [
+            (
+                walls,
+                Box::new(|p: Vec2| p.x.floor() > p.y.floor()) as Box<dyn Fn(Vec2) -> bool>,
+            ),
+            (
+                anti,
+                Box::new(move |p: Vec2| p.x.floor() + p.y.floor() > (n - 1) as f32),
+            ),
+        ] {
+            let g = grid_with_walls(n, n, &cells);
+            let mut crossed = 0;
+            for _ in 0..2000 {
+                let p = |rng: &mut rand_chacha::ChaCha8Rng| {
+                    Vec2::new(
+                        rng.random_range(0.0..n as f32),
+                        rng.random_range(0.0..n as f32),
+                    )
+                };
+                let (a, b) = (p(&mut rng), p(&mut rng));
+                let wall = |q: Vec2| matches!(g.get(q.x as i64, q.y as i64), Some(Cell::Wall));
+                if wall(a) || wall(b) || side(a) == side(b) {
+                    continue;
+                }
+                crossed += 1;
+                let [clear, runs] = goal_sight(&g, a, b);
+                assert!(runs >= 0.1 && clear < 1.0, "{a} → {b}: {clear}, {runs}");
+            }
+            assert!(crossed > 500, "{crossed}");
+        }
     }
 }

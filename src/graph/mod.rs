@@ -23,7 +23,8 @@
 //! generated environments, room (first channel) or hallway (`other`) on university floors;
 //! degree counts graph neighbours other than the goal node. Edge feature: length / [`EDGE_SCALE`]. LSP-Local's inputs add the distance to the
 //! goal / [`EDGE_SCALE`]. A GNN may take 3 goal features more ([`NodeFeatures::Goal`],
-//! [`Graph::goal_features`]).
+//! [`Graph::goal_features`]), and 2 more on the straight line to the goal ([`NodeFeatures::Sight`],
+//! [`goal_sight`]).
 
 mod building;
 mod features;
@@ -31,7 +32,7 @@ mod pruning;
 pub mod skeleton;
 
 use building::PixelScratch;
-pub use features::{class_one_hot, NodeFeatures};
+pub use features::{class_one_hot, goal_sight, NodeFeatures};
 
 use crate::env::{Cell, SemanticClass};
 use crate::frontier::{frontier_cells, Subgoal};
@@ -75,6 +76,9 @@ pub struct Node {
     pub subgoal_id: Option<u32>,
     /// Distance to the goal through known-free and unknown space, cells.
     pub goal_distance: f32,
+    /// The straight line to the goal against the known walls ([`goal_sight`]).
+    #[serde(default)]
+    pub goal_sight: [f32; 2],
 }
 
 /// An undirected edge.
@@ -484,6 +488,25 @@ mod tests {
             assert_eq!(row[6..], goal_features[i]);
         }
         assert_eq!(with_goal.len(), 9 * graph.nodes.len());
+        let with_sight = graph.gnn_features(NodeFeatures::Sight);
+        for ((row, goal_row), node) in with_sight
+            .chunks(11)
+            .zip(with_goal.chunks(9))
+            .zip(&graph.nodes)
+        {
+            assert_eq!(row[..9], *goal_row);
+            assert_eq!(row[9..], node.goal_sight);
+        }
+        assert_eq!(with_sight.len(), 11 * graph.nodes.len());
+        // The goal node sees itself; every node's sight is the line's own.
+        assert_eq!(graph.nodes[goal].goal_sight, [1.0, 0.0]);
+        let (partial, goal_position) = (grid(&rows), graph.nodes[goal].position);
+        for node in &graph.nodes {
+            assert_eq!(
+                node.goal_sight,
+                goal_sight(&partial, node.position, goal_position)
+            );
+        }
     }
 
     #[test]
