@@ -25,7 +25,7 @@ cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train
 members=()
 for seed in 0 1; do
   python3 training/train.py --model gnn --train "$data/train-gnn.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
-    --steps 14000 --batch 48 --width 32 --node-features goal --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" --out "$data/gnn-s$seed.onnx"
+    --steps 14000 --batch 48 --width 32 --node-features sight --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" --out "$data/gnn-s$seed.onnx"
   python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
     --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-chosen.onnx"
   members+=("$data/gnn-s$seed-chosen.pt")

@@ -576,10 +576,10 @@ mod tests {
             gnn(EnvKind::ParallelHallway).unwrap().node_features(),
             graph::NodeFeatures::Paper
         );
-        // The university GNN takes the goal features (models/README.md).
+        // The university GNN takes the goal features and the goal sight (models/README.md).
         assert_eq!(
             gnn(EnvKind::University).unwrap().node_features(),
-            graph::NodeFeatures::Goal
+            graph::NodeFeatures::Sight
         );
         // A Local model whose x has 3 features per node (the affine test model).
         let affine = include_bytes!("../../tests/fixtures/affine.onnx");
