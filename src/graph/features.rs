@@ -139,12 +139,13 @@ const MAX_WALL_RUNS: u32 = 5;
 
 /// The straight line from `from` to `goal` (cell units) against the known walls of `partial`:
 /// `[fraction of its length before its first known wall cell (1 when none), the runs of known
-/// wall cells it crosses (at most` [`MAX_WALL_RUNS`]`) / 10]`. Every cell the segment touches is
-/// visited (a grid traversal), so no wall, one cell thick or diagonal, is stepped over. Tells a
-/// room whose door faces the goal from one whose walls stand between.
+/// wall cells it crosses (at most` [`MAX_WALL_RUNS`]`) / 10]`; `[1, 0]` for a point or a
+/// non-finite end. The segment is walked cell by cell (a grid traversal; through an exact corner
+/// by one of the two cells beside it), so no wall, one cell thick or diagonal, is stepped over.
+/// Tells a room whose door faces the goal from one whose walls stand between.
 pub fn goal_sight(partial: &Grid<Cell>, from: Vec2, goal: Vec2) -> [f32; 2] {
     let length = from.distance(goal);
-    if !(length > 1e-6) {
+    if !length.is_finite() || length <= 1e-6 {
         return [1.0, 0.0];
     }
     let dir = (goal - from) / length;
@@ -228,6 +229,8 @@ mod tests {
         let (from, goal) = (Vec2::new(1.5, 2.5), Vec2::new(9.5, 2.5));
         assert_eq!(goal_sight(&open, from, goal), [1.0, 0.0]);
         assert_eq!(goal_sight(&open, from, from), [1.0, 0.0]);
+        assert_eq!(goal_sight(&open, Vec2::NAN, goal), [1.0, 0.0]);
+        assert_eq!(goal_sight(&open, from, Vec2::INFINITY), [1.0, 0.0]);
         // A wall in column 5: entered 3.5 cells along a line 8 long.
         let one: Vec<_> = (0..5).map(|y| (5, y)).collect();
         assert_eq!(
