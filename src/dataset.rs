@@ -75,12 +75,25 @@ pub fn samples(
     sample: f64,
     config: SimConfig,
 ) -> Result<Vec<Sample>, TrialError> {
-    let planner = driver(seed);
+    samples_driven_by(env, seed, world, sample, config, driver(seed), None)
+}
+
+/// Like [`samples`] with the trial driven by `planner` (a learned one with the embedded model of
+/// `env_kind`): data from the states that planner visits, labelled by the oracle as any other.
+pub fn samples_driven_by(
+    env: &str,
+    seed: u64,
+    world: World,
+    sample: f64,
+    config: SimConfig,
+    planner: PlannerKind,
+    env_kind: Option<crate::env::EnvKind>,
+) -> Result<Vec<Sample>, TrialError> {
     let mut oracle = OracleEstimator::new(&world, config.inflation_m);
     let radius = config.inflation_m / world.resolution;
     let goal = world.goal;
     let resolution = world.resolution;
-    let mut trial = Trial::new(world, planner, config)?;
+    let mut trial = Trial::in_env(world, planner, config, env_kind)?;
     let mut coin = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5341_4d50);
     let mut out = Vec::new();
     let mut step = 0u32;
@@ -169,6 +182,21 @@ mod tests {
         let a = run();
         assert_eq!(a, run());
         assert!(!a.is_empty());
+        // Driven by another planner: the states it visits (on seed 5 Optimistic, the driver of
+        // odd seeds, turns the wrong way; Known does not), deterministic too.
+        let on_5 = |planner| {
+            let world = EnvKind::JIntersection.generate(5).unwrap();
+            let env = Some(EnvKind::JIntersection);
+            samples_driven_by("jintersection", 5, world, 0.3, config, planner, env).unwrap()
+        };
+        let (by_optimistic, by_known) = (on_5(driver(5)), on_5(PlannerKind::Known));
+        assert!(by_optimistic.iter().all(|s| s.planner == "optimistic"));
+        assert!(by_known.iter().all(|s| s.planner == "known"));
+        let positions = |s: &[Sample]| s.iter().map(|s| s.pos.clone()).collect::<Vec<_>>();
+        assert_ne!(positions(&by_optimistic), positions(&by_known));
+        let by_gnn = on_5(PlannerKind::LspGnn);
+        assert_eq!(by_gnn, on_5(PlannerKind::LspGnn));
+        assert!(!by_gnn.is_empty() && by_gnn.iter().all(|s| s.planner == "lsp-gnn"));
         for s in &a {
             let n = s.x.len();
             assert!(n >= 2);

@@ -98,6 +98,11 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Who drives the trials: `known-optimistic` (Known on even seeds, Optimistic on odd) or
+        /// a planner (e.g. lsp-gnn, with the environment's embedded model), for data from the
+        /// states that planner visits.
+        #[arg(long, default_value = "known-optimistic")]
+        driver: String,
     },
     /// Time every stage of every step over whole trials, on one thread.
     Bench {
@@ -696,9 +701,17 @@ fn gen_data(
     shard: Option<&str>,
     out: &PathBuf,
     threads: Option<usize>,
+    driver: &str,
 ) -> Result<()> {
     use std::io::Write;
     let (env_name, source, config) = world.source()?;
+    let driver = match driver {
+        "known-optimistic" => None,
+        name => match parse_planners(name)?.as_slice() {
+            [planner] => Some(*planner),
+            _ => bail!("--driver {name}: expected known-optimistic or one planner"),
+        },
+    };
     // Samples name the environment whose model reads them.
     let data_env = source
         .env()
@@ -728,8 +741,19 @@ fn gen_data(
                 .world(seed)
                 .map_err(|e| e.to_string())
                 .and_then(|world| {
-                    lsp_gnn::dataset::samples(&data_env, seed, world, sample, config)
-                        .map_err(|e| e.to_string())
+                    match driver {
+                        None => lsp_gnn::dataset::samples(&data_env, seed, world, sample, config),
+                        Some(planner) => lsp_gnn::dataset::samples_driven_by(
+                            &data_env,
+                            seed,
+                            world,
+                            sample,
+                            config,
+                            planner,
+                            source.env(),
+                        ),
+                    }
+                    .map_err(|e| e.to_string())
                 })
                 .map_err(|e| format!("seed {seed} not run: {e}"));
             bar.inc(1);
@@ -1051,7 +1075,16 @@ fn main() -> Result<()> {
             shard,
             out,
             threads,
-        } => gen_data(&world, &seeds, sample, shard.as_deref(), &out, threads),
+            driver,
+        } => gen_data(
+            &world,
+            &seeds,
+            sample,
+            shard.as_deref(),
+            &out,
+            threads,
+            &driver,
+        ),
         Command::Bench {
             world,
             planner,

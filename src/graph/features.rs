@@ -139,7 +139,7 @@ const MAX_WALL_RUNS: u32 = 5;
 
 /// The straight line from `from` to `goal` (cell units) against the known walls of `partial`:
 /// `[fraction of its length before its first known wall cell (1 when none), the runs of known
-/// wall cells it crosses (at most` [`MAX_WALL_RUNS`]`) / 10]`; `[1, 0]` for a point or a
+/// wall cells it crosses (at most 5) / 10]`; `[1, 0]` for a point or a
 /// non-finite end. The segment is walked cell by cell (a grid traversal; through an exact corner
 /// by one of the two cells beside it), so no wall, one cell thick or diagonal, is stepped over.
 /// Tells a room whose door faces the goal from one whose walls stand between.
