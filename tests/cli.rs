@@ -377,6 +377,36 @@ fn gen_data_is_deterministic_and_shards_partition_the_seeds() {
         dir.join("x").to_str().unwrap(),
     ]);
     assert!(String::from_utf8_lossy(&bad.stderr).contains("expected i/n with 0 <= i < n"));
+    // --driver: every sample names the planner that drove its trial.
+    let driven = run("known.jsonl.gz", &["--driver", "known"]);
+    assert!(!driven.is_empty());
+    for line in &driven {
+        let sample: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(sample["planner"], "known", "{line}");
+        assert_eq!(
+            sample["goal_sight"].as_array().unwrap().len(),
+            sample["x"].as_array().unwrap().len()
+        );
+    }
+    for (driver, expected) in [
+        ("teleport", "unknown planner \"teleport\""),
+        (
+            "known,optimistic",
+            "expected known-optimistic or one planner",
+        ),
+    ] {
+        let out = dir.join("bad.jsonl.gz");
+        let bad = cli(&[
+            "gen-data",
+            "--driver",
+            driver,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(!bad.status.success(), "--driver {driver} should fail");
+        let stderr = String::from_utf8_lossy(&bad.stderr);
+        assert!(stderr.contains(expected), "--driver {driver}: {stderr}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
