@@ -186,6 +186,7 @@ export interface Subgoal extends Point {
 
 /** The best visiting order that starts with one subgoal. */
 export interface Alternative {
+  /** The subgoal id tried first (4294967295: the goal through known space). */
   first: number;
   /** Paper Eq. 2, cells; null when infinite. */
   expectedCost: number | null;
@@ -202,7 +203,11 @@ export interface DrawOptions {
 
 /** Why an LSP planner heads for its target (paper Eq. 2). */
 export interface Explanation {
-  /** The chosen visiting order, subgoal ids; the first is the target. */
+  /**
+   * The chosen visiting order, subgoal ids; the first is the target. 4294967295 stands for the
+   * goal itself: with the goal in known space but Optimistic's route to it shorter through
+   * unknown space, the known route is a sure choice weighed beside the subgoals.
+   */
   order: number[];
   /** Eq. 2 for that order, cells; null when infinite. */
   expectedCost: number | null;

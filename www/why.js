@@ -5,13 +5,17 @@
 
 const OTHER = { 'lsp-gnn': 'LSP-Local', 'lsp-local': 'LSP-GNN' };
 const UNSEARCHED_SHOWN = 4;
+// The id of the goal itself in an explanation: the goal is in known space but Optimistic's route
+// to it is shorter through unknown space, so the known route is weighed beside the subgoals.
+const GOAL_ID = 4294967295;
+const choice = (id) => (id === GOAL_ID ? 'the goal (through known space)' : `subgoal ${id}`);
 const cells = (x) => (x === null || x === undefined ? '∞' : x.toFixed(1));
 
 /** The sentence for the explanation's reason. */
 function reasonText(e, others) {
   const next = others[0];
   const elsewhere = next
-    ? `the best order that starts elsewhere (subgoal ${next.first} first) costs ${cells(next.expectedCost)}` +
+    ? `the best order that starts elsewhere (${choice(next.first)} first) costs ${cells(next.expectedCost)}` +
       (next.expectedCost !== null && e.expectedCost !== null
         ? ` (${next.expectedCost - e.expectedCost >= 0 ? '+' : '−'}${Math.abs(next.expectedCost - e.expectedCost).toFixed(1)})`
         : '')
@@ -42,9 +46,9 @@ function changeText(record, previous) {
     .slice(0, 3)
     .map((s) => `subgoal ${s.id}'s ps ${old.get(s.id).ps.toFixed(2)} → ${s.ps.toFixed(2)}`);
   const parts = [`${previous.revealedCount} cells seen since the last plan`];
-  if (!record.subgoals.some((s) => s.id === before)) parts.push(`subgoal ${before} is gone`);
+  if (before !== GOAL_ID && !record.subgoals.some((s) => s.id === before)) parts.push(`subgoal ${before} is gone`);
   parts.push(...moved);
-  return `The target changed from subgoal ${before} to ${target}: ${parts.join('; ')}.`;
+  return `The target changed from ${choice(before)} to ${choice(target)}: ${parts.join('; ')}.`;
 }
 
 /** Fills `container` with the explanation of `record` (a step of `planner`'s trial). */
@@ -59,7 +63,7 @@ export function explain(container, planner, record, previous) {
     return;
   }
   const target = e.order[0];
-  title.textContent = `Why ${planner.title} heads for subgoal ${target}`;
+  title.textContent = `Why ${planner.title} heads for ${choice(target)}`;
   const others = e.alternatives.filter((a) => a.first !== target);
   const reason = document.createElement('p');
   reason.className = 'why-reason';
@@ -76,7 +80,11 @@ export function explain(container, planner, record, previous) {
   const rank = new Map(e.order.map((id, k) => [id, k]));
   const second = OTHER[planner.id] && record.subgoals.some((s) => s.second);
   // The searched subgoals in order, then the most promising few of the rest.
-  const searched = e.order.map((id) => record.subgoals.find((s) => s.id === id)).filter(Boolean);
+  // The goal is a sure choice: ps 1, nothing beyond it, its distance the known route's length.
+  const goal = { id: GOAL_ID, ps: 1, rs: 0, re: 0, distance: bestFrom.get(GOAL_ID) ?? 0 };
+  const searched = e.order
+    .map((id) => (id === GOAL_ID ? goal : record.subgoals.find((s) => s.id === id)))
+    .filter(Boolean);
   const rest = record.subgoals.filter((s) => !rank.has(s.id)).sort((a, b) => b.ps - a.ps || a.id - b.id);
   const rows = [...searched, ...rest.slice(0, UNSEARCHED_SHOWN)];
   const table = document.createElement('table');
@@ -90,7 +98,7 @@ export function explain(container, planner, record, previous) {
     if (s.id === target) tr.className = 'target';
     const order = rank.has(s.id) ? String(rank.get(s.id) + 1) : '—';
     const disagree = second && s.second && Math.abs(s.second.ps - s.ps) >= 0.3 ? ' class="disagree"' : '';
-    tr.innerHTML = `<td>${order}</td><td>${s.id}</td><td class="ps">${s.ps.toFixed(2)}</td>${
+    tr.innerHTML = `<td>${order}</td><td>${s.id === GOAL_ID ? 'goal' : s.id}</td><td class="ps">${s.ps.toFixed(2)}</td>${
       second ? `<td class="second-ps"${disagree}>${s.second ? s.second.ps.toFixed(2) : '—'}</td>` : ''
     }<td class="rs">${s.rs.toFixed(1)}</td><td class="re">${s.re.toFixed(1)}</td><td class="distance">${s.distance.toFixed(1)}</td>
       <td class="first-cost">${bestFrom.has(s.id) ? cells(bestFrom.get(s.id)) : 'not searched'}</td>`;

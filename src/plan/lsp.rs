@@ -1,7 +1,8 @@
 //! The LSP planner (paper §IV, Eq. 2): plan over frontier subgoals with estimated properties.
 //!
 //! Each step: distances from the robot through known space; if the goal is in known space and
-//! reachable, drive to it. Otherwise find the subgoals, ask the estimator for `ps, rs, re`, keep
+//! reachable, drive to it, unless Optimistic's route to it is shorter through unknown space: then
+//! the known route is one more choice, a sure one, beside the subgoals. Otherwise find the subgoals, ask the estimator for `ps, rs, re`, keep
 //! the best `max_subgoals` (the two nearest, then the most promising by `ps`, never `ps = 0`
 //! unless nothing else is left), compute subgoal-to-subgoal distances through known space, find
 //! the order of least expected cost (exact branch and bound) and drive towards its first subgoal.
@@ -21,6 +22,7 @@ use super::ordering::{
 use super::route::route;
 use super::{
     Alternative, ChoiceReason, Explanation, Observation, Plan, PlanError, Planner, SubgoalView,
+    GOAL_ID,
 };
 use crate::env::{Cell, World};
 use crate::estimate::{
@@ -29,6 +31,7 @@ use crate::estimate::{
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
 use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
+use crate::grid::Grid;
 use crate::sim::SimConfig;
 use crate::timing::{Stage, StageTimes, Stopwatch};
 
@@ -259,11 +262,32 @@ impl Planner for LspPlanner {
             &observation.partial.newly_revealed,
         );
         clock.lap_into(&mut self.times, Stage::Frontiers);
-        if let Some(path) = self.straight_to_goal(observation, robot) {
-            return Ok(Plan { path });
-        }
+        // The goal in known space: drive there, unless Optimistic's route to it is shorter through
+        // unknown space; then the known route is one more choice, a sure one, beside the subgoals.
+        let to_goal = self.straight_to_goal(observation, robot);
+        let optimistic_path = if let Some((path, _)) = &to_goal {
+            let partial = &observation.partial.grid;
+            match self.optimistic_route(observation, robot) {
+                Some(route) if route.iter().any(|&c| !partial[c].is_free()) => Some(route),
+                // Optimistic's route keeps to known space: it is a shortest known route.
+                Some(route) => {
+                    clock.lap_into(&mut self.times, Stage::Motion);
+                    return Ok(Plan { path: route });
+                }
+                None => {
+                    let path = path.clone();
+                    clock.lap_into(&mut self.times, Stage::Motion);
+                    return Ok(Plan { path });
+                }
+            }
+        } else {
+            None
+        };
 
-        let subgoals = self.find_subgoals(observation, robot)?;
+        let subgoals = match self.find_subgoals(observation, robot) {
+            Ok(subgoals) => subgoals,
+            Err(e) => return to_goal.map(|(path, _)| Plan { path }).ok_or(e),
+        };
         clock.lap_into(&mut self.times, Stage::Frontiers);
         let properties = self.estimate(observation, &subgoals);
         let estimated = self.estimator.stage_times();
@@ -271,37 +295,60 @@ impl Planner for LspPlanner {
         self.times
             .add(Stage::Inference, clock.lap() - estimated.total());
 
-        let optimistic = self.optimistic_exit(observation, robot, &subgoals);
+        let optimistic_path = if to_goal.is_some() {
+            optimistic_path
+        } else {
+            self.optimistic_route(observation, robot)
+        };
+        let optimistic = optimistic_path.and_then(|path| {
+            let k = exit_subgoal(&observation.partial.grid, &subgoals, &path)?;
+            Some((k, path))
+        });
         self.times.add(Stage::Motion, clock.lap());
         let chosen = self.choose(&subgoals, &properties, optimistic.as_ref().map(|o| o.0));
         let optimistic_first = optimistic
             .as_ref()
             .and_then(|(k, _)| chosen.iter().position(|c| c == k));
-        let targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
-        let robot_in_mask = self.fill_target_mask(&targets, robot);
-        let robot_distances: Vec<u32> =
+        let mut ids: Vec<u32> = chosen.iter().map(|&i| subgoals[i].id).collect();
+        let mut targets: Vec<usize> = chosen.iter().map(|&i| subgoals[i].cell).collect();
+        let mut robot_distances: Vec<u32> =
             chosen.iter().map(|&i| subgoals[i].robot_distance).collect();
+        let mut candidates: Vec<SubgoalProperties> =
+            chosen.iter().map(|&i| properties[i]).collect();
+        let goal_index = to_goal.as_ref().map(|&(_, distance)| {
+            ids.push(GOAL_ID);
+            targets.push(self.goal_cell);
+            robot_distances.push(distance);
+            candidates.push(SubgoalProperties {
+                ps: 1.0,
+                rs: 0.0,
+                re: 0.0,
+            });
+            ids.len() - 1
+        });
+        let robot_in_mask = self.fill_target_mask(&targets, robot);
         let problem = OrderingProblem {
-            robot_distance: chosen
-                .iter()
-                .map(|&i| to_cells(subgoals[i].robot_distance))
-                .collect(),
+            robot_distance: robot_distances.iter().map(|&d| to_cells(d)).collect(),
             between: self.distances_between(&targets, &robot_distances, robot_in_mask),
-            properties: hopeful(chosen.iter().map(|&i| properties[i]).collect()),
+            properties: hopeful(candidates),
         };
-        let (order, reason) =
-            self.order(&problem, &subgoals, &chosen, observation, optimistic_first);
-        self.previous_target = Some(subgoals[chosen[order[0]]].id);
+        let (order, reason) = self.order(&problem, &ids, observation, optimistic_first);
+        self.previous_target = Some(ids[order[0]]);
         self.show(&subgoals, &properties, &chosen, &order);
         clock.lap_into(&mut self.times, Stage::Ordering);
         self.ask_second_opinion(observation, &subgoals);
         self.last_choice = Some(LastChoice {
-            ids: chosen.iter().map(|&i| subgoals[i].id).collect(),
+            ids,
             problem,
             order: order.clone(),
             reason,
         });
 
+        if let (Some(g), Some((path, _))) = (goal_index, to_goal) {
+            if order[0] == g {
+                return Ok(Plan { path });
+            }
+        }
         // Heading for the subgoal Optimistic's route leaves through, it drives that route: the
         // same frontier, crossed where the way to the goal is shortest.
         if let Some((k, path)) = optimistic {
@@ -355,8 +402,13 @@ impl LspPlanner {
         self.last_choice = None;
     }
 
-    /// The route to the goal when it lies in known space and the robot can reach it.
-    fn straight_to_goal(&mut self, observation: &Observation, robot: usize) -> Option<Vec<usize>> {
+    /// The route to the goal and its length when the goal lies in known space and the robot can
+    /// reach it.
+    fn straight_to_goal(
+        &mut self,
+        observation: &Observation,
+        robot: usize,
+    ) -> Option<(Vec<usize>, u32)> {
         let partial = &observation.partial.grid;
         let (w, h, goal) = (self.width, self.height, self.goal_cell);
         if !partial[goal].is_free() {
@@ -367,7 +419,8 @@ impl LspPlanner {
         let field = self
             .subgoal_mapper
             .distance_field_until(w, h, to_goal, &[goal], &[robot]);
-        route(
+        let distance = field[robot];
+        let path = route(
             field,
             w,
             h,
@@ -376,20 +429,15 @@ impl LspPlanner {
             robot,
             self.radius,
             &mut self.scratch,
-        )
+        )?;
+        Some((path, distance))
     }
 
     /// Optimistic's route to the goal (unknown space assumed free, its field kept between steps
-    /// as Optimistic keeps it) and the subgoal whose frontier it leaves known space through;
-    /// `None` when there is no such route.
-    fn optimistic_exit(
-        &mut self,
-        observation: &Observation,
-        robot: usize,
-        subgoals: &[Subgoal],
-    ) -> Option<(usize, Vec<usize>)> {
+    /// as Optimistic keeps it); `None` when there is no such route.
+    fn optimistic_route(&mut self, observation: &Observation, robot: usize) -> Option<Vec<usize>> {
         let partial = &observation.partial.grid;
-        let path = self.optimistic.route(
+        self.optimistic.route(
             &self.inflation,
             self.goal_cell,
             self.width,
@@ -398,10 +446,7 @@ impl LspPlanner {
             robot,
             self.radius,
             &mut self.scratch,
-        )?;
-        let exit = path.iter().find(|&&c| !partial[c].is_free())?;
-        let k = subgoals.iter().position(|s| s.cells.contains(exit))?;
-        Some((k, path))
+        )
     }
 
     /// The subgoals (grouped frontier cells) with their distances from the robot; an error when
@@ -578,8 +623,7 @@ impl LspPlanner {
     fn order(
         &self,
         problem: &OrderingProblem,
-        subgoals: &[Subgoal],
-        chosen: &[usize],
+        ids: &[u32],
         observation: &Observation,
         optimistic_first: Option<usize>,
     ) -> (Vec<usize>, ChoiceReason) {
@@ -587,7 +631,7 @@ impl LspPlanner {
         let mut reason = ChoiceReason::Cheapest;
         if order.is_empty() {
             // No ordering of finite cost (a subgoal cut off from the others): nearest first.
-            order = (0..chosen.len()).collect();
+            order = (0..ids.len()).collect();
             order.sort_by(|&a, &b| problem.robot_distance[a].total_cmp(&problem.robot_distance[b]));
             reason = ChoiceReason::NearestFallback;
         }
@@ -601,7 +645,7 @@ impl LspPlanner {
         }
         let previous = self
             .previous_target
-            .and_then(|id| chosen.iter().position(|&i| subgoals[i].id == id));
+            .and_then(|id| ids.iter().position(|&i| i == id));
         if let Some(j) = previous {
             let nothing_new = observation.partial.newly_revealed.is_empty();
             let to_optimistic = optimistic_first == Some(order[0]);
@@ -738,6 +782,12 @@ fn ask(
 
 /// `properties` as the search uses them: when every `ps` is 0, each gets [`FLOOR_PS`], so the
 /// robot still explores the cheapest.
+/// The subgoal whose frontier `path` leaves known space through, if any.
+fn exit_subgoal(partial: &Grid<Cell>, subgoals: &[Subgoal], path: &[usize]) -> Option<usize> {
+    let exit = path.iter().find(|&&c| !partial[c].is_free())?;
+    subgoals.iter().position(|s| s.cells.contains(exit))
+}
+
 fn hopeful(mut properties: Vec<SubgoalProperties>) -> Vec<SubgoalProperties> {
     if properties.iter().all(|p| p.ps <= 0.0) {
         for p in &mut properties {
@@ -771,6 +821,7 @@ pub fn select(robot_distance: &[u32], properties: &[SubgoalProperties], max: usi
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::PartialMap;
 
     fn props(ps: &[f32]) -> Vec<SubgoalProperties> {
         ps.iter()
@@ -1062,6 +1113,106 @@ mod tests {
             followed >= 10 && own >= 10 && within >= 10,
             "{followed}, {own} and {within} steps"
         );
+    }
+
+    /// A 30 × 12 room, its border walls known, and of its inside only a U of known free cells
+    /// (columns 1–3 and 26–28, rows 8–10) from the robot at (2.5, 2.5) to the goal at (27.5, 2.5):
+    /// the known route is about 36 cells, Optimistic's straight across the unknown middle 25.
+    fn goal_beyond_unknown_space() -> (World, PartialMap, SimConfig) {
+        let (w, h) = (30, 12);
+        let border = |x: usize, y: usize| x == 0 || y == 0 || x == w - 1 || y == h - 1;
+        let truth: Vec<Cell> = (0..w * h)
+            .map(|i| {
+                if border(i % w, i / w) {
+                    Cell::Wall
+                } else {
+                    Cell::HALLWAY
+                }
+            })
+            .collect();
+        let known = |x: usize, y: usize| {
+            (1..=3).contains(&x) || (26..=28).contains(&x) || (8..=10).contains(&y)
+        };
+        let config = SimConfig::default();
+        let world = World {
+            grid: Grid::from_cells(w, h, truth.clone()).unwrap(),
+            resolution: config.inflation_m / 0.5,
+            start: crate::env::Pose::at(glam::Vec2::new(2.5, 2.5)),
+            goal: glam::Vec2::new(27.5, 2.5),
+        };
+        let seen: Vec<Cell> = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                if border(x, y) || known(x, y) {
+                    truth[i]
+                } else {
+                    Cell::Unknown
+                }
+            })
+            .collect();
+        let partial = PartialMap {
+            newly_revealed: (0..w * h).filter(|&i| seen[i] != Cell::Unknown).collect(),
+            grid: Grid::from_cells(w, h, seen).unwrap(),
+        };
+        (world, partial, config)
+    }
+
+    #[test]
+    fn a_goal_in_known_space_is_weighed_against_a_shorter_way_through_unknown_space() {
+        use crate::estimate::ConstantEstimator;
+        use crate::plan::optimistic::OptimisticPlanner;
+        let (world, partial, config) = goal_beyond_unknown_space();
+        let observation = Observation {
+            partial: &partial,
+            robot: world.start,
+            goal: world.goal,
+            resolution: world.resolution,
+        };
+        let goal = partial.grid.index_of_point(world.goal).unwrap();
+        let route = OptimisticPlanner::new(&world, &config)
+            .plan(&observation)
+            .unwrap()
+            .path;
+        assert!(route.iter().any(|&c| partial.grid[c] == Cell::Unknown) && route.len() < 30);
+        // Subgoals that are sure to fail and costly to explore: the known route, a sure 36
+        // cells, is the cheapest order; the robot drives it through known space to the goal.
+        let hopeless = SubgoalProperties {
+            ps: 0.0,
+            rs: 0.0,
+            re: 100.0,
+        };
+        let mut lsp = LspPlanner::new(
+            "lsp",
+            &world,
+            &config,
+            Box::new(ConstantEstimator(hopeless)),
+        );
+        let path = lsp.plan(&observation).unwrap().path;
+        let e = lsp.explanation().unwrap();
+        assert_eq!((e.order[0], e.reason), (GOAL_ID, ChoiceReason::Cheapest));
+        // (2, 2) → (3, 3) → (3, 8) → (26, 8) → (26, 3) → (27, 2): two diagonals and 33 straight.
+        let known_route = 33.0 + 2.0 * std::f64::consts::SQRT_2;
+        assert!(
+            (e.expected_cost - known_route).abs() < 0.01,
+            "{}",
+            e.expected_cost
+        );
+        assert_eq!(path.last(), Some(&goal));
+        assert!(
+            path.iter().all(|&c| partial.grid[c].is_free()),
+            "through known space"
+        );
+        // Subgoals sure to lead on at no extra cost: the way through unknown space is cheaper,
+        // and heading for the subgoal Optimistic's route leaves through, LSP drives that route.
+        let sure = SubgoalProperties {
+            ps: 1.0,
+            rs: 0.0,
+            re: 0.0,
+        };
+        let mut lsp = LspPlanner::new("lsp", &world, &config, Box::new(ConstantEstimator(sure)))
+            .with_optimistic_margin(10.0);
+        assert_eq!(lsp.plan(&observation).unwrap().path, route);
+        assert_ne!(lsp.explanation().unwrap().order[0], GOAL_ID);
     }
 
     #[test]

@@ -132,6 +132,11 @@ pub struct SubgoalView {
     pub second_opinion: Option<SubgoalProperties>,
 }
 
+/// The id that stands for the goal itself in an [`Explanation`]: with the goal in known space
+/// but Optimistic's route to it shorter through unknown space, LSP weighs the known route (a
+/// sure choice: `ps = 1`, `rs = re = 0`) against the subgoals.
+pub const GOAL_ID: u32 = u32::MAX;
+
 /// Why the planner heads for its current target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
