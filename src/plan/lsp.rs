@@ -29,7 +29,7 @@ use crate::estimate::{
     validate, EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties,
 };
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
-use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
+use crate::grid::distance::{to_cells, DistanceMapper, STRAIGHT, UNREACHABLE};
 use crate::grid::inflate::Inflation;
 use crate::grid::Grid;
 use crate::sim::SimConfig;
@@ -262,11 +262,17 @@ impl Planner for LspPlanner {
             &observation.partial.newly_revealed,
         );
         clock.lap_into(&mut self.times, Stage::Frontiers);
-        // The goal in known space: drive there, unless Optimistic's route to it is shorter through
-        // unknown space; then the known route is one more choice, a sure one, beside the subgoals.
+        // The goal in known space: drive there, unless a way through unknown space is shorter by
+        // more than the switch margin; then the known route is one more choice, a sure one,
+        // beside the subgoals.
         let to_goal = self.straight_to_goal(observation, robot);
-        let optimistic_path = if let Some((path, _)) = &to_goal {
+        let optimistic_path = if let Some((path, distance)) = &to_goal {
             let partial = &observation.partial.grid;
+            if !self.shorter_through_unknown(robot, *distance) {
+                let path = path.clone();
+                clock.lap_into(&mut self.times, Stage::Motion);
+                return Ok(Plan { path });
+            }
             match self.optimistic_route(observation, robot) {
                 Some(route) if route.iter().any(|&c| !partial[c].is_free()) => Some(route),
                 // Optimistic's route keeps to known space: it is a shortest known route.
@@ -431,6 +437,23 @@ impl LspPlanner {
             &mut self.scratch,
         )?;
         Some((path, distance))
+    }
+
+    /// Whether a route from the robot to the goal through the cells the inflated walls leave open
+    /// (unknown ones included) is shorter than `known_distance` by more than the switch margin:
+    /// a search from the goal bounded by that length, so it covers only the robot's surroundings
+    /// (the kept Optimistic field's repair near a newly seen goal can span the whole floor).
+    fn shorter_through_unknown(&mut self, robot: usize, known_distance: u32) -> bool {
+        let margin = (self.switch_margin * STRAIGHT as f64).round() as u32;
+        let Some(limit) = known_distance.checked_sub(margin + 1) else {
+            return false;
+        };
+        let (inflation, goal) = (&self.inflation, self.goal_cell);
+        let open = |i: usize| !inflation.is_blocked(i) || i == goal;
+        let field =
+            self.robot_mapper
+                .distance_field_within(self.width, self.height, open, &[goal], limit);
+        field[robot] != UNREACHABLE
     }
 
     /// Optimistic's route to the goal (unknown space assumed free, its field kept between steps
