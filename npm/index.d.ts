@@ -205,8 +205,8 @@ export interface DrawOptions {
 export interface Explanation {
   /**
    * The chosen visiting order, subgoal ids; the first is the target. 4294967295 stands for the
-   * goal itself: with the goal in known space but Optimistic's route to it shorter through
-   * unknown space, the known route is a sure choice weighed beside the subgoals.
+   * goal itself: with the goal in known space but a way through unknown space shorter by
+   * more than the switch margin, the known route is a sure choice weighed beside the subgoals.
    */
   order: number[];
   /** Eq. 2 for that order, cells; null when infinite. */

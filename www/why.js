@@ -6,7 +6,7 @@
 const OTHER = { 'lsp-gnn': 'LSP-Local', 'lsp-local': 'LSP-GNN' };
 const UNSEARCHED_SHOWN = 4;
 // The id of the goal itself in an explanation: the goal is in known space but Optimistic's route
-// to it is shorter through unknown space, so the known route is weighed beside the subgoals.
+// to it is shorter through unknown space (by more than the switch margin), so the known route is weighed beside the subgoals.
 const GOAL_ID = 4294967295;
 const choice = (id) => (id === GOAL_ID ? 'the goal (through known space)' : `subgoal ${id}`);
 const cells = (x) => (x === null || x === undefined ? '∞' : x.toFixed(1));

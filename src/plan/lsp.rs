@@ -1,11 +1,12 @@
 //! The LSP planner (paper §IV, Eq. 2): plan over frontier subgoals with estimated properties.
 //!
 //! Each step: distances from the robot through known space; if the goal is in known space and
-//! reachable, drive to it, unless Optimistic's route to it is shorter through unknown space: then
-//! the known route is one more choice, a sure one, beside the subgoals. Otherwise find the subgoals, ask the estimator for `ps, rs, re`, keep
-//! the best `max_subgoals` (the two nearest, then the most promising by `ps`, never `ps = 0`
-//! unless nothing else is left), compute subgoal-to-subgoal distances through known space, find
-//! the order of least expected cost (exact branch and bound) and drive towards its first subgoal.
+//! reachable, drive to it, unless a way through unknown space is more than two steps shorter:
+//! then the known route is one more choice, a sure one, beside the subgoals. Otherwise find the
+//! subgoals, ask the estimator for `ps, rs, re`, keep the best `max_subgoals` (the two nearest,
+//! then the most promising by `ps`, never `ps = 0` unless nothing else is left), compute
+//! subgoal-to-subgoal distances through known space, find the order of least expected cost (exact
+//! branch and bound) and drive towards its first subgoal.
 //! It keeps the previous step's subgoal when the last step revealed nothing, and otherwise unless
 //! another saves more than two steps of expected cost. A learned planner may also keep to the
 //! subgoal Optimistic's route to the goal leaves known space through unless another order saves
@@ -1236,6 +1237,24 @@ mod tests {
             .with_optimistic_margin(10.0);
         assert_eq!(lsp.plan(&observation).unwrap().path, route);
         assert_ne!(lsp.explanation().unwrap().order[0], GOAL_ID);
+        // A way through unknown space that saves no more than the switch margin (two steps, here
+        // made 12 cells against the 10.8 saved) is not weighed: the robot drives the known route.
+        let long_steps = SimConfig {
+            step_m: 6.0 * world.resolution,
+            ..config
+        };
+        let mut lsp = LspPlanner::new(
+            "lsp",
+            &world,
+            &long_steps,
+            Box::new(ConstantEstimator(sure)),
+        )
+        .with_optimistic_margin(10.0);
+        assert_eq!(lsp.switch_margin, 12.0);
+        let path = lsp.plan(&observation).unwrap().path;
+        assert_eq!(path.last(), Some(&goal));
+        assert!(path.iter().all(|&c| partial.grid[c].is_free()));
+        assert!(lsp.explanation().is_none(), "no choice was weighed");
     }
 
     #[test]
