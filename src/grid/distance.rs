@@ -48,13 +48,25 @@ const MOVED_TO: [u128; BUCKETS] = {
 /// `occupied` lies: a bucket queue's jump over empty buckets. `occupied` must not be 0 and must
 /// not have `slot`'s bit set.
 pub(crate) fn to_next_occupied(occupied: u128, slot: usize) -> u32 {
-    let after = occupied >> (slot + 1);
+    // A mask from a table, not a shift by `slot`: wasm has no 128-bit shift and calls a helper.
+    let after = occupied & ABOVE[slot];
     if after != 0 {
-        after.trailing_zeros() + 1
+        after.trailing_zeros() - slot as u32
     } else {
         occupied.trailing_zeros() + (BUCKETS - slot) as u32
     }
 }
+
+/// The bits of the buckets after bucket `k`.
+const ABOVE: [u128; BUCKETS] = {
+    let mut bits = [0u128; BUCKETS];
+    let mut k = 0;
+    while k < BUCKETS {
+        bits[k] = !((2u128 << k) - 1) & ((1u128 << BUCKETS) - 1);
+        k += 1;
+    }
+    bits
+};
 
 /// The 8 moves as (dx, dy, cost); the 4 straight ones first.
 pub const MOVES: [(i64, i64, u32); 8] = [
@@ -425,6 +437,35 @@ pub fn descend(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_next_occupied_bucket_is_the_first_set_bit_after_the_slot_circularly() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let all = (1u128 << BUCKETS) - 1;
+        for trial in 0..2_000 {
+            // Sparse and dense masks, a single bit among them.
+            let mut occupied = match trial % 3 {
+                0 => 1u128 << rng.random_range(0..BUCKETS),
+                1 => rng.random::<u128>() & rng.random::<u128>() & rng.random::<u128>() & all,
+                _ => rng.random::<u128>() & all,
+            };
+            let slot = rng.random_range(0..BUCKETS);
+            occupied &= !(1u128 << slot);
+            if occupied == 0 {
+                continue;
+            }
+            // By hand: walk the buckets after `slot` until a set bit.
+            let walked = (1..=BUCKETS as u32)
+                .find(|&d| occupied >> ((slot + d as usize) % BUCKETS) & 1 == 1)
+                .unwrap();
+            assert_eq!(
+                to_next_occupied(occupied, slot),
+                walked,
+                "{occupied:#x} after {slot}"
+            );
+        }
+    }
 
     /// Brute-force reference: Bellman-Ford relaxation until nothing changes.
     fn bellman_ford(
