@@ -744,7 +744,7 @@ test('the explanation panel shows the chosen order, Eq. 2 costs and both learned
       .locator('.why-change')
       .textContent()
       .then((t) => t.split(':')[0]),
-    `The target changed from subgoal ${change.before} to ${change.now}`,
+    `The target changed from subgoal ${change.before} to subgoal ${change.now}`,
   );
   assert.match(
     await why.locator('.why-change').textContent(),
