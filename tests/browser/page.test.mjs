@@ -770,6 +770,29 @@ test('the explanation panel shows the chosen order, Eq. 2 costs and both learned
   await page.close();
 });
 
+test('a seen goal with a shorter way through unknown space is a row of its own in the explanation', async () => {
+  // Random map 236: at step 14 LSP-GNN sees the goal, but a way through unknown space is shorter
+  // by more than the switch margin, so the known route is weighed beside the subgoals (found by
+  // stepping the package's Session over seeds 0..300 and reading its explanation).
+  const { page, problems } = await openPage('?env=random&seed=236&planners=lsp-gnn', { width: 1440, height: 900 });
+  await page.click('#watch-this');
+  await page.waitForFunction(() => document.body.dataset.state === 'ready', null, { timeout: 60_000 });
+  await stepForward(page, 14);
+  const e = await page.evaluate(() => window.__lsp.watch.byId('lsp-gnn').snap.explanation);
+  const GOAL_ID = 4294967295;
+  assert.ok(e.order.includes(GOAL_ID), 'the goal is in the order');
+  const row = page.locator(`#why tbody tr[data-subgoal="${GOAL_ID}"]`);
+  assert.equal(await row.locator('td').nth(1).textContent(), 'goal');
+  assert.equal(await row.locator('td').first().textContent(), String(e.order.indexOf(GOAL_ID) + 1));
+  assert.equal(await row.locator('.ps').textContent(), '1.00');
+  // A sure choice: trying it first costs exactly its distance, the known route's length.
+  const alt = e.alternatives.find((a) => a.first === GOAL_ID);
+  assert.equal(await row.locator('.first-cost').textContent(), alt.expectedCost.toFixed(1));
+  assert.equal(await row.locator('.distance').textContent(), alt.expectedCost.toFixed(1));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('Copy link puts the drawn map, start, goal and planners in the URL; the link opens the same trial', async () => {
   const { page, problems } = await openPage();
   await page.fill('#blank-width', '40');
