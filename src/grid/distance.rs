@@ -237,6 +237,9 @@ impl DistanceMapper {
     }
 
     /// Dijkstra; stops early once `targets_left` cells flagged in `is_target` are settled.
+    /// Never inlined: inside LSP's large `plan`, V8 compiled this loop about a sixth slower
+    /// (docs/performance.md); natively it makes no difference.
+    #[inline(never)]
     fn run_until<F: Fn(usize) -> bool>(
         &mut self,
         width: usize,
