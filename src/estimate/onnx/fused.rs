@@ -338,16 +338,21 @@ impl Network {
             conv.right.apply(&h, &mut right);
             let mut e = vec![0.0f32; c];
             for (k, ((&j, &i), &a)) in src.iter().zip(dst).zip(eattr).enumerate() {
-                for ch in 0..c {
-                    let z = left[j * c + ch] + right[i * c + ch] + (0.0 + a * conv.edge[ch]);
-                    e[ch] = leaky(z, ATTENTION_SLOPE);
+                // Rows as slices, so the channel loop has no index checks and vectorises.
+                let (l, r) = (&left[j * c..][..c], &right[i * c..][..c]);
+                for (((e, &l), &r), &w) in e.iter_mut().zip(l).zip(r).zip(&conv.edge) {
+                    *e = leaky(l + r + (0.0 + a * w), ATTENTION_SLOPE);
                 }
                 score[k] = dot(&e, &conv.attention);
             }
             // Softmax over each target's incoming edges, as the graph's scatters compute it.
             top.iter_mut().for_each(|t| *t = -1e30);
             for (&i, &s) in dst.iter().zip(&score) {
-                top[i] = top[i].max(s);
+                // A compare, not `f32::max` (a libm call in wasm); the same for scores not NaN,
+                // and a NaN score keeps the maximum as `max` would.
+                if s > top[i] {
+                    top[i] = s;
+                }
             }
             sum.iter_mut().for_each(|s| *s = 0.0);
             for (&i, s) in dst.iter().zip(score.iter_mut()) {
@@ -358,8 +363,8 @@ impl Network {
             next.resize(n * c, 0.0);
             for ((&j, &i), &s) in src.iter().zip(dst).zip(&score) {
                 let alpha = s / sum[i];
-                for ch in 0..c {
-                    next[i * c + ch] += alpha * left[j * c + ch];
+                for (v, &l) in next[i * c..][..c].iter_mut().zip(&left[j * c..][..c]) {
+                    *v += alpha * l;
                 }
             }
             for row in next.chunks_exact_mut(c) {
