@@ -3,8 +3,10 @@
 // prints both per-stage medians / p90s and the wasm / native ratio. With `--floor F` (names or
 // any `--floor` selection, e.g. `all`): one row per university floor, per-step totals. With
 // `--rounds K`: K alternating native / wasm runs (a machine whose speed drifts moves both alike),
-// each round's per-step medians and ratio, and the median ratio.
+// each round's per-step medians and ratio, and the median ratio. With `--floor F --svg FILE`: the
+// hallway too, and a plot of every row's native and wasm per-step median and p90 against cells.
 import { execFileSync } from 'node:child_process';
+import { writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { parseArgs } from 'node:util';
 
@@ -16,6 +18,7 @@ const { values } = parseArgs({
     floor: { type: 'string' },
     json: { type: 'boolean', default: false },
     rounds: { type: 'string', default: '1' },
+    svg: { type: 'string' },
   },
 });
 const match = /^(\d+)\.\.(\d+)$/.exec(values.seeds);
@@ -57,6 +60,20 @@ if (values.floor) {
       wasm: wasm.stages.total,
     };
   });
+  if (values.svg) {
+    const native = nativeBench('--env', 'hallway');
+    const wasm = lsp.bench('hallway', values.planner, a, b);
+    if (native.steps !== wasm.steps)
+      throw new Error(`hallway: native took ${native.steps} steps, wasm ${wasm.steps}: the runs differ`);
+    rows.unshift({
+      floor: 'hallway',
+      grid_cells: native.grid_cells,
+      steps: native.steps,
+      native: native.stages.total,
+      wasm: wasm.stages.total,
+    });
+    writeFileSync(values.svg, scalingSvg(rows));
+  }
   if (values.json) {
     console.log(JSON.stringify({ planner: values.planner, seeds: [a, b], floors: rows }));
   } else {
@@ -113,3 +130,45 @@ if (values.json) {
 }
 if (native.steps !== wasm.steps)
   throw new Error(`native took ${native.steps} steps, wasm ${wasm.steps}: the runs differ`);
+
+/** Per-step median (filled) and p90 (open) against grid cells, native in blue, wasm in orange. */
+function scalingSvg(rows) {
+  const [w, h, left, bottom, top, right] = [640, 400, 60, 50, 20, 20];
+  const maxCells = Math.max(1, ...rows.map((r) => r.grid_cells));
+  const maxMs = Math.max(1e-3, ...rows.flatMap((r) => [r.native.p90_ms, r.wasm.p90_ms]));
+  const x = (cells) => left + (cells / maxCells) * (w - left - right);
+  const y = (ms) => h - bottom - (ms / maxMs) * (h - bottom - top);
+  const parts = [
+    `<svg xmlns="http://www.w3.org/2000/svg" width="${w}" height="${h}" font-family="sans-serif" font-size="12">`,
+    `<rect width="${w}" height="${h}" fill="white"/>`,
+    `<path d="M${left} ${top} V${h - bottom} H${w - right}" stroke="black" fill="none"/>`,
+  ];
+  for (let k = 0; k <= 4; k++) {
+    const f = k / 4;
+    parts.push(
+      `<text x="${x(f * maxCells).toFixed(1)}" y="${h - bottom + 16}" text-anchor="middle">${((f * maxCells) / 1000).toFixed(0)}k</text>`,
+      `<text x="${left - 6}" y="${(y(f * maxMs) + 4).toFixed(1)}" text-anchor="end">${(f * maxMs).toFixed(1)}</text>`,
+    );
+  }
+  for (const r of rows) {
+    const cx = x(r.grid_cells).toFixed(1);
+    for (const [run, colour] of [
+      ['native', '#1f77b4'],
+      ['wasm', '#ff7f0e'],
+    ]) {
+      const t = r[run];
+      parts.push(
+        `<g><title>${r.floor} (${run}): ${r.grid_cells} cells, median ${t.median_ms.toFixed(2)} ms, p90 ${t.p90_ms.toFixed(2)} ms</title>` +
+          `<circle cx="${cx}" cy="${y(t.median_ms).toFixed(1)}" r="3.5" fill="${colour}"/>` +
+          `<circle cx="${cx}" cy="${y(t.p90_ms).toFixed(1)}" r="3.5" fill="none" stroke="${colour}"/></g>`,
+      );
+    }
+  }
+  parts.push(
+    `<text x="${(left + w - right) / 2}" y="${h - 12}" text-anchor="middle">grid cells (width × height)</text>`,
+    `<text transform="translate(16 ${(top + h - bottom) / 2}) rotate(-90)" text-anchor="middle">ms per step (● median, ○ p90; native blue, wasm orange)</text>`,
+    '</svg>',
+    '',
+  );
+  return parts.join('\n');
+}
