@@ -151,7 +151,8 @@ pub fn samples_driven_by(
                         .iter()
                         .map(|n| [n.position.x, n.position.y])
                         .collect(),
-                    goal_sight: graph.nodes.iter().map(|n| n.goal_sight).collect(),
+                    // Always built with it (`KeptGraph::new`); training refuses a short list.
+                    goal_sight: graph.goal_sights().unwrap_or_default(),
                 });
             }
         }

@@ -144,7 +144,12 @@ impl LearnedEstimator {
             times: StageTimes::default(),
             last: None,
             last_graph: None,
-            kept_graph: graph::KeptGraph::new(),
+            // Only the models that read the goal sight pay for its walk to the goal per node.
+            kept_graph: if node_features == graph::NodeFeatures::Sight {
+                graph::KeptGraph::new()
+            } else {
+                graph::KeptGraph::without_goal_sight()
+            },
             platt: [1.0, 0.0],
             fallback: [0.0, 0.0],
         })
@@ -191,7 +196,9 @@ impl LearnedEstimator {
     pub fn outputs(&self, graph: &Graph) -> Result<Vec<[f32; 3]>, ModelError> {
         let (src, dst, attr) = graph.directed_edges();
         self.outputs_of(
-            &graph.gnn_features(self.node_features),
+            &graph
+                .gnn_features(self.node_features)
+                .map_err(ModelError::Interface)?,
             &graph.local_features(),
             &src,
             &dst,
@@ -246,7 +253,9 @@ impl LearnedEstimator {
     ) -> Result<(Vec<[f32; 3]>, Vec<f32>), ModelError> {
         let (src, dst, attr) = graph.directed_edges();
         let (x, local_x) = (
-            graph.gnn_features(self.node_features),
+            graph
+                .gnn_features(self.node_features)
+                .map_err(ModelError::Interface)?,
             graph.local_features(),
         );
         let n = local_x.len();

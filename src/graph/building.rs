@@ -12,13 +12,14 @@ use glam::Vec2;
 
 /// The graph, with `goal_distances(goal cell, node cells)` giving the exact distance from the
 /// goal to each node cell through everything not known to be a wall, and `scratch` (all marks
-/// clear) kept from the last call or new.
+/// clear) kept from the last call or new; each node's goal sight only with `sight`.
 pub(super) fn build_from_parts(
     partial: &Grid<Cell>,
     subgoals: &[Subgoal],
     goal: Vec2,
     frontier: &[usize],
     scratch: &mut PixelScratch,
+    sight: bool,
     goal_distances: impl FnOnce(usize, &[usize]) -> Vec<u32>,
 ) -> Graph {
     let w = partial.width();
@@ -53,7 +54,7 @@ pub(super) fn build_from_parts(
         } else {
             to_cells(d) as f32
         };
-        node.goal_sight = goal_sight(partial, node.position, goal);
+        node.goal_sight = sight.then(|| goal_sight(partial, node.position, goal));
     }
     let goal_index = graph.nodes.len();
     let goal_class = goal_cell.and_then(|c| match partial[c] {
@@ -77,7 +78,7 @@ pub(super) fn build_from_parts(
         class: goal_class,
         subgoal_id: None,
         goal_distance: 0.0,
-        goal_sight: [1.0, 0.0],
+        goal_sight: sight.then_some([1.0, 0.0]),
     });
     graph
 }
@@ -278,7 +279,7 @@ impl Builder<'_> {
             class,
             subgoal_id,
             goal_distance: 0.0,
-            goal_sight: [1.0, 0.0],
+            goal_sight: None,
         });
         self.nodes.len() - 1
     }

@@ -51,11 +51,12 @@ impl Graph {
     }
 
     /// The GNN's node features in `form`, row-major `[N][form.count()]`: the paper's 6, those
-    /// and [`Self::goal_features`], or those 9 and each node's [`goal_sight`].
-    pub fn gnn_features(&self, form: NodeFeatures) -> Vec<f32> {
+    /// and [`Self::goal_features`], or those 9 and each node's [`goal_sight`] (an error for a
+    /// graph built without it).
+    pub fn gnn_features(&self, form: NodeFeatures) -> Result<Vec<f32>, String> {
         let paper = self.node_features();
         let goal = match form {
-            NodeFeatures::Paper => return paper.into_iter().flatten().collect(),
+            NodeFeatures::Paper => return Ok(paper.into_iter().flatten().collect()),
             NodeFeatures::Goal | NodeFeatures::Sight => self.goal_features(),
         };
         let sight = form == NodeFeatures::Sight;
@@ -64,10 +65,22 @@ impl Graph {
             out.extend_from_slice(p);
             out.extend_from_slice(g);
             if sight {
-                out.extend_from_slice(&node.goal_sight);
+                let Some(s) = node.goal_sight else {
+                    return Err(
+                        "the model reads each node's goal sight, and this graph was \
+                                built without it"
+                            .into(),
+                    );
+                };
+                out.extend_from_slice(&s);
             }
         }
-        out
+        Ok(out)
+    }
+
+    /// Every node's goal sight, or `None` for a graph built without it.
+    pub fn goal_sights(&self) -> Option<Vec<[f32; 2]>> {
+        self.nodes.iter().map(|n| n.goal_sight).collect()
     }
 
     /// Per node, what it has to do with the goal: its distance to the goal (as LSP-Local's

@@ -76,9 +76,10 @@ pub struct Node {
     pub subgoal_id: Option<u32>,
     /// Distance to the goal through known-free and unknown space, cells.
     pub goal_distance: f32,
-    /// The straight line to the goal against the known walls ([`goal_sight`]).
+    /// The straight line to the goal against the known walls ([`goal_sight`]); `None` in a
+    /// graph built without it ([`KeptGraph::without_goal_sight`]).
     #[serde(default)]
-    pub goal_sight: [f32; 2],
+    pub goal_sight: Option<[f32; 2]>,
 }
 
 /// An undirected edge.
@@ -154,6 +155,7 @@ pub fn build_with_frontier(
         goal,
         frontier,
         &mut PixelScratch::default(),
+        true,
         |goal_cell, targets| {
             let mut mapper = DistanceMapper::new();
             let field = mapper.distance_field_until(
@@ -169,18 +171,39 @@ pub fn build_with_frontier(
 }
 
 /// What [`build_reusing`] keeps from one of a robot's maps to the next.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct KeptGraph {
     /// The goal-distance field, repaired where new walls cut paths.
     goal_field: IncrementalField,
     /// Per-cell scratch of the skeleton's nodes and branches, cleared after each build.
     scratch: PixelScratch,
+    /// Whether the graphs get each node's [`goal_sight`].
+    sight: bool,
+}
+
+impl Default for KeptGraph {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 impl KeptGraph {
     /// Nothing kept yet: the first build computes everything.
     pub fn new() -> Self {
-        Self::default()
+        Self {
+            goal_field: IncrementalField::default(),
+            scratch: PixelScratch::default(),
+            sight: true,
+        }
+    }
+
+    /// As [`new`](Self::new), for a model that does not read the goal sight: the graphs leave
+    /// it out (`None` on every node), which saves a walk to the goal per node.
+    pub fn without_goal_sight() -> Self {
+        Self {
+            sight: false,
+            ..Self::new()
+        }
     }
 }
 
@@ -196,6 +219,7 @@ pub fn build_reusing(
     let KeptGraph {
         goal_field,
         scratch,
+        sight,
     } = kept;
     building::build_from_parts(
         partial,
@@ -203,6 +227,7 @@ pub fn build_reusing(
         goal,
         frontier,
         scratch,
+        *sight,
         |goal_cell, targets| {
             let field = goal_field.field_over(
                 partial.width(),
@@ -481,32 +506,49 @@ mod tests {
         assert_eq!(goal_features[left][0], local[left][6]);
         // The two input forms: the paper's 6 per node, or those and the goal features.
         let paper: Vec<f32> = features.concat();
-        assert_eq!(graph.gnn_features(NodeFeatures::Paper), paper);
-        let with_goal = graph.gnn_features(NodeFeatures::Goal);
+        assert_eq!(graph.gnn_features(NodeFeatures::Paper).unwrap(), paper);
+        let with_goal = graph.gnn_features(NodeFeatures::Goal).unwrap();
         for (i, row) in with_goal.chunks(9).enumerate() {
             assert_eq!(row[..6], features[i]);
             assert_eq!(row[6..], goal_features[i]);
         }
         assert_eq!(with_goal.len(), 9 * graph.nodes.len());
-        let with_sight = graph.gnn_features(NodeFeatures::Sight);
+        let with_sight = graph.gnn_features(NodeFeatures::Sight).unwrap();
         for ((row, goal_row), node) in with_sight
             .chunks(11)
             .zip(with_goal.chunks(9))
             .zip(&graph.nodes)
         {
             assert_eq!(row[..9], *goal_row);
-            assert_eq!(row[9..], node.goal_sight);
+            assert_eq!(row[9..], node.goal_sight.unwrap());
         }
         assert_eq!(with_sight.len(), 11 * graph.nodes.len());
         // The goal node sees itself; every node's sight is the line's own.
-        assert_eq!(graph.nodes[goal].goal_sight, [1.0, 0.0]);
+        assert_eq!(graph.nodes[goal].goal_sight, Some([1.0, 0.0]));
         let (partial, goal_position) = (grid(&rows), graph.nodes[goal].position);
         for node in &graph.nodes {
             assert_eq!(
                 node.goal_sight,
-                goal_sight(&partial, node.position, goal_position)
+                Some(goal_sight(&partial, node.position, goal_position))
             );
         }
+        // Built without the sight, the graph is the same but for it, and the form that reads it
+        // is refused rather than fed a stand-in.
+        let mut kept = KeptGraph::without_goal_sight();
+        let frontier = frontier_cells(&partial);
+        let without = build_reusing(&partial, &subgoals, goal_position, &frontier, &mut kept);
+        assert!(without.nodes.iter().all(|n| n.goal_sight.is_none()));
+        let mut stripped = graph.clone();
+        stripped.nodes.iter_mut().for_each(|n| n.goal_sight = None);
+        assert_eq!(without, stripped);
+        assert_eq!(without.gnn_features(NodeFeatures::Goal).unwrap(), with_goal);
+        let refused = without.gnn_features(NodeFeatures::Sight).unwrap_err();
+        assert!(refused.contains("goal sight"), "{refused}");
+        assert_eq!(without.goal_sights(), None);
+        assert_eq!(
+            graph.goal_sights().map(|s| s.len()),
+            Some(graph.nodes.len())
+        );
     }
 
     #[test]
