@@ -37,20 +37,28 @@ pub fn scan(
     if !(range.is_finite() && range > 0.0) {
         return;
     }
-    BEAM_DIRECTIONS.with_borrow_mut(|(count, directions)| {
+    BEAM_DIRECTIONS.with_borrow_mut(|(count, directions, cells)| {
         if *count != beams || directions.len() != beams as usize {
             *count = beams;
             *directions = (0..beams).map(|beam| beam_direction(beam, beams)).collect();
         }
+        // A beam's cells are written to `cells`, then revealed: the tracing loop calls nothing,
+        // so natively its distances stay in registers (SSE registers do not survive a call).
+        // Room for every cell: x and y change monotonically by at most one a cell, so a beam
+        // visits at most width + height cells of the grid, and a corner reveals two more.
+        cells.resize(truth.width() + truth.height() + 3, 0);
         for &direction in directions.iter() {
-            trace(truth, origin, direction, range, &mut reveal);
+            let n = trace(truth, origin, direction, range, cells);
+            cells[..n].iter().for_each(|&cell| reveal(cell));
         }
     });
 }
 
 thread_local! {
-    /// The unit vectors of the last beam count asked for: every step scans with the same ones.
-    static BEAM_DIRECTIONS: std::cell::RefCell<(u32, Vec<Vec2>)> = const { std::cell::RefCell::new((0, Vec::new())) };
+    /// The unit vectors of the last beam count asked for (every step scans with the same ones),
+    /// and room for one beam's cells.
+    static BEAM_DIRECTIONS: std::cell::RefCell<(u32, Vec<Vec2>, Vec<usize>)> =
+        const { std::cell::RefCell::new((0, Vec::new(), Vec::new())) };
 }
 
 fn beam_direction(beam: u32, beams: u32) -> Vec2 {
@@ -58,13 +66,20 @@ fn beam_direction(beam: u32, beams: u32) -> Vec2 {
     Vec2::new(libm::cosf(angle), libm::sinf(angle))
 }
 
+/// Writes the cells one beam reaches to `cells` (in order) and returns how many; `cells` must
+/// hold the grid's width + height + 3.
 fn trace(
     truth: &Grid<Cell>,
     origin: Vec2,
     direction: Vec2,
     range: f32,
-    reveal: &mut impl FnMut(usize),
-) {
+    cells: &mut [usize],
+) -> usize {
+    let mut n = 0;
+    let mut reveal = |cell: usize| {
+        cells[n] = cell;
+        n += 1;
+    };
     let (width, height) = (truth.width() as i64, truth.height() as i64);
     let mut x = origin.x.floor() as i64;
     let mut y = origin.y.floor() as i64;
@@ -99,7 +114,7 @@ fn trace(
         // libm call there (the distances are never NaN).
         let t = if t_max_x < t_max_y { t_max_x } else { t_max_y };
         if t > range {
-            return;
+            break;
         }
         if t_max_x == t_max_y {
             // Through a corner: blocked if either side cell is an obstacle (a wall, or the
@@ -112,7 +127,7 @@ fn trace(
                 }
             }
             if blocked {
-                return;
+                break;
             }
             x += step_x;
             y += step_y;
@@ -128,14 +143,15 @@ fn trace(
             t_max_y += if across_x { 0.0 } else { t_delta_y };
         }
         if !inside(x, y) {
-            return;
+            break;
         }
         let cell = index(x, y);
         reveal(cell);
         if !truth[cell].is_free() {
-            return;
+            break;
         }
     }
+    n
 }
 
 #[cfg(test)]
