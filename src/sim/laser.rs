@@ -256,6 +256,40 @@ mod tests {
     }
 
     #[test]
+    fn a_beam_across_a_whole_open_grid_fits_its_buffer() {
+        // Open grids of every shape, walled or not, the origin in a corner, the centre and on
+        // grid lines, unlimited range: beams run to the grid's edge, the longest a beam can be
+        // (a buffer too small would panic), and thin grids are seen whole.
+        for (w, h) in [(1, 1), (1, 40), (40, 1), (2, 33), (57, 3), (31, 29)] {
+            let open = grid(&vec![".".repeat(w).as_str(); h]);
+            let mut rows = vec!["#".repeat(w + 2)];
+            rows.extend((0..h).map(|_| format!("#{}#", ".".repeat(w))));
+            rows.push("#".repeat(w + 2));
+            let walled = grid(&rows.iter().map(String::as_str).collect::<Vec<_>>());
+            for origin in [
+                Vec2::new(0.5, 0.5),
+                Vec2::new(w as f32 / 2.0, h as f32 / 2.0),
+                Vec2::new(w as f32 - 0.25, h as f32 - 0.75),
+                Vec2::new(0.0, 0.0),
+            ] {
+                if w <= 2 || h <= 2 {
+                    assert!(
+                        seen(&open, origin, 1e9).iter().all(|&s| s),
+                        "{w}×{h} from {origin}"
+                    );
+                }
+                // Inside walls every free cell is seen (the room is convex).
+                let inside = origin + Vec2::ONE;
+                let walled_seen = seen(&walled, inside, 1e9);
+                assert!(
+                    (0..walled.len()).all(|i| walled_seen[i] || !walled[i].is_free()),
+                    "{w}×{h} walled, from {inside}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn origin_outside_reveals_nothing() {
         let g = grid(&["...", "..."]);
         let s = seen(&g, Vec2::new(-1.0, 0.5), 10.0);
