@@ -269,18 +269,19 @@ impl Planner for LspPlanner {
         let to_goal = self.straight_to_goal(observation, robot);
         let optimistic_path = if let Some((path, distance)) = &to_goal {
             let partial = &observation.partial.grid;
-            if !self.shorter_through_unknown(robot, *distance) {
-                let path = path.clone();
-                clock.lap_into(&mut self.times, Stage::Motion);
-                return Ok(Plan { path });
-            }
-            match self.optimistic_route(observation, robot) {
+            let through_unknown = if self.shorter_through_unknown(robot, *distance) {
+                self.optimistic_route(observation, robot)
+            } else {
+                None
+            };
+            match through_unknown {
                 Some(route) if route.iter().any(|&c| !partial[c].is_free()) => Some(route),
                 // Optimistic's route keeps to known space: it is a shortest known route.
                 Some(route) => {
                     clock.lap_into(&mut self.times, Stage::Motion);
                     return Ok(Plan { path: route });
                 }
+                // No way through unknown space is shorter by the margin: the known route.
                 None => {
                     let path = path.clone();
                     clock.lap_into(&mut self.times, Stage::Motion);
