@@ -20,6 +20,10 @@ pub enum WorldSource {
     Floor(std::sync::Arc<FloorPlan>),
     /// Embedded university floors: each seed picks one, then draws as [`WorldSource::Floor`].
     Floors(Vec<&'static str>),
+    /// Diagnosis: the worlds of [`WorldSource::Floors`] with every free cell's class replaced
+    /// by the derived one, what a floor without labels gets
+    /// ([`university::with_derived_labels`]; clutter, start and goal as before).
+    Relabelled(Vec<&'static str>),
 }
 
 impl WorldSource {
@@ -30,6 +34,14 @@ impl WorldSource {
             WorldSource::Fixed(world) => Ok(world.clone()),
             WorldSource::Floor(plan) => university::world_on(plan, seed),
             WorldSource::Floors(names) => university::generate_on(names, seed),
+            WorldSource::Relabelled(names) => {
+                let mut world = university::generate_on(names, seed)?;
+                let name = university::pick(names, seed).ok_or_else(|| {
+                    WorldError::Format("no university floors to draw from".into())
+                })?;
+                university::with_derived_labels(&mut world, university::floor_plan(name)?);
+                Ok(world)
+            }
         }
     }
 
@@ -42,7 +54,9 @@ impl WorldSource {
                     .unwrap_or("procedural")
                     .to_string(),
             ),
-            WorldSource::Floors(names) => university::pick(names, seed).map(str::to_string),
+            WorldSource::Floors(names) | WorldSource::Relabelled(names) => {
+                university::pick(names, seed).map(str::to_string)
+            }
             _ => None,
         }
     }
@@ -52,7 +66,9 @@ impl WorldSource {
         match self {
             WorldSource::Generated(kind) => Some(*kind),
             WorldSource::Fixed(_) => None,
-            WorldSource::Floor(_) | WorldSource::Floors(_) => Some(EnvKind::University),
+            WorldSource::Floor(_) | WorldSource::Floors(_) | WorldSource::Relabelled(_) => {
+                Some(EnvKind::University)
+            }
         }
     }
 }

@@ -243,6 +243,11 @@ struct WorldArgs {
     /// Metres per pixel of a PNG floor plan.
     #[arg(long, default_value_t = lsp_gnn::env::floor::DEFAULT_PNG_PIXEL_M)]
     pixel_m: f32,
+    /// Diagnosis: the `--floor` floors' classes replaced by the derived hallway / room labels
+    /// that floors without labels get (clutter, start and goal unchanged), to see what the
+    /// labels cost on labelled floors such as the MIT ones.
+    #[arg(long, requires = "floor")]
+    derived_labels: bool,
 }
 
 impl WorldArgs {
@@ -265,9 +270,14 @@ impl WorldArgs {
         };
         if let Some(list) = &self.floor {
             let names = floor_list(list)?;
+            let (label, source) = if self.derived_labels {
+                (" (derived labels)", WorldSource::Relabelled(names.clone()))
+            } else {
+                ("", WorldSource::Floors(names.clone()))
+            };
             return Ok((
-                format!("university floors {}", names.join(",")),
-                WorldSource::Floors(names),
+                format!("university floors {}{label}", names.join(",")),
+                source,
                 EnvKind::University.sim_config(),
             ));
         }

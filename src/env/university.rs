@@ -332,6 +332,24 @@ pub fn pick<'a>(names: &[&'a str], seed: u64) -> Option<&'a str> {
     Some(names[ChaCha8Rng::seed_from_u64(seed ^ 0x554e_4956).random_range(0..names.len())])
 }
 
+/// Replaces the class of every free cell of `world`, drawn on `plan`, with the one the derived
+/// segmentation gives `plan` ([`semantics::label`], doors included in free space): the labels a
+/// floor without them gets, on a floor that has them. Clutter, start and goal stay.
+pub fn with_derived_labels(world: &mut World, plan: &FloorPlan) {
+    let mut derived = plan
+        .grid
+        .map(|&c| if c.is_free() { Cell::HALLWAY } else { c });
+    semantics::label(&mut derived, plan.resolution);
+    if derived.len() != world.grid.len() {
+        return;
+    }
+    for (cell, &d) in world.grid.cells_mut().iter_mut().zip(derived.cells()) {
+        if cell.is_free() && d.is_free() {
+            *cell = d;
+        }
+    }
+}
+
 /// The world of `seed` on one of the embedded floors `names`, picked by the seed.
 pub fn generate_on(names: &[&str], seed: u64) -> Result<World, WorldError> {
     let name = pick(names, seed)
@@ -494,6 +512,41 @@ mod tests {
                 .to_string()
                 .contains("magic")
         );
+    }
+
+    #[test]
+    fn derived_labels_change_only_the_classes_of_free_cells() {
+        for seed in 0..6 {
+            let names = ["MIT-9-2", "MIT-37-4", "GDC1"];
+            let world = generate_on(&names, seed).unwrap();
+            let plan = floor_plan(pick(&names, seed).unwrap()).unwrap();
+            let mut relabelled = world.clone();
+            with_derived_labels(&mut relabelled, plan);
+            assert_eq!(
+                (relabelled.start, relabelled.goal),
+                (world.start, world.goal)
+            );
+            let mut derived = plan
+                .grid
+                .map(|&c| if c.is_free() { Cell::HALLWAY } else { c });
+            semantics::label(&mut derived, plan.resolution);
+            for i in 0..world.grid.len() {
+                let (before, after) = (world.grid[i], relabelled.grid[i]);
+                assert_eq!(before.is_free(), after.is_free(), "seed {seed} cell {i}");
+                if before.is_free() {
+                    assert_eq!(after, derived[i], "seed {seed} cell {i}");
+                    assert!(
+                        matches!(
+                            after,
+                            Cell::Free(SemanticClass::Hallway | SemanticClass::Room)
+                        ),
+                        "derived labels have no doors: {after:?}"
+                    );
+                } else {
+                    assert_eq!(before, after);
+                }
+            }
+        }
     }
 
     #[test]
