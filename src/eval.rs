@@ -39,7 +39,7 @@ impl WorldSource {
                 let name = university::pick(names, seed).ok_or_else(|| {
                     WorldError::Format("no university floors to draw from".into())
                 })?;
-                university::with_derived_labels(&mut world, university::floor_plan(name)?);
+                university::with_derived_labels(&mut world, university::floor_plan(name)?)?;
                 Ok(world)
             }
         }

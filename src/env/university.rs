@@ -334,20 +334,27 @@ pub fn pick<'a>(names: &[&'a str], seed: u64) -> Option<&'a str> {
 
 /// Replaces the class of every free cell of `world`, drawn on `plan`, with the one the derived
 /// segmentation gives `plan` ([`semantics::label`], doors included in free space): the labels a
-/// floor without them gets, on a floor that has them. Clutter, start and goal stay.
-pub fn with_derived_labels(world: &mut World, plan: &FloorPlan) {
+/// floor without them gets, on a floor that has them. Clutter, start and goal stay. An error
+/// when `world` is not the size of `plan`.
+pub fn with_derived_labels(world: &mut World, plan: &FloorPlan) -> Result<(), WorldError> {
+    let size = |g: &Grid<Cell>| (g.width(), g.height());
+    if size(&world.grid) != size(&plan.grid) {
+        return Err(WorldError::Format(format!(
+            "derived labels: the world is {:?} cells, its floor plan {:?}",
+            size(&world.grid),
+            size(&plan.grid)
+        )));
+    }
     let mut derived = plan
         .grid
         .map(|&c| if c.is_free() { Cell::HALLWAY } else { c });
     semantics::label(&mut derived, plan.resolution);
-    if derived.len() != world.grid.len() {
-        return;
-    }
     for (cell, &d) in world.grid.cells_mut().iter_mut().zip(derived.cells()) {
         if cell.is_free() && d.is_free() {
             *cell = d;
         }
     }
+    Ok(())
 }
 
 /// The world of `seed` on one of the embedded floors `names`, picked by the seed.
@@ -521,7 +528,9 @@ mod tests {
             let world = generate_on(&names, seed).unwrap();
             let plan = floor_plan(pick(&names, seed).unwrap()).unwrap();
             let mut relabelled = world.clone();
-            with_derived_labels(&mut relabelled, plan);
+            with_derived_labels(&mut relabelled, plan).unwrap();
+            let other = floor_plan("GHC2").unwrap();
+            assert!(with_derived_labels(&mut world.clone(), other).is_err());
             assert_eq!(
                 (relabelled.start, relabelled.goal),
                 (world.start, world.goal)
