@@ -270,16 +270,13 @@ impl WorldArgs {
         };
         if let Some(list) = &self.floor {
             let names = floor_list(list)?;
-            let (label, source) = if self.derived_labels {
-                (" (derived labels)", WorldSource::Relabelled(names.clone()))
+            let name = format!("university floors {}", names.join(","));
+            let (name, source) = if self.derived_labels {
+                (name + " (derived labels)", WorldSource::Relabelled(names))
             } else {
-                ("", WorldSource::Floors(names.clone()))
+                (name, WorldSource::Floors(names))
             };
-            return Ok((
-                format!("university floors {}{label}", names.join(",")),
-                source,
-                EnvKind::University.sim_config(),
-            ));
+            return Ok((name, source, EnvKind::University.sim_config()));
         }
         let Some(path) = &self.map else {
             return Ok((
