@@ -10,7 +10,7 @@ use lsp_gnn::plan::{Models, PlannerKind};
 use lsp_gnn::sim::SimConfig;
 use lsp_gnn::trial::Trial;
 use rayon::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(
@@ -196,15 +196,20 @@ enum Command {
         /// Labelled floors: names, `mit`, `mit-training` or `mit-validation`.
         #[arg(long, default_value = "mit-validation")]
         floor: String,
-        /// Openings up to this wide split regions, metres (default: the library's).
+        /// Spaces merge where the clearance between them is at least this share of the smaller
+        /// one's peak (default: the library's).
         #[arg(long)]
-        door_cut_m: Option<f32>,
+        saddle_ratio: Option<f32>,
         /// A region is a hallway when its area is at least this times its width squared.
         #[arg(long)]
         elongation: Option<f32>,
         /// Print exactly one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Also write DIR/FLOOR.png per floor: agreeing cells in their class's colour, rooms
+        /// called hallway red, hallways called room blue.
+        #[arg(long)]
+        png: Option<PathBuf>,
     },
     /// Export a generated world in the JSON map format.
     Map {
@@ -265,7 +270,7 @@ impl WorldArgs {
             ))
         };
         let labelled = |mut plan: floor::FloorPlan| {
-            semantics::label(&mut plan.grid, plan.resolution);
+            semantics::label(&mut plan.grid);
             plan
         };
         if let Some(list) = &self.floor {
@@ -963,17 +968,38 @@ fn calibration(
     Ok(())
 }
 
-fn segmentation(list: &str, settings: lsp_gnn::env::semantics::Settings, json: bool) -> Result<()> {
-    use lsp_gnn::env::{semantics, university};
+fn segmentation(
+    list: &str,
+    settings: lsp_gnn::env::semantics::Settings,
+    json: bool,
+    png: Option<&Path>,
+) -> Result<()> {
+    use lsp_gnn::env::{semantics, university, Cell, SemanticClass};
     let names = floor_list(list)?;
+    if let Some(dir) = png {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
     let per_floor: Vec<(&str, semantics::Agreement)> = names
         .par_iter()
         .map(|&name| {
             let plan = university::floor_plan(name)?;
-            Ok((
-                name,
-                semantics::agreement(&plan.grid, plan.resolution, settings),
-            ))
+            if let Some(dir) = png {
+                let derived = semantics::relabelled(&plan.grid, settings);
+                let (room, hallway) = (Cell::Free(SemanticClass::Room), Cell::HALLWAY);
+                let mut shown = plan.grid.clone();
+                for (t, &d) in shown.cells_mut().iter_mut().zip(derived.cells()) {
+                    if *t == room && d == hallway {
+                        *t = Cell::Free(SemanticClass::Red);
+                    } else if *t == hallway && d == room {
+                        *t = Cell::Free(SemanticClass::Blue);
+                    }
+                }
+                let path = dir.join(format!("{name}.png"));
+                let bytes = lsp_gnn::render::render_grid(&shown, 2).to_png()?;
+                std::fs::write(&path, bytes)
+                    .with_context(|| format!("writing {}", path.display()))?;
+            }
+            Ok((name, semantics::agreement(&plan.grid, settings)))
         })
         .collect::<Result<_>>()?;
     let mut total = semantics::Agreement::default();
@@ -1202,16 +1228,17 @@ fn main() -> Result<()> {
         }
         Command::Segmentation {
             floor,
-            door_cut_m,
+            saddle_ratio,
             elongation,
             json,
+            png,
         } => {
             let defaults = lsp_gnn::env::semantics::Settings::default();
             let settings = lsp_gnn::env::semantics::Settings {
-                door_cut_m: door_cut_m.unwrap_or(defaults.door_cut_m),
+                saddle_ratio: saddle_ratio.unwrap_or(defaults.saddle_ratio),
                 elongation: elongation.unwrap_or(defaults.elongation),
             };
-            segmentation(&floor, settings, json)
+            segmentation(&floor, settings, json, png.as_deref())
         }
         Command::Map {
             env,

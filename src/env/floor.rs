@@ -864,7 +864,7 @@ pub fn labelled_png(bytes: &[u8], pixel_m: f32, resolution: f32) -> Result<Floor
         return from_semantic_png(bytes, resolution);
     }
     let mut plan = from_png(bytes, pixel_m, resolution)?;
-    super::semantics::label(&mut plan.grid, plan.resolution);
+    super::semantics::label(&mut plan.grid);
     Ok(plan)
 }
 

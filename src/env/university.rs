@@ -294,7 +294,7 @@ pub fn floor_plan(name: &str) -> Result<&'static FloorPlan, WorldError> {
         .get_or_init(|| match &f.source {
             FloorSource::Segments(segments) => {
                 let mut plan = floor::from_segments(segments, RESOLUTION_M, WALL_THICKNESS_M)?;
-                semantics::label(&mut plan.grid, plan.resolution);
+                semantics::label(&mut plan.grid);
                 Ok(plan)
             }
             FloorSource::SemanticPng(png) => floor::from_semantic_png(png, RESOLUTION_M),
@@ -345,10 +345,7 @@ pub fn with_derived_labels(world: &mut World, plan: &FloorPlan) -> Result<(), Wo
             size(&plan.grid)
         )));
     }
-    let mut derived = plan
-        .grid
-        .map(|&c| if c.is_free() { Cell::HALLWAY } else { c });
-    semantics::label(&mut derived, plan.resolution);
+    let derived = semantics::relabelled(&plan.grid, Default::default());
     for (cell, &d) in world.grid.cells_mut().iter_mut().zip(derived.cells()) {
         if cell.is_free() && d.is_free() {
             *cell = d;
@@ -538,7 +535,7 @@ mod tests {
             let mut derived = plan
                 .grid
                 .map(|&c| if c.is_free() { Cell::HALLWAY } else { c });
-            semantics::label(&mut derived, plan.resolution);
+            semantics::label(&mut derived);
             for i in 0..world.grid.len() {
                 let (before, after) = (world.grid[i], relabelled.grid[i]);
                 assert_eq!(before.is_free(), after.is_free(), "seed {seed} cell {i}");
@@ -686,7 +683,7 @@ mod tests {
         let (mut total, mut failed) = (0, Vec::new());
         for name in training_floors() {
             let plan = floor_plan(name).unwrap();
-            let s = semantics::segment(&plan.grid, RESOLUTION_M);
+            let s = semantics::segment(&plan.grid);
             for ((a, b), half_width) in doors(&plan.grid, &s) {
                 if half_width >= 0.375 {
                     total += 1;
@@ -715,7 +712,7 @@ mod tests {
             let plan = floor_plan(name).unwrap();
             let world = world_on(plan, 11).unwrap();
             let (w, h) = (world.grid.width(), world.grid.height());
-            let s = semantics::segment(&plan.grid, RESOLUTION_M);
+            let s = semantics::segment(&plan.grid);
             let start = world.grid.index_of_point(world.start.position).unwrap();
             let regions_reached = |grid: &Grid<Cell>| {
                 let inflation =

@@ -103,7 +103,7 @@ pub fn floor_map(
             )))
         }
     };
-    semantics::label(&mut plan.grid, plan.resolution);
+    semantics::label(&mut plan.grid);
     let world = university::world_on(&plan, seed_from(seed)?).map_err(error)?;
     Ok(map_json::to_json(&world, Encoding::Rle))
 }
