@@ -270,6 +270,50 @@ fn map_and_render_write_files() {
 }
 
 #[test]
+fn segmentation_pictures_show_the_disagreements_it_counts() {
+    // One MIT floor at 2 pixels per cell: rooms called hallway are red, hallways called room
+    // blue, and their pixels are 4 × the counts the JSON reports.
+    let dir = std::env::temp_dir().join(format!("lsp-gnn-seg-{}", std::process::id()));
+    let report = cli_json(&[
+        "segmentation",
+        "--floor",
+        "MIT-9-2",
+        "--json",
+        "--png",
+        dir.to_str().unwrap(),
+    ]);
+    let total = &report["total"];
+    let count = |k: &str| total[k].as_u64().unwrap() as usize;
+    assert!(count("rooms_called_hallway") > 0 && count("hallways_called_room") > 0);
+    let file = std::fs::File::open(dir.join("MIT-9-2.png")).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut rgba = vec![0; reader.output_buffer_size().unwrap()];
+    reader.next_frame(&mut rgba).unwrap();
+    let plan = lsp_gnn::env::university::floor_plan("MIT-9-2").unwrap();
+    let info = reader.info();
+    assert_eq!(
+        (info.width as usize, info.height as usize),
+        (2 * plan.grid.width(), 2 * plan.grid.height())
+    );
+    let pixels = |class| {
+        let rgb = lsp_gnn::render::cell_colour(lsp_gnn::env::Cell::Free(class));
+        rgba.chunks(4).filter(|p| p[..3] == rgb).count()
+    };
+    use lsp_gnn::env::SemanticClass;
+    assert_eq!(
+        pixels(SemanticClass::Red),
+        4 * count("rooms_called_hallway")
+    );
+    assert_eq!(
+        pixels(SemanticClass::Blue),
+        4 * count("hallways_called_room")
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn bad_arguments_fail_with_a_message() {
     for (args, expected) in [
         (
