@@ -983,8 +983,8 @@ fn segmentation(
         .par_iter()
         .map(|&name| {
             let plan = university::floor_plan(name)?;
+            let derived = semantics::relabelled(&plan.grid, settings);
             if let Some(dir) = png {
-                let derived = semantics::relabelled(&plan.grid, settings);
                 let (room, hallway) = (Cell::Free(SemanticClass::Room), Cell::HALLWAY);
                 let mut shown = plan.grid.clone();
                 for (t, &d) in shown.cells_mut().iter_mut().zip(derived.cells()) {
@@ -999,7 +999,7 @@ fn segmentation(
                 std::fs::write(&path, bytes)
                     .with_context(|| format!("writing {}", path.display()))?;
             }
-            Ok((name, semantics::agreement(&plan.grid, settings)))
+            Ok((name, semantics::agreement_of(&plan.grid, &derived)))
         })
         .collect::<Result<_>>()?;
     let mut total = semantics::Agreement::default();

@@ -230,7 +230,11 @@ impl Agreement {
 /// Labels `truth` afresh as a floor without labels would be ([`label`] on its free space, doors
 /// included) and scores the result against its own classes, per cell and per region.
 pub fn agreement(truth: &Grid<Cell>, settings: Settings) -> Agreement {
-    let derived = relabelled(truth, settings);
+    agreement_of(truth, &relabelled(truth, settings))
+}
+
+/// Scores `derived` labels against `truth`'s classes (same shape), per cell and per region.
+pub fn agreement_of(truth: &Grid<Cell>, derived: &Grid<Cell>) -> Agreement {
     let scored = |c: Cell| {
         matches!(
             c,
