@@ -358,7 +358,7 @@ struct ModelArgs {
     gnn_fallback: Option<String>,
     /// How much more expected cost, as a fraction of the cheapest order's, the learned planners
     /// accept to keep to the subgoal Optimistic's route leaves through (default: the
-    /// environment's, 0 to 0.5, see models/README.md; 0: off).
+    /// environment's, 0 to 2, see models/README.md; 0: off).
     #[arg(long, value_name = "FRACTION")]
     optimistic_margin: Option<f64>,
     /// Diagnosis: the learned planners get the oracle's ps (from the true map) for the subgoals
