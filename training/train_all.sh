@@ -19,6 +19,15 @@ plan=(
   "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  2 20000..20100 ensemble"
   "random        0..8000  60000..60100 0.5  24000 48 -     8  -  1 70000..70500 single"
 )
+# Checkpoints that select_by_cost.py chose under the planner of the day each model was committed.
+# The planner has changed since, and today's choice by cost is another checkpoint (a tie, or a
+# dearer ensemble: docs/results.md, 2026-12-24); these rows install the committed checkpoints by
+# name (training is deterministic, so they are the committed weights) instead of choosing again.
+declare -A pinned=(
+  [hallway-gnn]="s0/step-024000 s1/step-021600"
+  [hallway-local]="s0/step-014400"
+  [random-gnn]="s0/step-024000"
+)
 # "-" in "local steps": no Local of its own (random maps use the university Local, which planned
 # cheaper there than one trained on them; docs/results.md).
 # The university pair: training/train_mit.sh (the MIT training buildings plus the amrl and
@@ -43,6 +52,17 @@ for row in "${plan[@]}"; do
         "${args[@]}" --threads 1 --seed $seed --checkpoints "$data/$env-$model-s$seed" \
         --out "$data/$env-$model-s$seed.onnx" | tee "$data/$env-$model-s$seed.log"
     done
+    if [ -n "${pinned[$env-$model]:-}" ]; then
+      members=()
+      for pin in ${pinned[$env-$model]}; do members+=("$data/$env-$model-$pin.pt"); done
+      if [ "$model" = gnn ] && [ "$form" = ensemble ]; then
+        python3 training/ensemble.py --members "${members[@]}" --out "models/$env-gnn.onnx"
+      else
+        cp "${members[0]}" "models/$env-$model.pt"
+        python3 training/export.py --model $model --weights "models/$env-$model.pt" --out "models/$env-$model.onnx"
+      fi
+      continue
+    fi
     if [ "$model" = gnn ] && [ "$form" = ensemble ]; then
       members=()
       for dir in "${dirs[@]}"; do
