@@ -8,23 +8,23 @@ mkdir -p "$data"
 cargo build --release
 cli=./target/release/lsp-gnn
 
-# name  train seeds  val seeds    sample  gnn steps  batch  local steps  gnn width  local width  runs  choose by  gnn
+# name  train seeds  val seeds    sample  gnn steps  batch  local steps  gnn width  local width  run seeds  choose by  gnn
 # "choose by": "loss" exports each run's checkpoint of lowest validation loss; a seed range A..B
-# keeps every checkpoint of `runs` training seeds and exports the one of lowest average planning
+# keeps every checkpoint of the runs (one per training seed in "run seeds") and exports the one of lowest average planning
 # cost on those `lsp-gnn eval` seeds (the last 4 GNN / 3 Local checkpoints of each run;
 # select_by_cost.py). "gnn" = ensemble: each run's cheapest GNN checkpoint, averaged
 # (ensemble.py); "single": the cheapest of all runs.
 plan=(
-  "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  1 loss         single"
-  "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  2 20000..20100 ensemble"
-  "random        0..8000  60000..60100 0.5  24000 48 -     8  -  1 70000..70500 single"
+  "jintersection 0..400   5000..5060   0.25 2000  32 2000  8  8  0 loss         single"
+  "hallway       0..2000  20000..20100 0.2  24000 48 16000 8  8  0,1,3,4 20000..20100 ensemble"
+  "random        0..8000  60000..60100 0.5  24000 48 -     8  -  0 70000..70500 single"
 )
-# Checkpoints that select_by_cost.py chose under the planner of the day each model was committed.
-# The planner has changed since, and today's choice by cost is another checkpoint (a tie, or a
-# dearer ensemble: docs/results.md, 2026-12-24); these rows install the committed checkpoints by
-# name (training is deterministic, so they are the committed weights) instead of choosing again.
+# The checkpoints select_by_cost.py chose when each model was committed (the hallway GNN's on
+# 2026-12-24, the others under an earlier planner, with which today's choice differs: a tie;
+# docs/results.md). Installed by name (training is deterministic, so they are the committed
+# weights) rather than chosen again, so that a later planner change cannot swap them silently.
 declare -A pinned=(
-  [hallway-gnn]="s0/step-024000 s1/step-021600"
+  [hallway-gnn]="s0/step-022800 s1/step-024000 s3/step-022800 s4/step-022800"
   [hallway-local]="s0/step-014400"
   [random-gnn]="s0/step-024000"
 )
@@ -33,7 +33,7 @@ declare -A pinned=(
 # The university pair: training/train_mit.sh (the MIT training buildings plus the amrl and
 # procedural floors, chosen by cost on the MIT validation buildings), installed below.
 for row in "${plan[@]}"; do
-  read -r env train val sample gnn_steps batch local_steps gnn_width local_width runs choose form <<<"$row"
+  read -r env train val sample gnn_steps batch local_steps gnn_width local_width run_seeds choose form <<<"$row"
   $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
   $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
   for model in gnn local; do
@@ -46,7 +46,7 @@ for row in "${plan[@]}"; do
       continue
     fi
     dirs=()
-    for ((seed = 0; seed < runs; seed++)); do
+    for seed in ${run_seeds//,/ }; do
       dirs+=("$data/$env-$model-s$seed")
       python3 training/train.py --model $model --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
         "${args[@]}" --threads 1 --seed $seed --checkpoints "$data/$env-$model-s$seed" \
