@@ -10,8 +10,8 @@ cli=./target/release/lsp-gnn
 
 # name  train seeds  val seeds    sample  gnn steps  batch  local steps  gnn width  local width  run seeds  choose by  gnn
 # "choose by": "loss" exports each run's checkpoint of lowest validation loss; a seed range A..B
-# keeps every checkpoint of the runs (one per training seed in "run seeds") and exports the one of lowest average planning
-# cost on those `lsp-gnn eval` seeds (the last 4 GNN / 3 Local checkpoints of each run;
+# keeps every checkpoint of the runs (one per training seed of "run seeds") and exports the one
+# of lowest average planning cost on those `lsp-gnn eval` seeds (the last 4 GNN / 3 Local checkpoints of each run;
 # select_by_cost.py). "gnn" = ensemble: each run's cheapest GNN checkpoint, averaged
 # (ensemble.py); "single": the cheapest of all runs.
 plan=(
@@ -47,6 +47,8 @@ for row in "${plan[@]}"; do
     fi
     dirs=()
     for seed in ${run_seeds//,/ }; do
+      # With pinned checkpoints, only the runs they come from.
+      if [ -n "${pinned[$env-$model]:-}" ] && [[ " ${pinned[$env-$model]} " != *" s$seed/"* ]]; then continue; fi
       dirs+=("$data/$env-$model-s$seed")
       python3 training/train.py --model $model --train "$data/$env-train.jsonl.gz" --val "$data/$env-val.jsonl.gz" \
         "${args[@]}" --threads 1 --seed $seed --checkpoints "$data/$env-$model-s$seed" \
