@@ -1,8 +1,9 @@
 """How well does a GNN rank subgoals by ps? Trains LspGnn on gen-data graphs with the paper's 6
 node features, with the 3 goal features added (load_data.with_goal_features) or with the goal
 sight too (with_sight_features), and prints the
-validation loss and the ps AUC overall and on room-side and other subgoals (by the node's class)
-every tenth of the run; or scores saved weights. No model is written.
+validation loss, the ps AUC overall and on room-side and other subgoals (by the node's class)
+and each side's mean ps against the share that leads to the goal, every tenth of the run; or
+scores saved weights. No model is written.
 
     python3 training/feature_probe.py --node-features goal --train T.jsonl.gz --val V.jsonl.gz
     python3 training/feature_probe.py --node-features paper --train - --val V.jsonl.gz \
@@ -46,11 +47,19 @@ def scores(model, loader):
             rooms.append(batch.x[m, 0] > 0.5)
     model.train()
     logit, label, room = torch.cat(logits), torch.cat(labels), torch.cat(rooms)
+    ps, hit = torch.sigmoid(logit), label.float()
     return {
         "val_loss": total / n,
         "auc": auc(logit, label),
         "auc_room": auc(logit[room], label[room]),
         "auc_other": auc(logit[~room], label[~room]),
+        # Mean predicted ps against the share of subgoals that lead to the goal, per side.
+        "subgoals_room": int(room.sum()),
+        "subgoals_other": int((~room).sum()),
+        "mean_ps_room": float(ps[room].mean()),
+        "leads_room": float(hit[room].mean()),
+        "mean_ps_other": float(ps[~room].mean()),
+        "leads_other": float(hit[~room].mean()),
     }
 
 
