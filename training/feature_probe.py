@@ -53,9 +53,9 @@ def scores(model, loader):
         "auc": auc(logit, label),
         "auc_room": auc(logit[room], label[room]),
         "auc_other": auc(logit[~room], label[~room]),
-        # Mean predicted ps against the share of subgoals that lead to the goal, per side.
         "subgoals_room": int(room.sum()),
         "subgoals_other": int((~room).sum()),
+        # Mean predicted ps against the share of subgoals that lead to the goal, per side.
         "mean_ps_room": float(ps[room].mean()),
         "leads_room": float(hit[room].mean()),
         "mean_ps_other": float(ps[~room].mean()),
