@@ -6,6 +6,7 @@
 use crate::env::World;
 use crate::estimate::oracle::{class_weights, OracleEstimator};
 use crate::estimate::EstimatorInput;
+use crate::frontier::Grouping;
 use crate::graph::{self, NodeKind};
 use crate::plan::PlannerKind;
 use crate::sim::SimConfig;
@@ -75,11 +76,22 @@ pub fn samples(
     sample: f64,
     config: SimConfig,
 ) -> Result<Vec<Sample>, TrialError> {
-    samples_driven_by(env, seed, world, sample, config, driver(seed), None)
+    samples_driven_by(
+        env,
+        seed,
+        world,
+        sample,
+        config,
+        driver(seed),
+        None,
+        Grouping::default(),
+    )
 }
 
 /// Like [`samples`] with the trial driven by `planner` (a learned one with the embedded model of
-/// `env_kind`): data from the states that planner visits, labelled by the oracle as any other.
+/// `env_kind`): data from the states that planner visits, labelled by the oracle as any other;
+/// the subgoals are grouped the way `grouping` says.
+#[allow(clippy::too_many_arguments)]
 pub fn samples_driven_by(
     env: &str,
     seed: u64,
@@ -88,6 +100,7 @@ pub fn samples_driven_by(
     config: SimConfig,
     planner: PlannerKind,
     env_kind: Option<crate::env::EnvKind>,
+    grouping: Grouping,
 ) -> Result<Vec<Sample>, TrialError> {
     let mut oracle = OracleEstimator::new(&world, config.inflation_m);
     let radius = config.inflation_m / world.resolution;
@@ -101,8 +114,14 @@ pub fn samples_driven_by(
     while !trial.stats().done {
         if coin.random_bool(sample.clamp(0.0, 1.0)) {
             let partial = &trial.partial().grid;
-            let (subgoals, graph) =
-                graph::observe_reusing(partial, trial.pose().position, goal, radius, &mut kept);
+            let (subgoals, graph) = graph::observe_reusing(
+                partial,
+                trial.pose().position,
+                goal,
+                radius,
+                &mut kept,
+                grouping,
+            );
             let input = EstimatorInput {
                 partial,
                 robot: trial.pose(),
@@ -188,7 +207,17 @@ mod tests {
         let on_5 = |planner| {
             let world = EnvKind::JIntersection.generate(5).unwrap();
             let env = Some(EnvKind::JIntersection);
-            samples_driven_by("jintersection", 5, world, 0.3, config, planner, env).unwrap()
+            samples_driven_by(
+                "jintersection",
+                5,
+                world,
+                0.3,
+                config,
+                planner,
+                env,
+                Grouping::default(),
+            )
+            .unwrap()
         };
         let (by_optimistic, by_known) = (on_5(driver(5)), on_5(PlannerKind::Known));
         assert!(by_optimistic.iter().all(|s| s.planner == "optimistic"));

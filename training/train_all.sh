@@ -28,14 +28,17 @@ declare -A pinned=(
   [hallway-local]="s0/step-014400"
   [random-gnn]="s0/step-024000"
 )
+# Every committed model was trained on data whose subgoals were grouped as before 2026-12-24
+# (`--grouping connected`; the planners group by side since, docs/results.md), so the data are
+# written that way here and in train_mit.sh.
 # "-" in "local steps": no Local of its own (random maps use the university Local, which planned
 # cheaper there than one trained on them; docs/results.md).
 # The university pair: training/train_mit.sh (the MIT training buildings plus the amrl and
 # procedural floors, chosen by cost on the MIT validation buildings), installed below.
 for row in "${plan[@]}"; do
   read -r env train val sample gnn_steps batch local_steps gnn_width local_width run_seeds choose form <<<"$row"
-  $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --out "$data/$env-train.jsonl.gz"
-  $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --out "$data/$env-val.jsonl.gz"
+  $cli gen-data --env "$env" --seeds "$train" --sample "$sample" --grouping connected --out "$data/$env-train.jsonl.gz"
+  $cli gen-data --env "$env" --seeds "$val" --sample "$sample" --grouping connected --out "$data/$env-val.jsonl.gz"
   for model in gnn local; do
     if [ "$model" = local ] && [ "$local_steps" = - ]; then continue; fi
     if [ "$model" = gnn ]; then args=(--steps "$gnn_steps" --batch "$batch" --width "$gnn_width"); last=4; \

@@ -11,11 +11,11 @@ mkdir -p "$data"
 cargo build --release
 cli=${LSP_GNN_CLI:-./target/release/lsp-gnn}
 
-$cli gen-data --env university --floor mit-training --seeds 0..2000 --sample 0.2 --out "$data/mit-train.jsonl.gz"
+$cli gen-data --env university --floor mit-training --seeds 0..2000 --sample 0.2 --grouping connected --out "$data/mit-train.jsonl.gz"
 # The GNN's extra MIT trials (seeds 2000..6000; gen-data 0..6000 would write the same lines).
-$cli gen-data --env university --floor mit-training --seeds 2000..6000 --sample 0.2 --out "$data/mit-train-more.jsonl.gz"
-$cli gen-data --env university --seeds 0..1000 --sample 0.2 --out "$data/amrl-train.jsonl.gz"
-$cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sample 0.2 --out "$data/mit-val.jsonl.gz"
+$cli gen-data --env university --floor mit-training --seeds 2000..6000 --sample 0.2 --grouping connected --out "$data/mit-train-more.jsonl.gz"
+$cli gen-data --env university --seeds 0..1000 --sample 0.2 --grouping connected --out "$data/amrl-train.jsonl.gz"
+$cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sample 0.2 --grouping connected --out "$data/mit-val.jsonl.gz"
 # gzip members concatenate into one valid file. The Local keeps the 2,000 MIT trials it was
 # chosen with; the GNN gets all of them.
 cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.gz"

@@ -103,6 +103,11 @@ enum Command {
         /// states that planner visits.
         #[arg(long, default_value = "known-optimistic")]
         driver: String,
+        /// How frontier cells form subgoals: `by-side` (the planners' grouping: a hallway's end
+        /// and a room's doorway are two subgoals) or `connected` (the grouping before
+        /// 2026-12-24, which the committed models' data had; `training/train_all.sh`).
+        #[arg(long, default_value = "by-side")]
+        grouping: String,
     },
     /// Time every stage of every step over whole trials, on one thread.
     Bench {
@@ -706,6 +711,7 @@ fn soak(
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn gen_data(
     world: &WorldArgs,
     seeds: &str,
@@ -714,8 +720,15 @@ fn gen_data(
     out: &PathBuf,
     threads: Option<usize>,
     driver: &str,
+    grouping: &str,
 ) -> Result<()> {
+    use lsp_gnn::frontier::Grouping;
     use std::io::Write;
+    let grouping = match grouping {
+        "by-side" => Grouping::BySide,
+        "connected" => Grouping::Connected,
+        other => bail!("--grouping {other}: expected by-side or connected"),
+    };
     let (env_name, source, config) = world.source()?;
     let driver = match driver {
         "known-optimistic" => None,
@@ -753,18 +766,13 @@ fn gen_data(
                 .world(seed)
                 .map_err(|e| e.to_string())
                 .and_then(|world| {
-                    match driver {
-                        None => lsp_gnn::dataset::samples(&data_env, seed, world, sample, config),
-                        Some(planner) => lsp_gnn::dataset::samples_driven_by(
-                            &data_env,
-                            seed,
-                            world,
-                            sample,
-                            config,
-                            planner,
-                            source.env(),
-                        ),
-                    }
+                    let (planner, env) = match driver {
+                        None => (lsp_gnn::dataset::driver(seed), None),
+                        Some(planner) => (planner, source.env()),
+                    };
+                    lsp_gnn::dataset::samples_driven_by(
+                        &data_env, seed, world, sample, config, planner, env, grouping,
+                    )
                     .map_err(|e| e.to_string())
                 })
                 .map_err(|e| format!("seed {seed} not run: {e}"));
@@ -1109,6 +1117,7 @@ fn main() -> Result<()> {
             out,
             threads,
             driver,
+            grouping,
         } => gen_data(
             &world,
             &seeds,
@@ -1117,6 +1126,7 @@ fn main() -> Result<()> {
             &out,
             threads,
             &driver,
+            &grouping,
         ),
         Command::Bench {
             world,

@@ -1,7 +1,8 @@
 //! Frontiers and subgoals (paper §IV). A *frontier cell* is an unknown cell 8-adjacent to observed
-//! free space that the robot can reach; 8-connected frontier cells form one *frontier*, and
-//! fragments of fewer than 4 cells join the frontier within 2 cells (Chebyshev) of them, so 1–2
-//! cell gaps do not leave stray subgoals; each frontier is one *subgoal*, placed at
+//! free space that the robot can reach; 8-connected frontier cells that border the same kind of
+//! space (room, blue paint, or other: [`side`]) form one *frontier*, and fragments of fewer than
+//! 4 cells join the frontier within 2 cells (Chebyshev) of them, so 1–2 cell gaps do not leave
+//! stray subgoals; each frontier is one *subgoal*, placed at
 //! its reachable cell nearest the frontier's mean. Subgoals keep their id while their frontier
 //! persists.
 //!
@@ -13,7 +14,7 @@
 //!   # # # # #
 //! ```
 
-use crate::env::Cell;
+use crate::env::{Cell, SemanticClass};
 use crate::grid::distance::{DIAGONAL, MOVES, STRAIGHT, UNREACHABLE};
 use crate::grid::Grid;
 use glam::Vec2;
@@ -158,11 +159,23 @@ pub fn entry_distance(
     best
 }
 
+/// How frontier cells form frontiers ([`group`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Grouping {
+    /// 8-connected cells on the same [`side`]: what the planners use.
+    #[default]
+    BySide,
+    /// 8-connected cells whatever they border: the grouping before 2026-12-24, which the
+    /// committed models' training data had (`lsp-gnn gen-data --grouping connected`).
+    Connected,
+}
+
 /// Tracks subgoals across steps, handing out stable ids.
 #[derive(Clone, Debug, Default)]
 pub struct SubgoalTracker {
     previous: Vec<Subgoal>,
     next_id: u32,
+    grouping: Grouping,
     /// [`group_with`]'s per-cell labels, kept between updates.
     labels: Vec<u32>,
 }
@@ -171,6 +184,14 @@ impl SubgoalTracker {
     /// A tracker that has seen no subgoals.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A tracker that groups frontier cells the way `grouping` says.
+    pub fn with_grouping(grouping: Grouping) -> Self {
+        Self {
+            grouping,
+            ..Self::default()
+        }
     }
 
     /// The subgoals of `partial` for a robot whose distance field `robot_field` was computed
@@ -195,7 +216,10 @@ impl SubgoalTracker {
         passable: impl Fn(usize) -> bool,
     ) -> Vec<Subgoal> {
         let (w, h) = (partial.width(), partial.height());
-        let groups = group_with(cells, w, h, &mut self.labels);
+        let groups = match self.grouping {
+            Grouping::BySide => group_with(cells, w, h, |c| side(partial, c), &mut self.labels),
+            Grouping::Connected => group_with(cells, w, h, |_| OTHER_SIDE, &mut self.labels),
+        };
         let mut found: Vec<Subgoal> = Vec::new();
         for group in groups {
             let mean = group
@@ -286,14 +310,54 @@ fn count_shared(a: &[usize], b: &[usize]) -> usize {
     n
 }
 
-/// Groups `cells` (row-major, ascending) into frontiers: 8-connected components, then each small
-/// component (fewer than [`SMALL_FRONTIER`] cells: a fragment cut off by a 1–2 cell gap) joins
-/// the component of the nearest other cell within [`GROUPING_GAP`] (Chebyshev). Large components
-/// never join each other across a gap: where a hallway's frontier ends a cell or two from a door's
-/// (at a wall corner), they stay two subgoals instead of one placed in the door. Each group is
-/// sorted ascending.
-pub fn group(cells: &[usize], width: usize, height: usize) -> Vec<Vec<usize>> {
-    group_with(cells, width, height, &mut Vec::new())
+/// Which side of known space a frontier cell borders: the class channel (room or red, blue,
+/// other — the GNN's, `graph::features::class_one_hot`) most of its observed free 8-neighbours
+/// have, ties to the lower channel; `OTHER_SIDE` with none.
+pub fn side(partial: &Grid<Cell>, cell: usize) -> u8 {
+    let w = partial.width() as i64;
+    let (x, y) = ((cell as i64) % w, (cell as i64) / w);
+    let mut count = [0u8; 3];
+    for &(dx, dy, _) in MOVES.iter() {
+        if let Some(Cell::Free(class)) = partial.get(x + dx, y + dy) {
+            count[channel(*class) as usize] += 1;
+        }
+    }
+    let best = *count.iter().max().expect("three channels");
+    if best == 0 {
+        return OTHER_SIDE;
+    }
+    count
+        .iter()
+        .position(|&n| n == best)
+        .expect("the maximum is there") as u8
+}
+
+/// The side given to a frontier cell with no observed free neighbour.
+const OTHER_SIDE: u8 = 2;
+
+fn channel(class: SemanticClass) -> u8 {
+    match class {
+        SemanticClass::Room | SemanticClass::Red => 0,
+        SemanticClass::Blue => 1,
+        SemanticClass::Hallway | SemanticClass::Door => OTHER_SIDE,
+    }
+}
+
+/// Groups `cells` (row-major, ascending) into frontiers: 8-connected components of cells on the
+/// same side (`side(c)`: where a hallway's end meets a room's doorway, the two stay two subgoals
+/// rather than one that reads as the room), then each small component (fewer than
+/// [`SMALL_FRONTIER`] cells: a fragment cut off by a 1–2 cell gap) joins the component of the
+/// nearest other cell within [`GROUPING_GAP`] (Chebyshev), one on its own side first. Large
+/// components never join each other across a gap: where a hallway's frontier ends a cell or two
+/// from a door's (at a wall corner), they stay two subgoals instead of one placed in the door.
+/// Each group is sorted ascending.
+pub fn group(
+    cells: &[usize],
+    width: usize,
+    height: usize,
+    side: impl Fn(usize) -> u8,
+) -> Vec<Vec<usize>> {
+    group_with(cells, width, height, side, &mut Vec::new())
 }
 
 /// Calls `visit` on the cells within Chebyshev distance `r` of `c` (itself included), row by row.
@@ -313,6 +377,7 @@ fn group_with(
     cells: &[usize],
     width: usize,
     height: usize,
+    side: impl Fn(usize) -> u8,
     label: &mut Vec<u32>,
 ) -> Vec<Vec<usize>> {
     if label.len() != width * height {
@@ -320,6 +385,7 @@ fn group_with(
         label.resize(width * height, u32::MAX);
     }
     let mut components: Vec<Vec<usize>> = Vec::new();
+    let mut sides: Vec<u8> = Vec::new();
     let mut stack = Vec::new();
     for &c in cells {
         label[c] = u32::MAX - 1; // a frontier cell not yet in a component
@@ -329,18 +395,20 @@ fn group_with(
             continue;
         }
         let id = components.len() as u32;
+        let own = side(start);
         let mut members = vec![];
         label[start] = id;
         stack.push(start);
         while let Some(c) = stack.pop() {
             members.push(c);
             for_each_within(c, 1, width, height, |n| {
-                if label[n] == u32::MAX - 1 {
+                if label[n] == u32::MAX - 1 && side(n) == own {
                     label[n] = id;
                     stack.push(n);
                 }
             });
         }
+        sides.push(own);
         components.push(members);
     }
     // Small components join the component of their nearest cell across a gap (union-find, so
@@ -357,7 +425,8 @@ fn group_with(
         if component.len() >= SMALL_FRONTIER {
             continue;
         }
-        let mut best: Option<(i64, usize)> = None;
+        // (other side?, distance, component): its own side first, then the nearest.
+        let mut best: Option<(bool, i64, usize)> = None;
         for &c in component {
             let (x, y) = ((c % width) as i64, (c / width) as i64);
             for_each_within(c, GROUPING_GAP as usize, width, height, |n| {
@@ -365,14 +434,18 @@ fn group_with(
                 if other < u32::MAX - 1 && other as usize != k {
                     let d = (n % width) as i64 - x;
                     let e = (n / width) as i64 - y;
-                    let dist = d.abs().max(e.abs());
-                    if best.is_none_or(|(bd, bo)| (dist, other as usize) < (bd, bo)) {
-                        best = Some((dist, other as usize));
+                    let key = (
+                        sides[other as usize] != sides[k],
+                        d.abs().max(e.abs()),
+                        other as usize,
+                    );
+                    if best.is_none_or(|b| key < b) {
+                        best = Some(key);
                     }
                 }
             });
         }
-        if let Some((_, other)) = best {
+        if let Some((_, _, other)) = best {
             let (a, b) = (root(&mut parent, k), root(&mut parent, other));
             parent[a.max(b)] = a.min(b);
         }
@@ -447,7 +520,7 @@ mod tests {
             .chain([at(10, 2), at(10, 3)])
             .collect();
         cells.sort_unstable();
-        let groups = group(&cells, w, 10);
+        let groups = group(&cells, w, 10, |_| OTHER_SIDE);
         assert_eq!(groups.len(), 2, "{groups:?}");
         let hallway = groups.iter().find(|g| g.contains(&at(8, 0))).unwrap();
         assert!(
@@ -456,6 +529,36 @@ mod tests {
                 && !hallway.contains(&at(6, 7))
         );
         assert_eq!(hallway.len(), 8);
+    }
+
+    #[test]
+    fn a_hallways_end_and_a_rooms_doorway_are_two_subgoals() {
+        // The hallway (x 0..4) ends in unknown space at x = 5; a room's doorway (r at (4,5))
+        // opens beside that end, its frontier 8-connected to the hallway's.
+        let g = grid(&[
+            "########", ".....???", ".....???", ".....???", ".....???", "####r???", "###?????",
+            "########",
+        ]);
+        let at = |x: i64, y: i64| g.index(x, y).unwrap();
+        let cells = frontier_cells(&g);
+        assert_eq!(
+            group(&cells, 8, 8, |_| OTHER_SIDE).len(),
+            1,
+            "one 8-connected frontier"
+        );
+        assert_eq!(side(&g, at(5, 2)), OTHER_SIDE);
+        // (5,5) touches the hallway's (4,4) and the doorway's (4,5): a tie, the room's side.
+        assert_eq!((side(&g, at(5, 5)), side(&g, at(4, 6))), (0, 0));
+        let field = open_field(&g, at(0, 2));
+        let subgoals = SubgoalTracker::new().update(&g, &field, |i| g[i].is_free());
+        let groups: Vec<&Vec<usize>> = subgoals.iter().map(|s| &s.cells).collect();
+        let hallway: Vec<usize> = (1..5).map(|y| at(5, y)).collect();
+        let room = vec![at(5, 5), at(3, 6), at(4, 6), at(5, 6)];
+        assert_eq!(groups.len(), 2, "{groups:?}");
+        assert!(
+            groups.contains(&&hallway) && groups.contains(&&room),
+            "{groups:?}"
+        );
     }
 
     #[test]

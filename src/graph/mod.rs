@@ -35,7 +35,7 @@ use building::PixelScratch;
 pub use features::{class_one_hot, goal_sight, NodeFeatures};
 
 use crate::env::{Cell, SemanticClass};
-use crate::frontier::{frontier_cells, Subgoal};
+use crate::frontier::{frontier_cells, Grouping, Subgoal};
 use crate::grid::distance::DistanceMapper;
 use crate::grid::incremental::IncrementalField;
 use crate::grid::Grid;
@@ -250,19 +250,21 @@ pub fn observe(
     goal: Vec2,
     radius: f32,
 ) -> (Vec<Subgoal>, Graph) {
-    observe_with(partial, robot, goal, radius, None)
+    observe_with(partial, robot, goal, radius, None, Grouping::default())
 }
 
 /// [`observe`] for successive maps of one robot (data generation): `kept` keeps the goal field
-/// between calls, as [`build_reusing`] does. Same subgoals and graph.
+/// between calls, as [`build_reusing`] does. Same subgoals and graph, the frontier cells grouped
+/// the way `grouping` says.
 pub fn observe_reusing(
     partial: &Grid<Cell>,
     robot: Vec2,
     goal: Vec2,
     radius: f32,
     kept: &mut KeptGraph,
+    grouping: Grouping,
 ) -> (Vec<Subgoal>, Graph) {
-    observe_with(partial, robot, goal, radius, Some(kept))
+    observe_with(partial, robot, goal, radius, Some(kept), grouping)
 }
 
 fn observe_with(
@@ -271,6 +273,7 @@ fn observe_with(
     goal: Vec2,
     radius: f32,
     kept: Option<&mut KeptGraph>,
+    grouping: Grouping,
 ) -> (Vec<Subgoal>, Graph) {
     let (w, h) = (partial.width(), partial.height());
     let inflation = crate::grid::inflate::Inflation::of(w, h, radius, |i| partial[i] == Cell::Wall);
@@ -282,8 +285,8 @@ fn observe_with(
         .distance_field(w, h, known, &[robot_cell])
         .to_vec();
     let frontier = frontier_cells(partial);
-    let subgoals =
-        crate::frontier::SubgoalTracker::new().update_with(partial, &frontier, &field, known);
+    let subgoals = crate::frontier::SubgoalTracker::with_grouping(grouping)
+        .update_with(partial, &frontier, &field, known);
     let graph = match kept {
         Some(kept) => build_reusing(partial, &subgoals, goal, &frontier, kept),
         None => build_with_frontier(partial, &subgoals, goal, &frontier),
