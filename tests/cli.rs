@@ -432,6 +432,28 @@ fn gen_data_is_deterministic_and_shards_partition_the_seeds() {
             sample["x"].as_array().unwrap().len()
         );
     }
+    // --grouping connected: the same sampled steps (the trials and the coin do not depend on
+    // how frontiers are grouped), only their graphs may differ.
+    let steps = |lines: &[String]| -> Vec<(u64, u64)> {
+        lines
+            .iter()
+            .map(|l| {
+                let s: serde_json::Value = serde_json::from_str(l).unwrap();
+                (s["seed"].as_u64().unwrap(), s["step"].as_u64().unwrap())
+            })
+            .collect()
+    };
+    let connected = run("connected.jsonl.gz", &["--grouping", "connected"]);
+    assert_eq!(steps(&connected), steps(&all));
+    let bad = cli(&[
+        "gen-data",
+        "--grouping",
+        "nearest",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
+    assert!(String::from_utf8_lossy(&bad.stderr)
+        .contains("--grouping nearest: expected by-side or connected"));
     for (driver, expected) in [
         ("teleport", "unknown planner \"teleport\""),
         (
