@@ -30,8 +30,7 @@ declare -A pinned=(
 )
 # Every committed model of these rows was trained on data whose subgoals were grouped as before
 # 2026-12-24 (`--grouping connected`; the planners group by side since, docs/results.md), so the
-# data are written that way here (train_mit.sh: the same for the university GNN, by side for
-# the university Local, retrained on 2026-12-24).
+# data are written that way here (train_mit.sh's university pair: by side, retrained on 2026-12-24).
 # "-" in "local steps": no Local of its own (random maps use the university Local, which planned
 # cheaper there than one trained on them; docs/results.md).
 # The university pair: training/train_mit.sh (the MIT training buildings plus the amrl and
@@ -91,5 +90,5 @@ for model in gnn local; do
   cp "$data/mit/university-$model.onnx" "models/university-$model.onnx"
   cp "$data/mit/university-$model.pt" "models/university-$model.pt"
 done
-python3 training/make_fixture.py university "$data/mit/mit-val-by-side.jsonl.gz"
+python3 training/make_fixture.py university "$data/mit/mit-val.jsonl.gz"
 python3 training/make_fixture.py random "$data/random-val.jsonl.gz"

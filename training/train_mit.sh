@@ -11,31 +11,29 @@ mkdir -p "$data"
 cargo build --release
 cli=${LSP_GNN_CLI:-./target/release/lsp-gnn}
 
-# The GNN's data group subgoals as before 2026-12-24 (`--grouping connected`: the committed
-# GNN was trained on them); the Local's (retrained 2026-12-24) as the planners do, by side.
-$cli gen-data --env university --floor mit-training --seeds 0..2000 --sample 0.2 --grouping connected --out "$data/mit-train.jsonl.gz"
+# Subgoals grouped by side, as the planners group them (the pair was retrained so on 2026-12-24).
+$cli gen-data --env university --floor mit-training --seeds 0..2000 --sample 0.2 --out "$data/mit-train.jsonl.gz"
 # The GNN's extra MIT trials (seeds 2000..6000; gen-data 0..6000 would write the same lines).
-$cli gen-data --env university --floor mit-training --seeds 2000..6000 --sample 0.2 --grouping connected --out "$data/mit-train-more.jsonl.gz"
-$cli gen-data --env university --seeds 0..1000 --sample 0.2 --grouping connected --out "$data/amrl-train.jsonl.gz"
-$cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sample 0.2 --grouping connected --out "$data/mit-val.jsonl.gz"
-$cli gen-data --env university --floor mit-training --seeds 0..2000 --sample 0.2 --out "$data/mit-train-by-side.jsonl.gz"
-$cli gen-data --env university --seeds 0..1000 --sample 0.2 --out "$data/amrl-train-by-side.jsonl.gz"
-$cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sample 0.2 --out "$data/mit-val-by-side.jsonl.gz"
+$cli gen-data --env university --floor mit-training --seeds 2000..6000 --sample 0.2 --out "$data/mit-train-more.jsonl.gz"
+$cli gen-data --env university --seeds 0..1000 --sample 0.2 --out "$data/amrl-train.jsonl.gz"
+$cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sample 0.2 --out "$data/mit-val.jsonl.gz"
 # gzip members concatenate into one valid file. The Local keeps the 2,000 MIT trials it was
 # chosen with; the GNN gets all of them.
-cat "$data/mit-train-by-side.jsonl.gz" "$data/amrl-train-by-side.jsonl.gz" >"$data/train.jsonl.gz"
+cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.gz"
 cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train-gnn.jsonl.gz"
 
-# The GNN: an ensemble of two training runs, each run's cheapest of its last 4 checkpoints on
-# 2026-12-23 (select_by_cost.py then: run 0 step 12,600, run 1 step 14,000), installed by name:
-# the planner has changed since (subgoals by side), and a choice made again could fall on others.
+# The GNN: an ensemble of two training runs, each run's cheapest of its last 4 checkpoints
+# (on 2026-12-24: run 0 step 13,300, run 1 step 12,600).
+members=()
 for seed in 0 1; do
   python3 training/train.py --model gnn --train "$data/train-gnn.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
     --steps 14000 --batch 48 --width 32 --node-features sight --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" --out "$data/gnn-s$seed.onnx"
+  python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
+    --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-chosen.onnx"
+  members+=("$data/gnn-s$seed-chosen.pt")
 done
-python3 training/ensemble.py --members "$data/gnn-s0/step-012600.pt" "$data/gnn-s1/step-014000.pt" \
-  --out "$data/university-gnn.onnx"
-python3 training/train.py --model local --train "$data/train.jsonl.gz" --val "$data/mit-val-by-side.jsonl.gz" \
+python3 training/ensemble.py --members "${members[@]}" --out "$data/university-gnn.onnx"
+python3 training/train.py --model local --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
   --steps 16000 --width 32 --threads 1 --seed 0 --checkpoints "$data/local-s0" --out "$data/local-s0.onnx"
 python3 training/select_by_cost.py --model local --checkpoints "$data/local-s0" --env university \
   --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/university-local.onnx"
