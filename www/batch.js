@@ -96,7 +96,7 @@ export class Batch {
     const rows = this.summary();
     const known = rows.find((r) => r.planner === 'known');
     const table = document.createElement('table');
-    table.innerHTML = `<caption>${this.spec.env}, seeds ${this.spec.first}..${this.spec.first + this.spec.count}
+    table.innerHTML = `<caption>${this.spec.label ?? this.spec.env}, seeds ${this.spec.first}..${this.spec.first + this.spec.count}
       (averages over the seeds where every planner succeeded)</caption>
       <thead><tr><th>planner</th><th>trials</th><th>successes</th><th>average cost (m)</th><th>/ Known</th></tr></thead>`;
     const body = document.createElement('tbody');

@@ -327,7 +327,8 @@ ui.batchRun.addEventListener('click', async () => {
   if (planners.length === 0) return showError('choose at least one planner for the batch');
   ui.batchRun.disabled = true;
   ui.batchCancel.disabled = false;
-  await batch.run({ env: ui.batchEnv.value, planners, first, count, module });
+  const label = ui.batchEnv.selectedOptions[0].text;
+  await batch.run({ env: ui.batchEnv.value, label, planners, first, count, module });
   ui.batchRun.disabled = false;
   ui.batchCancel.disabled = true;
 });
