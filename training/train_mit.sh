@@ -2,7 +2,7 @@
 # The MIT-floor experiment of docs/results.md ("Retraining on the MIT training buildings"): data
 # from the MIT training buildings plus the amrl and procedural floors, validation and choice by
 # planning cost on the MIT validation buildings: the committed university pair (its GNN an
-# ensemble of two runs trained on 6,000 MIT trials, its Local on 2,000). Writes to
+# ensemble of four runs trained on 6,000 MIT trials, its Local on 2,000). Writes to
 # DATA_DIR only (train_all.sh installs the result into models/). Run from the repository root:
 #   bash training/train_mit.sh [DATA_DIR]
 set -euo pipefail
@@ -22,12 +22,22 @@ $cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sam
 cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.gz"
 cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train-gnn.jsonl.gz"
 
-# The GNN: an ensemble of two training runs, each run's cheapest of its last 4 checkpoints
-# (on 2026-12-24: run 0 step 13,300, run 1 step 12,600).
+# The GNN: an ensemble of four training runs, each run's cheapest of its last 4 checkpoints
+# (on 2026-12-24: run 0 step 13,300, run 1 step 12,600, run 2 step 14,000, run 3 step 12,600).
+# The runs are single-threaded and deterministic; two at a time use both cores.
 members=()
-for seed in 0 1; do
-  python3 training/train.py --model gnn --train "$data/train-gnn.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
-    --steps 14000 --batch 48 --width 32 --node-features sight --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" --out "$data/gnn-s$seed.onnx"
+for pair in "0 1" "2 3"; do
+  pids=()
+  for seed in $pair; do
+    python3 training/train.py --model gnn --train "$data/train-gnn.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
+      --steps 14000 --batch 48 --width 32 --node-features sight --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" \
+      --out "$data/gnn-s$seed.onnx" >"$data/gnn-s$seed.log" 2>&1 &
+    pids+=($!)
+  done
+  for pid in "${pids[@]}"; do wait "$pid"; done
+  for seed in $pair; do tail -n 1 "$data/gnn-s$seed.log"; done
+done
+for seed in 0 1 2 3; do
   python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
     --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-chosen.onnx"
   members+=("$data/gnn-s$seed-chosen.pt")
