@@ -443,7 +443,7 @@ test('a batch of 5 trials runs in a worker: progress, table, scatter plots, CSV'
     timeout: 120_000,
   });
   assert.equal(await page.locator('#batch-progress').getAttribute('value'), '20');
-  assert.match(await page.locator('#batch-table caption').textContent(), /^J-Intersection, seeds 10\.\.15 /);
+  assert.match(await page.locator('#batch-table caption').textContent(), /^J-Intersection, seeds 10\.\.15\s/);
   const table = page.locator('#batch-table > table > tbody > tr');
   assert.equal(await table.count(), 4);
   for (const planner of WATCHED)
