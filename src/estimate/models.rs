@@ -17,15 +17,15 @@ static RANDOM_GNN: &[u8] = include_bytes!("../../models/random-gnn.onnx");
 
 /// The optimistic margin of `env`'s learned planner of `kind`
 /// ([`crate::plan::lsp::LspPlanner::with_optimistic_margin`]), chosen by planning cost on
-/// validation seeds (docs/results.md, 2026-12-21; for random maps and the university Local,
-/// retrained, 2026-12-24); 0 without an
-/// environment. The wider the margin, the nearer the planner keeps to Optimistic's way: wide
-/// where the estimates beat Optimistic by little (the hallway's Local), widest where they do
-/// not beat it at all (random maps: the planner keeps to Optimistic's way unless an order
-/// promises to cost a third of it).
+/// validation seeds (docs/results.md, 2026-12-21; for the university Local, retrained, and
+/// random maps, 2026-12-24); 0 without an environment. The wider the margin, the nearer the
+/// planner keeps to Optimistic's way: wide where the estimates beat Optimistic by little (the
+/// hallway's Local), widest where they do not beat it at all (random maps: the planner keeps to
+/// Optimistic's way unless an order promises to cost a third of it, a quarter with the GNN).
 pub fn optimistic_margin(env: Option<EnvKind>, kind: ModelKind) -> f64 {
     match (env, kind) {
-        (Some(EnvKind::Random), _) => 2.0,
+        (Some(EnvKind::Random), ModelKind::Gnn) => 3.0,
+        (Some(EnvKind::Random), ModelKind::Local) => 2.0,
         (Some(EnvKind::ParallelHallway), ModelKind::Local) => 0.5,
         (Some(EnvKind::ParallelHallway), ModelKind::Gnn) => 0.15,
         _ => 0.0,

@@ -1,8 +1,8 @@
 //! The LSP planner (paper §IV, Eq. 2): plan over frontier subgoals with estimated properties.
 //!
 //! Each step: distances from the robot through known space; if the goal is in known space and
-//! reachable, drive to it, unless a way through unknown space is more than two steps shorter:
-//! then the known route is one more choice, a sure one, beside the subgoals. Otherwise find the
+//! reachable, drive to it, unless a way through unknown space is shorter: then the known route
+//! is one more choice, a sure one, beside the subgoals. Otherwise find the
 //! subgoals, ask the estimator for `ps, rs, re`, keep the best `max_subgoals` (the two nearest,
 //! then the most promising by `ps`, never `ps = 0` unless nothing else is left), compute
 //! subgoal-to-subgoal distances through known space, find the order of least expected cost (exact
@@ -30,7 +30,7 @@ use crate::estimate::{
     validate, EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties,
 };
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
-use crate::grid::distance::{to_cells, DistanceMapper, STRAIGHT, UNREACHABLE};
+use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
 use crate::grid::inflate::Inflation;
 use crate::grid::Grid;
 use crate::sim::SimConfig;
@@ -263,9 +263,8 @@ impl Planner for LspPlanner {
             &observation.partial.newly_revealed,
         );
         clock.lap_into(&mut self.times, Stage::Frontiers);
-        // The goal in known space: drive there, unless a way through unknown space is shorter by
-        // more than the switch margin; then the known route is one more choice, a sure one,
-        // beside the subgoals.
+        // The goal in known space: drive there, unless a way through unknown space is shorter;
+        // then the known route is one more choice, a sure one, beside the subgoals.
         let to_goal = self.straight_to_goal(observation, robot);
         let optimistic_path = if let Some((path, distance)) = &to_goal {
             let partial = &observation.partial.grid;
@@ -281,7 +280,7 @@ impl Planner for LspPlanner {
                     clock.lap_into(&mut self.times, Stage::Motion);
                     return Ok(Plan { path: route });
                 }
-                // No way through unknown space is shorter by the margin: the known route.
+                // No way through unknown space is shorter: the known route.
                 None => {
                     let path = path.clone();
                     clock.lap_into(&mut self.times, Stage::Motion);
@@ -442,12 +441,13 @@ impl LspPlanner {
     }
 
     /// Whether a route from the robot to the goal through the cells the inflated walls leave open
-    /// (unknown ones included) is shorter than `known_distance` by more than the switch margin:
-    /// a search from the goal bounded by that length, so it covers only the robot's surroundings
-    /// (the kept Optimistic field's repair near a newly seen goal can span the whole floor).
+    /// (unknown ones included) is shorter than `known_distance`: a search from the goal bounded
+    /// by that length, so it covers only the robot's surroundings (the kept Optimistic field's
+    /// repair near a newly seen goal can span the whole floor). Any saving counts: a margin here
+    /// (two steps until 2026-12-24) made the robot drive the known route where Optimistic's
+    /// shorter way cost less (docs/results.md).
     fn shorter_through_unknown(&mut self, robot: usize, known_distance: u32) -> bool {
-        let margin = (self.switch_margin * STRAIGHT as f64).round() as u32;
-        let Some(limit) = known_distance.checked_sub(margin + 1) else {
+        let Some(limit) = known_distance.checked_sub(1) else {
             return false;
         };
         let (inflation, goal) = (&self.inflation, self.goal_cell);
@@ -1238,8 +1238,8 @@ mod tests {
             .with_optimistic_margin(10.0);
         assert_eq!(lsp.plan(&observation).unwrap().path, route);
         assert_ne!(lsp.explanation().unwrap().order[0], GOAL_ID);
-        // A way through unknown space that saves no more than the switch margin (two steps, here
-        // made 12 cells against the 10.8 saved) is not weighed: the robot drives the known route.
+        // The switch margin (two steps, here made 12 cells against the 10.8 saved) does not keep
+        // the known route from being weighed: any shorter way through unknown space is.
         let long_steps = SimConfig {
             step_m: 6.0 * world.resolution,
             ..config
@@ -1252,10 +1252,8 @@ mod tests {
         )
         .with_optimistic_margin(10.0);
         assert_eq!(lsp.switch_margin, 12.0);
-        let path = lsp.plan(&observation).unwrap().path;
-        assert_eq!(path.last(), Some(&goal));
-        assert!(path.iter().all(|&c| partial.grid[c].is_free()));
-        assert!(lsp.explanation().is_none(), "no choice was weighed");
+        assert_eq!(lsp.plan(&observation).unwrap().path, route);
+        assert_ne!(lsp.explanation().unwrap().order[0], GOAL_ID);
     }
 
     #[test]
