@@ -235,3 +235,36 @@ fn every_planner_reaches_the_goal_on_held_out_university_floors() {
         }
     });
 }
+
+/// With an unbounded optimistic margin LSP keeps to the subgoal Optimistic's route leaves
+/// through whatever its estimates say, and with the goal in known space it takes Optimistic's
+/// way whenever that is no longer than the known route: so it drives Optimistic's trajectory,
+/// step for step, under estimates that call every subgoal hopeless or sure.
+#[test]
+fn lsp_with_an_unbounded_optimistic_margin_drives_as_optimistic_does() {
+    use lsp_gnn::estimate::{ConstantEstimator, SubgoalProperties};
+    use lsp_gnn::plan::lsp::LspPlanner;
+    let config = SimConfig::default();
+    let views = [(0.0, 0.0, 100.0), (1.0, 0.0, 0.0), (0.3, 20.0, 40.0)];
+    // 70097 and 75492 are validation seeds where LSP once drove the known route beside an
+    // equally short (75492) or slightly shorter (70097) way through unknown space.
+    for seed in (0..40).chain([70097, 75492, 75601, 75850]) {
+        let world = EnvKind::Random.generate(seed).unwrap();
+        let mut optimistic =
+            Trial::new(world.clone(), PlannerKind::Optimistic, config.clone()).unwrap();
+        optimistic.run();
+        for (ps, rs, re) in views {
+            let estimator = ConstantEstimator(SubgoalProperties { ps, rs, re });
+            let planner = LspPlanner::new("lsp", &world, &config, Box::new(estimator))
+                .with_optimistic_margin(1e9);
+            let mut lsp = Trial::with_planner(world.clone(), Box::new(planner), config.clone())
+                .unwrap();
+            lsp.run();
+            assert_eq!(
+                lsp.trajectory(),
+                optimistic.trajectory(),
+                "random seed {seed}, ps {ps} rs {rs} re {re}"
+            );
+        }
+    }
+}

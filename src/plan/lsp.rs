@@ -1,8 +1,8 @@
 //! The LSP planner (paper §IV, Eq. 2): plan over frontier subgoals with estimated properties.
 //!
 //! Each step: distances from the robot through known space; if the goal is in known space and
-//! reachable, drive to it, unless a way through unknown space is shorter: then the known route
-//! is one more choice, a sure one, beside the subgoals. Otherwise find the
+//! reachable, drive Optimistic's route when it keeps to known space, and when it crosses unknown
+//! space make the known route one more choice, a sure one, beside the subgoals. Otherwise find the
 //! subgoals, ask the estimator for `ps, rs, re`, keep the best `max_subgoals` (the two nearest,
 //! then the most promising by `ps`, never `ps = 0` unless nothing else is left), compute
 //! subgoal-to-subgoal distances through known space, find the order of least expected cost (exact
@@ -263,24 +263,21 @@ impl Planner for LspPlanner {
             &observation.partial.newly_revealed,
         );
         clock.lap_into(&mut self.times, Stage::Frontiers);
-        // The goal in known space: drive there, unless a way through unknown space is shorter;
-        // then the known route is one more choice, a sure one, beside the subgoals.
+        // The goal in known space: Optimistic's route, if it keeps to known space (a shortest
+        // known route); if it crosses unknown space, the known route is one more choice, a sure
+        // one, beside the subgoals.
         let to_goal = self.straight_to_goal(observation, robot);
-        let optimistic_path = if let Some((path, distance)) = &to_goal {
+        let optimistic_path = if let Some((path, _)) = &to_goal {
             let partial = &observation.partial.grid;
-            let through_unknown = if self.shorter_through_unknown(robot, *distance) {
-                self.optimistic_route(observation, robot)
-            } else {
-                None
-            };
-            match through_unknown {
+            match self.optimistic_route(observation, robot) {
                 Some(route) if route.iter().any(|&c| !partial[c].is_free()) => Some(route),
                 // Optimistic's route keeps to known space: it is a shortest known route.
                 Some(route) => {
                     clock.lap_into(&mut self.times, Stage::Motion);
                     return Ok(Plan { path: route });
                 }
-                // No way through unknown space is shorter: the known route.
+                // No route at all under Optimistic's assumption (cannot happen with the goal
+                // reachable through known space): the known route.
                 None => {
                     let path = path.clone();
                     clock.lap_into(&mut self.times, Stage::Motion);
@@ -438,24 +435,6 @@ impl LspPlanner {
             &mut self.scratch,
         )?;
         Some((path, distance))
-    }
-
-    /// Whether a route from the robot to the goal through the cells the inflated walls leave open
-    /// (unknown ones included) is shorter than `known_distance`: a search from the goal bounded
-    /// by that length, so it covers only the robot's surroundings (the kept Optimistic field's
-    /// repair near a newly seen goal can span the whole floor). Any saving counts: a margin here
-    /// (two steps until 2026-12-24) made the robot drive the known route where Optimistic's
-    /// shorter way cost less (docs/results.md).
-    fn shorter_through_unknown(&mut self, robot: usize, known_distance: u32) -> bool {
-        let Some(limit) = known_distance.checked_sub(1) else {
-            return false;
-        };
-        let (inflation, goal) = (&self.inflation, self.goal_cell);
-        let open = |i: usize| !inflation.is_blocked(i) || i == goal;
-        let field =
-            self.robot_mapper
-                .distance_field_within(self.width, self.height, open, &[goal], limit);
-        field[robot] != UNREACHABLE
     }
 
     /// Optimistic's route to the goal (unknown space assumed free, its field kept between steps
@@ -1239,7 +1218,7 @@ mod tests {
         assert_eq!(lsp.plan(&observation).unwrap().path, route);
         assert_ne!(lsp.explanation().unwrap().order[0], GOAL_ID);
         // The switch margin (two steps, here made 12 cells against the 10.8 saved) does not keep
-        // the known route from being weighed: any shorter way through unknown space is.
+        // the known route from being weighed against a shorter way through unknown space.
         let long_steps = SimConfig {
             step_m: 6.0 * world.resolution,
             ..config

@@ -133,7 +133,7 @@ pub struct SubgoalView {
 }
 
 /// The id that stands for the goal itself in an [`Explanation`]: with the goal in known space
-/// but a way through unknown space shorter, LSP weighs the known route (a
+/// and Optimistic's route crossing unknown space, LSP weighs the known route (a
 /// sure choice: `ps = 1`, `rs = re = 0`) against the subgoals.
 pub const GOAL_ID: u32 = u32::MAX;
 
