@@ -257,8 +257,8 @@ fn lsp_with_an_unbounded_optimistic_margin_drives_as_optimistic_does() {
             let estimator = ConstantEstimator(SubgoalProperties { ps, rs, re });
             let planner = LspPlanner::new("lsp", &world, &config, Box::new(estimator))
                 .with_optimistic_margin(1e9);
-            let mut lsp = Trial::with_planner(world.clone(), Box::new(planner), config.clone())
-                .unwrap();
+            let mut lsp =
+                Trial::with_planner(world.clone(), Box::new(planner), config.clone()).unwrap();
             lsp.run();
             assert_eq!(
                 lsp.trajectory(),
