@@ -250,15 +250,13 @@ fn lsp_with_an_unbounded_optimistic_margin_drives_as_optimistic_does() {
     // equally short (75492) or slightly shorter (70097) way through unknown space.
     for seed in (0..40).chain([70097, 75492, 75601, 75850]) {
         let world = EnvKind::Random.generate(seed).unwrap();
-        let mut optimistic =
-            Trial::new(world.clone(), PlannerKind::Optimistic, config.clone()).unwrap();
+        let mut optimistic = Trial::new(world.clone(), PlannerKind::Optimistic, config).unwrap();
         optimistic.run();
         for (ps, rs, re) in views {
             let estimator = ConstantEstimator(SubgoalProperties { ps, rs, re });
             let planner = LspPlanner::new("lsp", &world, &config, Box::new(estimator))
                 .with_optimistic_margin(1e9);
-            let mut lsp =
-                Trial::with_planner(world.clone(), Box::new(planner), config.clone()).unwrap();
+            let mut lsp = Trial::with_planner(world.clone(), Box::new(planner), config).unwrap();
             lsp.run();
             assert_eq!(
                 lsp.trajectory(),
