@@ -25,6 +25,8 @@ cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train
 # The GNN: an ensemble of four training runs, each run's cheapest of its last 4 checkpoints
 # (on 2026-12-24: run 0 step 13,300, run 1 step 12,600, run 2 step 14,000, run 3 step 12,600).
 # The runs are single-threaded and deterministic; two at a time use both cores.
+# If one run fails the script stops; the trap stops the other run with it.
+trap 'jobs -p | xargs -r kill 2>/dev/null' EXIT
 members=()
 for pair in "0 1" "2 3"; do
   pids=()
@@ -34,7 +36,7 @@ for pair in "0 1" "2 3"; do
       --out "$data/gnn-s$seed.onnx" >"$data/gnn-s$seed.log" 2>&1 &
     pids+=($!)
   done
-  for pid in "${pids[@]}"; do wait "$pid"; done
+  for _ in "${pids[@]}"; do wait -n; done
   for seed in $pair; do tail -n 1 "$data/gnn-s$seed.log"; done
 done
 for seed in 0 1 2 3; do
