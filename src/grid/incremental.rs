@@ -158,6 +158,11 @@ impl IncrementalField {
         Self::default()
     }
 
+    /// The distances of the last call (empty before the first).
+    pub fn distances(&self) -> &[u32] {
+        &self.distance
+    }
+
     /// The distances from `source` to every cell of a `width × height` grid passable where
     /// `passable(index)` holds: exactly [`DistanceMapper::distance_field`] with `&[source]`.
     /// Cheap when the only change since the last call is cells that became impassable.

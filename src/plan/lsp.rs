@@ -30,7 +30,7 @@ use crate::estimate::{
     validate, EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties,
 };
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
-use crate::grid::distance::{to_cells, DistanceMapper, UNREACHABLE};
+use crate::grid::distance::{to_cells, DistanceMapper, STRAIGHT, UNREACHABLE};
 use crate::grid::inflate::Inflation;
 use crate::grid::Grid;
 use crate::sim::SimConfig;
@@ -360,7 +360,29 @@ impl Planner for LspPlanner {
                 return Ok(Plan { path });
             }
         }
-        self.route_towards(observation, &targets, order[0], robot, robot_in_mask)
+        // Heading for another subgoal, it crosses that subgoal's frontier where the way on to the
+        // goal is shortest too, rather than at its representative cell (docs/results.md).
+        let first = order[0];
+        if goal_index != Some(first) {
+            let cell = crossing(
+                &subgoals[chosen[first]].cells,
+                self.robot_mapper.last_field(),
+                self.optimistic.goal_distances(),
+                self.width,
+            );
+            if let Some(cell) = cell.filter(|&c| c != targets[first]) {
+                let mut crossing_targets = targets.clone();
+                crossing_targets[first] = cell;
+                let was = std::mem::replace(&mut self.target_mask[cell], true);
+                if let Ok(plan) =
+                    self.route_towards(observation, &crossing_targets, first, robot, robot_in_mask)
+                {
+                    return Ok(plan);
+                }
+                self.target_mask[cell] = was;
+            }
+        }
+        self.route_towards(observation, &targets, first, robot, robot_in_mask)
     }
 }
 
@@ -787,6 +809,43 @@ fn ask(
 /// `properties` as the search uses them: when every `ps` is 0, each gets [`FLOOR_PS`], so the
 /// robot still explores the cheapest.
 /// The subgoal whose frontier `path` leaves known space through, if any.
+/// The cell of a subgoal's `cells` (frontier cells, row-major in a grid `width` wide) where the
+/// way from the robot through known space (`robot_field`: distances over known cells) and on to
+/// the goal through unknown space (`goal_field`: Optimistic's distances to the goal) is
+/// shortest; a frontier cell is entered from a known 4-neighbour. `None` when no cell has both.
+fn crossing(
+    cells: &[usize],
+    robot_field: &[u32],
+    goal_field: &[u32],
+    width: usize,
+) -> Option<usize> {
+    let n = robot_field.len();
+    if goal_field.len() != n || width == 0 {
+        return None;
+    }
+    let entry = |c: usize| {
+        let (x, y) = (c % width, c / width);
+        let neighbours = [
+            (x > 0).then(|| c - 1),
+            (x + 1 < width).then(|| c + 1),
+            (y > 0).then(|| c - width),
+            (c + width < n).then(|| c + width),
+        ];
+        neighbours
+            .into_iter()
+            .flatten()
+            .map(|m| robot_field[m])
+            .filter(|&d| d != UNREACHABLE)
+            .min()
+    };
+    cells
+        .iter()
+        .filter(|&&c| c < n && goal_field[c] != UNREACHABLE)
+        .filter_map(|&c| Some((entry(c)? as u64 + STRAIGHT as u64 + goal_field[c] as u64, c)))
+        .min()
+        .map(|(_, c)| c)
+}
+
 fn exit_subgoal(partial: &Grid<Cell>, subgoals: &[Subgoal], path: &[usize]) -> Option<usize> {
     let exit = path.iter().find(|&&c| !partial[c].is_free())?;
     subgoals.iter().position(|s| s.cells.contains(exit))
@@ -1075,7 +1134,8 @@ mod tests {
         // Along a trial Optimistic drives, a second Optimistic planner, shown the same
         // observations, gives the route through unknown space at each. Whenever LSP's target
         // is the subgoal that route first leaves known space through, LSP's path must be that
-        // route; otherwise it must end at the target's cell. And when new cells were seen and
+        // route; otherwise it must end in one of the target's frontier cells (where the way on
+        // is shortest, often not its representative cell). And when new cells were seen and
         // an order from that subgoal costs at most the margin more than the cheapest, LSP must
         // head there (keeping its last target is no reason to leave Optimistic's way).
         let margin = 0.1;
@@ -1083,7 +1143,7 @@ mod tests {
         let config = crate::env::EnvKind::ParallelHallway.sim_config();
         let mut optimistic =
             crate::plan::optimistic::OptimisticPlanner::new(trial.world(), &config);
-        let (mut followed, mut own, mut within) = (0, 0, 0);
+        let (mut followed, mut own, mut within, mut elsewhere) = (0, 0, 0, 0);
         while !trial.stats().done {
             let observation = observation_of(&trial);
             let path = planner.plan(&observation).unwrap().path;
@@ -1107,15 +1167,17 @@ mod tests {
                     assert_eq!(path, route, "Optimistic's route through its subgoal");
                     followed += 1;
                 } else {
-                    assert_eq!(path.last(), Some(&target.subgoal.cell), "to the target");
+                    let end = *path.last().unwrap();
+                    assert!(target.subgoal.cells.contains(&end), "to the target");
                     own += 1;
+                    elsewhere += usize::from(end != target.subgoal.cell);
                 }
             }
             trial.step();
         }
         assert!(
-            followed >= 10 && own >= 10 && within >= 10,
-            "{followed}, {own} and {within} steps"
+            followed >= 10 && own >= 10 && within >= 10 && elsewhere >= 10,
+            "{followed}, {own}, {within} and {elsewhere} steps"
         );
     }
 
@@ -1233,6 +1295,25 @@ mod tests {
         assert_eq!(lsp.switch_margin, 12.0);
         assert_eq!(lsp.plan(&observation).unwrap().path, route);
         assert_ne!(lsp.explanation().unwrap().order[0], GOAL_ID);
+    }
+
+    #[test]
+    fn a_subgoal_is_crossed_where_the_way_on_to_the_goal_is_shortest() {
+        // 5 × 3 grid: known row 0 (robot at cell 0), the subgoal's frontier cells in row 1
+        // (5..=9), Optimistic's distances to the goal falling 100 a cell to the right, so the
+        // way through cell 5 + x costs 70x (to the cell above) + 70 + (500 − 100x) = 570 − 30x.
+        let u = UNREACHABLE;
+        let robot_field = [0, 70, 140, 210, 280, u, u, u, u, u, u, u, u, u, u];
+        let goal_field = [u, u, u, u, u, 500, 400, 300, 200, 100, 0, u, u, u, u];
+        let cells = [5, 6, 7, 8, 9, 10];
+        // Cell 10 is nearest the goal but has no known 4-neighbour: it cannot be entered.
+        assert_eq!(crossing(&cells, &robot_field, &goal_field, 5), Some(9));
+        // Equal sums: the first cell in row-major order.
+        let level = [u, u, u, u, u, 470, 400, 330, 260, 190, u, u, u, u, u];
+        assert_eq!(crossing(&cells, &robot_field, &level, 5), Some(5));
+        // No way on to the goal from any cell, or fields of another grid: none.
+        assert_eq!(crossing(&cells, &robot_field, &[u; 15], 5), None);
+        assert_eq!(crossing(&cells, &robot_field, &goal_field[..10], 5), None);
     }
 
     #[test]

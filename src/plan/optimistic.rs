@@ -31,6 +31,11 @@ impl OptimisticRoute {
         }
     }
 
+    /// Distances to the goal from the last route's field (empty before the first route).
+    pub fn goal_distances(&self) -> &[u32] {
+        self.goal_field.distances()
+    }
+
     /// Notes that the inflation blocked `cell` (for callers that add walls themselves).
     pub fn note_blocked(&mut self, cell: usize) {
         self.newly_blocked.push(cell);
