@@ -12,7 +12,8 @@
 //! subgoal Optimistic's route to the goal leaves known space through unless another order saves
 //! more than a margin (a fraction of the expected cost; per environment and model, 0 for some);
 //! heading for that subgoal, the robot drives Optimistic's route, which crosses the frontier
-//! where the way on is shortest.
+//! where the way on is shortest; heading for another, it crosses that one's frontier where the
+//! way on to the goal is shortest too.
 //! Whatever the estimates, the robot always heads for a reachable frontier, so it keeps revealing
 //! the map until the goal is known: that is the reliability guarantee.
 
