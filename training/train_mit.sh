@@ -23,7 +23,8 @@ cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.g
 cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train-gnn.jsonl.gz"
 
 # The GNN: an ensemble of four training runs, each run's cheapest of its last 4 checkpoints
-# (on 2026-12-24: run 0 step 13,300, run 1 step 12,600, run 2 step 14,000, run 3 step 12,600).
+# when committed (2026-12-24: run 0 step 13,300, run 1 step 12,600, run 2 step 14,000, run 3
+# step 12,600).
 # The runs are single-threaded and deterministic; two at a time use both cores.
 # If one run fails the script stops; the trap stops the other run with it.
 trap 'jobs -p | xargs -r kill 2>/dev/null' EXIT
@@ -39,16 +40,25 @@ for pair in "0 1" "2 3"; do
   for _ in "${pids[@]}"; do wait -n; done
   for seed in $pair; do tail -n 1 "$data/gnn-s$seed.log"; done
 done
+# Each run's planning cost on the MIT validation seeds is reported (select_by_cost.py, its choice
+# under today's planner in gnn-s*-choice.onnx), but the committed checkpoints are installed by name
+# (training is deterministic, so they are the committed weights): under the planner of
+# 2026-12-24 13 UTC run 1's choice moved to step 11,900 (260.86 against 261.24 cells, a tie), and
+# a later planner change must not swap a member silently (docs/results.md).
+pinned_gnn=(s0/step-013300 s1/step-012600 s2/step-014000 s3/step-012600)
 for seed in 0 1 2 3; do
   python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
-    --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-chosen.onnx"
-  members+=("$data/gnn-s$seed-chosen.pt")
+    --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-choice.onnx"
+  members+=("$data/gnn-${pinned_gnn[$seed]}.pt")
 done
 python3 training/ensemble.py --members "${members[@]}" --out "$data/university-gnn.onnx"
 python3 training/train.py --model local --train "$data/train.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
   --steps 16000 --width 32 --threads 1 --seed 0 --checkpoints "$data/local-s0" --out "$data/local-s0.onnx"
 python3 training/select_by_cost.py --model local --checkpoints "$data/local-s0" --env university \
-  --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/university-local.onnx"
+  --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/local-choice.onnx"
+# The Local's committed checkpoint, by name as the GNN's (today's choice is the same, step 14,400).
+cp "$data/local-s0/step-014400.pt" "$data/university-local.pt"
+python3 training/export.py --model local --weights "$data/university-local.pt" --out "$data/university-local.onnx"
 # Then, on seeds no choice looked at:
 #   $cli eval --env university --floor mit-validation --planners known,optimistic,lsp-local,lsp-gnn \
 #     --gnn-model "$data/university-gnn.onnx" --local-model "$data/university-local.onnx" --seeds 30000..30250 --by-floor
