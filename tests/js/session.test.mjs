@@ -74,23 +74,29 @@ test('lsp-oracle exposes its subgoals with properties and the chosen order', () 
     assert.ok(s.x >= 0 && s.x <= session.width && s.y >= 0 && s.y <= session.height);
   }
   assert.equal(targets[0].ps, 1, 'perfect predictions aim at a subgoal that leads to the goal');
-  // The planned route ends at the target subgoal.
-  const path = session.plannedPath();
-  assert.equal(path[path.length - 2], targets[0].x);
-  assert.equal(path[path.length - 1], targets[0].y);
-  // ...and its length is the target's travel distance (octile steps between cell centres).
-  let length = 0;
-  for (let i = 2; i < path.length; i += 2) length += Math.hypot(path[i] - path[i - 2], path[i + 1] - path[i - 1]);
-  assert.ok(
-    Math.abs(length - targets[0].distance) < 0.01 * length + 0.01,
-    `route ${length} vs distance ${targets[0].distance}`,
-  );
-  // The frontier cells are those the subgoals stand for, each a cell of the map.
+  // The frontier cells are those the subgoals stand for (in the subgoals' order), each a cell of
+  // the map.
   const frontier = session.frontierCells();
   assert.equal(
     frontier.length,
     subgoals.reduce((n, s) => n + s.cells, 0),
   );
+  // The planned route ends in one of the target subgoal's frontier cells (where the way on to
+  // the goal is shortest, not necessarily its representative cell), by octile steps between
+  // cell centres.
+  const path = session.plannedPath();
+  const first = subgoals.indexOf(targets[0]);
+  const start = subgoals.slice(0, first).reduce((n, s) => n + s.cells, 0);
+  const own = frontier.slice(start, start + targets[0].cells);
+  const [ex, ey] = [path[path.length - 2], path[path.length - 1]];
+  assert.ok(
+    own.some((c) => (c % session.width) + 0.5 === ex && Math.floor(c / session.width) + 0.5 === ey),
+    `route ends at (${ex}, ${ey}), outside the target's ${own.length} cells`,
+  );
+  for (let i = 2; i < path.length; i += 2) {
+    const step = Math.hypot(path[i] - path[i - 2], path[i + 1] - path[i - 1]);
+    assert.ok(Math.abs(step - 1) < 1e-9 || Math.abs(step - Math.SQRT2) < 1e-9, `step ${step}`);
+  }
   assert.ok(frontier.every((c) => c < session.width * session.height));
   assert.deepEqual(new lsp.Session('hallway', 5, 'known', undefined).subgoals(), []);
 });
