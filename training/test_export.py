@@ -1,15 +1,18 @@
 """The export forms of LSP-GNN (plain-torch GATv2 over an edge list, what train.py exports and
 the Rust runtime runs, and over a padded neighbour table, the form of older models) and of an
-ensemble of them equal the training form (PyG's GATv2Conv) on random graphs with random weights.
+ensemble of them equal the training form (PyG's GATv2Conv) on random graphs with random weights;
+and train.py's within-graph ranking loss on hand-computed cases.
 
 python3 training/test_export.py — prints SKIPPED (and exits 0) when torch or torch-geometric is
 not installed, so the README test command can run it everywhere without installing torch."""
 
+import math
 import sys
 import unittest
 
 try:
     import torch
+    from train import rank_loss
 
     from models import (
         ExportGnnEnsemble,
@@ -87,6 +90,25 @@ class ExportMatchesTraining(unittest.TestCase):
         self.assertEqual(src.tolist(), [0, 1, 2, 1, 2, 0])
         self.assertEqual(dst.tolist(), [0, 1, 2, 0, 0, 1])
         self.assertEqual([round(a, 6) for a in eattr.tolist()], [0.4, 0.4, 0.0, 0.2, 0.6, 0.4])
+
+
+class RankLoss(unittest.TestCase):
+    def test_only_pairs_within_one_graph_count(self):
+        # Graph 0: a subgoal leading to the goal (logit 2) and one not (0); graph 1: one not (1).
+        # The one pair is (2, 0): log(1 + e^(0 - 2)).
+        logit = torch.tensor([2.0, 0.0, 1.0])
+        pos = torch.tensor([True, False, False])
+        loss = rank_loss(logit, pos, torch.tensor([0, 0, 1]))
+        self.assertAlmostEqual(loss.item(), math.log1p(math.exp(-2.0)), places=6)
+        # Two pairs in one graph, (1, 3) and (1, -1): their mean.
+        loss = rank_loss(torch.tensor([1.0, 3.0, -1.0]), pos, torch.tensor([0, 0, 0]))
+        expected = (math.log1p(math.exp(2.0)) + math.log1p(math.exp(-2.0))) / 2
+        self.assertAlmostEqual(loss.item(), expected, places=6)
+
+    def test_no_pair_gives_zero(self):
+        pos = torch.tensor([True, False])
+        loss = rank_loss(torch.tensor([2.0, 5.0]), pos, torch.tensor([0, 1]))
+        self.assertEqual(loss.item(), 0.0)
 
 
 if __name__ == "__main__":

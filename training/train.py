@@ -25,7 +25,18 @@ from models import (
 )
 
 
-def losses(model, kind, batch):
+def rank_loss(logit, pos, graph):
+    """Mean logistic loss over every (leads to the goal, does not) pair of subgoals of one graph:
+    how often a subgoal that leads to the goal is scored below one of the same graph that does
+    not (the planner compares subgoals within a graph)."""
+    same = graph[pos][:, None] == graph[~pos][None, :]
+    if not same.any():
+        return logit.sum() * 0
+    gap = logit[~pos][None, :] - logit[pos][:, None]
+    return nn.functional.softplus(gap[same]).mean()
+
+
+def losses(model, kind, batch, rank_weight=0.0):
     out = (
         model(batch.x, batch.edge_index, batch.edge_attr) if kind == "gnn" else model(batch.local_x)
     )
@@ -34,6 +45,8 @@ def losses(model, kind, batch):
     ps, w = batch.ps[m], batch.weight[m]
     bce = nn.functional.binary_cross_entropy_with_logits(logit, ps, weight=w)
     pos, neg = ps > 0.5, ps <= 0.5
+    if rank_weight:
+        bce = bce + rank_weight * rank_loss(logit, pos, batch.batch[m])
     l_rs = (rs[pos] - batch.rs[m][pos] / COST_SCALE).abs().mean() if pos.any() else logit.sum() * 0
     l_re = (re[neg] - batch.re[m][neg] / COST_SCALE).abs().mean() if neg.any() else logit.sum() * 0
     # Counts of [true positives, positives, true negatives, negatives].
@@ -108,6 +121,12 @@ def main():
         help="the GNN's inputs: the paper's 6 node features, those and 3 about the goal (goal), "
         "or those 9 and the 2 of the goal sight (sight)",
     )
+    p.add_argument(
+        "--rank-weight",
+        type=float,
+        default=0.0,
+        help="weight of a within-graph ranking loss on ps beside the cross-entropy (0: off)",
+    )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
@@ -143,7 +162,7 @@ def main():
     )  # (val loss, step, weights): the exported model is the best on validation
     while step < a.steps:
         for batch in loader:
-            loss, _ = losses(model, a.model, batch)
+            loss, _ = losses(model, a.model, batch, a.rank_weight)
             opt.zero_grad()
             loss.backward()
             opt.step()
