@@ -22,9 +22,10 @@ $cli gen-data --env university --floor mit-validation --seeds 20000..20100 --sam
 cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.gz"
 cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train-gnn.jsonl.gz"
 
-# The GNN: an ensemble of four training runs, each run's cheapest of its last 4 checkpoints
-# when committed (2026-12-24: run 0 step 13,300, run 1 step 12,600, run 2 step 14,000, run 3
-# step 12,600).
+# The GNN: an ensemble of four training runs with the within-graph ranking loss beside the
+# cross-entropy (--rank-weight 1, since 2026-12-24 15 UTC), each run's cheapest of its last 4
+# checkpoints when committed (run 0 step 12,600, run 1 step 11,900, run 2 step 12,600, run 3
+# step 13,300).
 # The runs are single-threaded and deterministic; two at a time use both cores.
 # If one run fails the script stops; the trap stops the other run with it.
 trap 'jobs -p | xargs -r kill 2>/dev/null' EXIT
@@ -33,7 +34,7 @@ for pair in "0 1" "2 3"; do
   pids=()
   for seed in $pair; do
     python3 training/train.py --model gnn --train "$data/train-gnn.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
-      --steps 14000 --batch 48 --width 32 --node-features sight --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" \
+      --steps 14000 --batch 48 --width 32 --node-features sight --rank-weight 1 --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" \
       --out "$data/gnn-s$seed.onnx" >"$data/gnn-s$seed.log" 2>&1 &
     pids+=($!)
   done
@@ -42,10 +43,9 @@ for pair in "0 1" "2 3"; do
 done
 # Each run's planning cost on the MIT validation seeds is reported (select_by_cost.py, its choice
 # under today's planner in gnn-s*-choice.onnx), but the committed checkpoints are installed by name
-# (training is deterministic, so they are the committed weights): under the planner of
-# 2026-12-24 13 UTC run 1's choice moved to step 11,900 (260.86 against 261.24 cells, a tie), and
-# a later planner change must not swap a member silently (docs/results.md).
-pinned_gnn=(s0/step-013300 s1/step-012600 s2/step-014000 s3/step-012600)
+# (training is deterministic, so they are the committed weights): a later planner change must not
+# swap a member silently (docs/results.md).
+pinned_gnn=(s0/step-012600 s1/step-011900 s2/step-012600 s3/step-013300)
 for seed in 0 1 2 3; do
   python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
     --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-choice.onnx"
