@@ -43,17 +43,17 @@ def losses(model, kind, batch, rank_weight=0.0):
     m = batch.is_subgoal
     logit, rs, re = out[m, 0], out[m, 1], out[m, 2]
     ps, w = batch.ps[m], batch.weight[m]
-    bce = nn.functional.binary_cross_entropy_with_logits(logit, ps, weight=w)
+    l_ps = nn.functional.binary_cross_entropy_with_logits(logit, ps, weight=w)
     pos, neg = ps > 0.5, ps <= 0.5
     if rank_weight:
-        bce = bce + rank_weight * rank_loss(logit, pos, batch.batch[m])
+        l_ps = l_ps + rank_weight * rank_loss(logit, pos, batch.batch[m])
     l_rs = (rs[pos] - batch.rs[m][pos] / COST_SCALE).abs().mean() if pos.any() else logit.sum() * 0
     l_re = (re[neg] - batch.re[m][neg] / COST_SCALE).abs().mean() if neg.any() else logit.sum() * 0
     # Counts of [true positives, positives, true negatives, negatives].
     hits = torch.stack(
         [((logit > 0) & pos).sum(), pos.sum(), ((logit <= 0) & neg).sum(), neg.sum()]
     )
-    return bce + l_rs + l_re, hits
+    return l_ps + l_rs + l_re, hits
 
 
 def evaluate(model, kind, loader):
