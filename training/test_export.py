@@ -105,6 +105,19 @@ class RankLoss(unittest.TestCase):
         expected = (math.log1p(math.exp(2.0)) + math.log1p(math.exp(-2.0))) / 2
         self.assertAlmostEqual(loss.item(), expected, places=6)
 
+    def test_cost_weighting_weighs_pairs_by_the_dead_end(self):
+        # Pairs (1, 3) and (1, -1); the dead ends' re 30 and 10 (the positive's 999 is not a
+        # dead end's), mean 20: weights 30 + 20 and 10 + 20.
+        pos = torch.tensor([True, False, False])
+        re = torch.tensor([999.0, 30.0, 10.0])
+        loss = rank_loss(torch.tensor([1.0, 3.0, -1.0]), pos, torch.tensor([0, 0, 0]), re)
+        expected = (50 * math.log1p(math.exp(2.0)) + 30 * math.log1p(math.exp(-2.0))) / 80
+        self.assertAlmostEqual(loss.item(), expected, places=6)
+        # Dead ends of no exploration cost: every pair alike again.
+        loss = rank_loss(torch.tensor([1.0, 3.0, -1.0]), pos, torch.tensor([0, 0, 0]), re * 0)
+        plain = rank_loss(torch.tensor([1.0, 3.0, -1.0]), pos, torch.tensor([0, 0, 0]))
+        self.assertAlmostEqual(loss.item(), plain.item(), places=6)
+
     def test_no_pair_gives_zero(self):
         pos = torch.tensor([True, False])
         loss = rank_loss(torch.tensor([2.0, 5.0]), pos, torch.tensor([0, 1]))

@@ -25,18 +25,27 @@ from models import (
 )
 
 
-def rank_loss(logit, pos, graph):
+def rank_loss(logit, pos, graph, re=None):
     """Mean logistic loss over every (leads to the goal, does not) pair of subgoals of one graph:
     how often a subgoal that leads to the goal is scored below one of the same graph that does
-    not (the planner compares subgoals within a graph)."""
+    not (the planner compares subgoals within a graph). With `re` (each subgoal's exploration
+    cost), a pair weighs its dead end's re plus the pairs' mean re, scaled to mean 1: ranking an
+    expensive dead end first costs the planner more."""
     same = graph[pos][:, None] == graph[~pos][None, :]
     if not same.any():
         return logit.sum() * 0
     gap = logit[~pos][None, :] - logit[pos][:, None]
-    return nn.functional.softplus(gap[same]).mean()
+    loss = nn.functional.softplus(gap[same])
+    if re is None:
+        return loss.mean()
+    cost = re[~pos][None, :].expand_as(gap)[same]
+    weight = cost + cost.mean()
+    if weight.sum() <= 0:
+        return loss.mean()
+    return (loss * weight).sum() / weight.sum()
 
 
-def losses(model, kind, batch, rank_weight=0.0):
+def losses(model, kind, batch, rank_weight=0.0, rank_cost=False):
     out = (
         model(batch.x, batch.edge_index, batch.edge_attr) if kind == "gnn" else model(batch.local_x)
     )
@@ -46,7 +55,8 @@ def losses(model, kind, batch, rank_weight=0.0):
     l_ps = nn.functional.binary_cross_entropy_with_logits(logit, ps, weight=w)
     pos, neg = ps > 0.5, ps <= 0.5
     if rank_weight:
-        l_ps = l_ps + rank_weight * rank_loss(logit, pos, batch.batch[m])
+        re_pairs = batch.re[m] if rank_cost else None
+        l_ps = l_ps + rank_weight * rank_loss(logit, pos, batch.batch[m], re_pairs)
     l_rs = (rs[pos] - batch.rs[m][pos] / COST_SCALE).abs().mean() if pos.any() else logit.sum() * 0
     l_re = (re[neg] - batch.re[m][neg] / COST_SCALE).abs().mean() if neg.any() else logit.sum() * 0
     # Counts of [true positives, positives, true negatives, negatives].
@@ -127,6 +137,12 @@ def main():
         default=0.0,
         help="weight of a within-graph ranking loss on ps beside the cross-entropy (0: off)",
     )
+    p.add_argument(
+        "--rank-cost",
+        action="store_true",
+        help="weigh the ranking loss's pairs by the exploration cost of the subgoal that does not "
+        "lead to the goal (plus the pairs' mean; off: every pair alike)",
+    )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
@@ -162,7 +178,7 @@ def main():
     )  # (val loss, step, weights): the exported model is the best on validation
     while step < a.steps:
         for batch in loader:
-            loss, _ = losses(model, a.model, batch, a.rank_weight)
+            loss, _ = losses(model, a.model, batch, a.rank_weight, a.rank_cost)
             opt.zero_grad()
             loss.backward()
             opt.step()
