@@ -17,6 +17,7 @@ pub mod plan;
 pub mod render;
 pub mod sim;
 pub mod timing;
+pub mod trace;
 pub mod trial;
 
 #[cfg(target_arch = "wasm32")]

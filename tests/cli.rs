@@ -346,6 +346,11 @@ fn bad_arguments_fail_with_a_message() {
             "/nonexistent/model.onnx",
         ),
         (vec!["soak", "--estimators", "ps=7"], "ps=7"),
+        (vec!["trace", "--around", "2"], "--around needs --against"),
+        (
+            vec!["trace", "--against", "teleport"],
+            "unknown planner \"teleport\"",
+        ),
     ] {
         let out = cli(&args);
         assert!(!out.status.success(), "{args:?} should fail");
@@ -802,4 +807,93 @@ fn calibration_json_scores_the_oracle_as_exact() {
     assert_eq!(report["ece"], 0.0);
     assert_eq!(report["brier"], 0.0);
     assert_eq!(report["bins"].as_array().unwrap().len(), 10);
+}
+
+#[test]
+fn trace_shows_each_step_and_where_two_planners_part() {
+    // Seed 5: the oracle turns where Optimistic drives on (eval: 204.60 against 428.98 cells).
+    let args = ["--env", "jintersection", "--seed", "5"];
+    let costs = cli_json(&[
+        "eval",
+        "--env",
+        "jintersection",
+        "--planners",
+        "lsp-oracle,optimistic",
+        "--seeds",
+        "5..6",
+        "--json",
+    ]);
+    let out = cli(&[
+        &["trace"][..],
+        &args,
+        &["--planner", "lsp-oracle", "--against", "optimistic"],
+    ]
+    .concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("each line is one JSON object"))
+        .collect();
+    let of = |name: &str| -> Vec<&serde_json::Value> {
+        lines.iter().filter(|l| l["planner"] == name).collect()
+    };
+    let (lsp, optimistic) = (of("lsp-oracle"), of("optimistic"));
+    assert_eq!(lsp.len() + optimistic.len(), lines.len());
+    // One line per step, as many as the steps eval counts... and the costs eval reports.
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    for (name, trace) in [("lsp-oracle", &lsp), ("optimistic", &optimistic)] {
+        assert_eq!(trace[0]["step"], 0);
+        assert_eq!(trace[0]["cost_cells"], 0.0);
+        let cost = costs["planners"][name]["costs_cells"][0].as_f64().unwrap();
+        assert!(
+            stderr.contains(&format!("{cost:.2}")),
+            "{name} {cost}: {stderr}"
+        );
+    }
+    // Where they part: the first step whose end differs.
+    let parted = lsp
+        .iter()
+        .zip(&optimistic)
+        .find(|(a, b)| (&a["next_x"], &a["next_y"]) != (&b["next_x"], &b["next_y"]))
+        .map(|(a, _)| a["step"].as_u64().unwrap());
+    let cost = |name: &str| costs["planners"][name]["costs_cells"][0].as_f64().unwrap();
+    assert!(cost("optimistic") > cost("lsp-oracle") + 100.0);
+    let k = parted.expect("two trials of different costs part somewhere");
+    assert!(stderr.contains(&format!("part at step {k} ")), "{stderr}");
+    let near = cli(&[
+        &["trace"][..],
+        &args,
+        &[
+            "--planner",
+            "lsp-oracle",
+            "--against",
+            "optimistic",
+            "--around",
+            "1",
+        ],
+    ]
+    .concat());
+    let steps: Vec<u64> = String::from_utf8(near.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["step"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
+    assert!(
+        !steps.is_empty() && steps.iter().all(|&s| s + 1 >= k && s <= k + 1),
+        "{steps:?}"
+    );
+    // LSP explains its planned steps; Optimistic has nothing to explain.
+    assert!(lsp
+        .iter()
+        .any(|l| !l["reason"].is_null() && !l["subgoals"].as_array().unwrap().is_empty()));
+    assert!(optimistic.iter().all(|l| l["reason"].is_null()));
 }

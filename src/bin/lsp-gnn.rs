@@ -79,6 +79,34 @@ enum Command {
         #[command(flatten)]
         models: ModelArgs,
     },
+    /// One trial step by step as JSON Lines: where the robot stood, the subgoals with their
+    /// estimates, where it headed and why; `--against` also runs a second planner on the seed
+    /// and reports the first step where their ways part.
+    Trace {
+        #[command(flatten)]
+        world: WorldArgs,
+        /// Map seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Planner: known, optimistic, lsp-oracle, lsp-gnn or lsp-local.
+        #[arg(long, default_value = "lsp-gnn")]
+        planner: String,
+        /// A second planner on the same seed: prints the step where the two first stand in
+        /// different places, and with `--around` only the steps near it.
+        #[arg(long)]
+        against: Option<String>,
+        /// With `--against`: print only the steps within this many of the first divergence.
+        #[arg(long)]
+        around: Option<u32>,
+        /// Stop after this many steps (default: run to the end).
+        #[arg(long)]
+        steps: Option<u32>,
+        /// Orders kept per step: the best order from each of the cheapest subgoals.
+        #[arg(long, default_value_t = 3)]
+        alternatives: usize,
+        #[command(flatten)]
+        models: ModelArgs,
+    },
     /// Write training data: graphs and oracle labels of sampled steps (gzip JSON Lines).
     GenData {
         #[command(flatten)]
@@ -437,6 +465,70 @@ impl ModelArgs {
             },
         })
     }
+}
+
+struct TraceArgs<'a> {
+    world: &'a WorldArgs,
+    seed: u64,
+    planner: &'a str,
+    against: Option<&'a str>,
+    around: Option<u32>,
+    steps: Option<u32>,
+    alternatives: usize,
+    models: &'a ModelArgs,
+}
+
+/// `trace`: one planner's steps as JSON Lines on stdout (each line also names the planner),
+/// the first divergence from `--against` on stderr.
+fn trace(a: TraceArgs) -> Result<()> {
+    if a.around.is_some() && a.against.is_none() {
+        bail!("--around needs --against (the steps around where two planners part)");
+    }
+    let (_, source, config) = a.world.source()?;
+    let models = a.models.load()?;
+    let run = |name: &str| -> Result<(PlannerKind, Vec<lsp_gnn::trace::StepTrace>, Trial)> {
+        let kind = PlannerKind::parse(name).map_err(anyhow::Error::msg)?;
+        let mut trial =
+            Trial::with_models(source.world(a.seed)?, kind, config, source.env(), &models)?;
+        let steps = lsp_gnn::trace::trace_trial(&mut trial, a.steps, a.alternatives);
+        Ok((kind, steps, trial))
+    };
+    let (kind, steps, trial) = run(a.planner)?;
+    let mut shown: Box<dyn Fn(u32) -> bool> = Box::new(|_| true);
+    let mut traces = vec![(kind, steps)];
+    if let Some(other) = a.against {
+        let (other_kind, other_steps, other_trial) = run(other)?;
+        let parted = lsp_gnn::trace::first_divergence(&traces[0].1, &other_steps);
+        let (s, o) = (trial.stats(), other_trial.stats());
+        match parted {
+            Some(k) => eprintln!(
+                "{} and {} part at step {k} (costs {:.2} and {:.2} cells)",
+                kind.name(),
+                other_kind.name(),
+                s.cost_cells,
+                o.cost_cells
+            ),
+            None => eprintln!(
+                "{} and {} never part (costs {:.2} and {:.2} cells)",
+                kind.name(),
+                other_kind.name(),
+                s.cost_cells,
+                o.cost_cells
+            ),
+        }
+        if let (Some(r), Some(k)) = (a.around, parted) {
+            shown = Box::new(move |step| step + r >= k && step <= k + r);
+        }
+        traces.push((other_kind, other_steps));
+    }
+    for (kind, steps) in &traces {
+        for step in steps.iter().filter(|s| shown(s.step)) {
+            let mut line = serde_json::to_value(step)?;
+            line["planner"] = serde_json::Value::from(kind.name());
+            println!("{line}");
+        }
+    }
+    Ok(())
 }
 
 /// `i/n` → (i, n), or (0, 1) for no shard.
@@ -1109,6 +1201,25 @@ fn main() -> Result<()> {
             );
             Ok(())
         }
+        Command::Trace {
+            world,
+            seed,
+            planner,
+            against,
+            around,
+            steps,
+            alternatives,
+            models,
+        } => trace(TraceArgs {
+            world: &world,
+            seed,
+            planner: &planner,
+            against: against.as_deref(),
+            around,
+            steps,
+            alternatives,
+            models: &models,
+        }),
         Command::GenData {
             world,
             seeds,
