@@ -348,6 +348,10 @@ fn bad_arguments_fail_with_a_message() {
         (vec!["soak", "--estimators", "ps=7"], "ps=7"),
         (vec!["trace", "--around", "2"], "--around needs --against"),
         (
+            vec!["eval", "--smoothing", "0"],
+            "--smoothing 0: expected a weight",
+        ),
+        (
             vec!["trace", "--against", "teleport"],
             "unknown planner \"teleport\"",
         ),

@@ -394,6 +394,10 @@ struct ModelArgs {
     /// environment's, 0 to 2, see models/README.md; 0: off).
     #[arg(long, value_name = "FRACTION")]
     optimistic_margin: Option<f64>,
+    /// The learned planners use W × a subgoal's estimate + (1 − W) × what they used for it
+    /// last step (0 < W ≤ 1; default 1: this step's estimate only).
+    #[arg(long, value_name = "W")]
+    smoothing: Option<f32>,
     /// Diagnosis: the learned planners get the oracle's ps (from the true map) for the subgoals
     /// in SCOPE — all, room (the frontier borders mostly room cells) or other — and keep their
     /// own rs and re.
@@ -430,6 +434,11 @@ impl ModelArgs {
                 bail!("--optimistic-margin {m}: expected a finite fraction, 0 or more");
             }
         }
+        if let Some(w) = self.smoothing {
+            if !(w.is_finite() && w > 0.0 && w <= 1.0) {
+                bail!("--smoothing {w}: expected a weight with 0 < W <= 1");
+            }
+        }
         let oracle_ps = match &self.oracle_ps {
             None => None,
             Some(name) => Some(
@@ -440,6 +449,7 @@ impl ModelArgs {
         Ok(Models {
             oracle_ps,
             optimistic_margin: self.optimistic_margin,
+            smoothing: self.smoothing,
             gnn: read(&self.gnn_model)?,
             local: read(&self.local_model)?,
             gnn_platt: platt(&self.gnn_platt, "gnn-platt")?,

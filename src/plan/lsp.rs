@@ -125,6 +125,8 @@ pub struct LspPlanner {
     previous_target: Option<u32>,
     switch_margin: f64,
     optimistic_margin: f64,
+    smoothing: f32,
+    smoothed: std::collections::HashMap<u32, SubgoalProperties>,
     times: StageTimes,
     last_estimate_error: Option<String>,
     last_choice: Option<LastChoice>,
@@ -166,6 +168,8 @@ impl LspPlanner {
             previous_target: None,
             switch_margin: 2.0 * (config.step_m / world.resolution) as f64,
             optimistic_margin: 0.0,
+            smoothing: 1.0,
+            smoothed: std::collections::HashMap::new(),
             times: StageTimes::default(),
             last_estimate_error: None,
             last_choice: None,
@@ -183,6 +187,18 @@ impl LspPlanner {
     /// to keep to the subgoal Optimistic's route leaves through (0: none; negative is 0).
     pub fn with_optimistic_margin(mut self, fraction: f64) -> Self {
         self.optimistic_margin = fraction.max(0.0);
+        self
+    }
+
+    /// Smooths each subgoal's estimates over the steps it persists: the plan uses `weight` ×
+    /// this step's estimate + (1 − `weight`) × what it used last step (1: this step's only, the
+    /// default; clamped to (0, 1]).
+    pub fn with_smoothing(mut self, weight: f32) -> Self {
+        self.smoothing = if weight.is_finite() {
+            weight.clamp(1e-3, 1.0)
+        } else {
+            1.0
+        };
         self
     }
 
@@ -520,10 +536,11 @@ impl LspPlanner {
         ) {
             Ok(p) => {
                 self.last_estimate_error = None;
-                p
+                self.smooth(subgoals, p)
             }
             Err(e) => {
                 self.last_estimate_error = Some(e.to_string());
+                self.smoothed.clear();
                 let neutral = SubgoalProperties {
                     ps: 0.5,
                     rs: 0.0,
@@ -532,6 +549,37 @@ impl LspPlanner {
                 vec![neutral; subgoals.len()]
             }
         }
+    }
+
+    /// `estimates` blended with the last step's by subgoal id ([`LspPlanner::with_smoothing`]);
+    /// remembers the result for the next step.
+    fn smooth(
+        &mut self,
+        subgoals: &[Subgoal],
+        estimates: Vec<SubgoalProperties>,
+    ) -> Vec<SubgoalProperties> {
+        if self.smoothing >= 1.0 {
+            return estimates;
+        }
+        let w = self.smoothing;
+        let blended: Vec<SubgoalProperties> = subgoals
+            .iter()
+            .zip(&estimates)
+            .map(|(s, new)| match self.smoothed.get(&s.id) {
+                Some(old) => SubgoalProperties {
+                    ps: w * new.ps + (1.0 - w) * old.ps,
+                    rs: w * new.rs + (1.0 - w) * old.rs,
+                    re: w * new.re + (1.0 - w) * old.re,
+                },
+                None => *new,
+            })
+            .collect();
+        self.smoothed = subgoals
+            .iter()
+            .map(|s| s.id)
+            .zip(blended.iter().copied())
+            .collect();
+        blended
     }
 
     /// The subgoals the ordering search considers ([`select`]), plus the last step's subgoal if
@@ -1048,6 +1096,53 @@ mod tests {
             goal: trial.world().goal,
             resolution: trial.world().resolution,
         }
+    }
+
+    #[test]
+    fn smoothing_blends_a_persisting_subgoal_with_what_was_used_for_it() {
+        let (planner, _) = random_lsp_beside_optimistic(3, 7, 200.0, 0.2);
+        let mut planner = planner.with_smoothing(0.25);
+        let subgoal = |id| Subgoal {
+            id,
+            cell: 0,
+            point: glam::Vec2::ZERO,
+            cells: vec![0],
+            robot_distance: 0,
+        };
+        let p = |ps, rs, re| SubgoalProperties { ps, rs, re };
+        let close = |got: Vec<SubgoalProperties>, want: Vec<SubgoalProperties>| {
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                let d = (g.ps - w.ps).abs() + (g.rs - w.rs).abs() + (g.re - w.re).abs();
+                assert!(d < 1e-4, "{got:?} against {want:?}");
+            }
+        };
+        let first = planner.smooth(&[subgoal(1)], vec![p(0.8, 40.0, 8.0)]);
+        close(first, vec![p(0.8, 40.0, 8.0)]);
+        // Subgoal 1 persists: 0.25 × new + 0.75 × used; subgoal 2 is new: as estimated.
+        let second = planner.smooth(
+            &[subgoal(1), subgoal(2)],
+            vec![p(0.4, 80.0, 0.0), p(0.3, 1.0, 2.0)],
+        );
+        close(second, vec![p(0.7, 50.0, 6.0), p(0.3, 1.0, 2.0)]);
+        // The blend is what is remembered; a subgoal gone for a step starts afresh.
+        let third = planner.smooth(&[subgoal(1)], vec![p(0.3, 10.0, 2.0)]);
+        close(
+            third,
+            vec![p(
+                0.25 * 0.3 + 0.75 * 0.7,
+                0.25 * 10.0 + 0.75 * 50.0,
+                0.25 * 2.0 + 0.75 * 6.0,
+            )],
+        );
+        let fourth = planner.smooth(&[subgoal(2)], vec![p(0.9, 5.0, 5.0)]);
+        close(fourth, vec![p(0.9, 5.0, 5.0)]);
+        // Weight 1 (the default) uses each step's estimate alone.
+        let mut plain = planner.with_smoothing(1.0);
+        close(
+            plain.smooth(&[subgoal(2)], vec![p(0.1, 1.0, 1.0)]),
+            vec![p(0.1, 1.0, 1.0)],
+        );
     }
 
     #[test]

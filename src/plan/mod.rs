@@ -39,6 +39,9 @@ pub struct Models {
     /// The learned planners' optimistic margin ([`lsp::LspPlanner::with_optimistic_margin`];
     /// none: the environment's, [`crate::estimate::models::optimistic_margin`]).
     pub optimistic_margin: Option<f64>,
+    /// The learned planners' smoothing of estimates over steps
+    /// ([`lsp::LspPlanner::with_smoothing`]; none: off).
+    pub smoothing: Option<f32>,
     /// Diagnosis only: the learned planners get the oracle's `ps` for the subgoals in this
     /// scope ([`crate::estimate::diagnostic::OraclePs`]; none: off).
     pub oracle_ps: Option<crate::estimate::diagnostic::PsScope>,
@@ -338,7 +341,8 @@ impl PlannerKind {
             };
             Ok(Box::new(
                 lsp::LspPlanner::new(self.name(), world, config, estimator)
-                    .with_optimistic_margin(margin),
+                    .with_optimistic_margin(margin)
+                    .with_smoothing(models.smoothing.unwrap_or(1.0)),
             ))
         };
         Ok(match self {
