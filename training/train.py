@@ -143,6 +143,12 @@ def main():
         help="weigh the ranking loss's pairs by the exploration cost of the subgoal that does not "
         "lead to the goal (plus the pairs' mean; off: every pair alike)",
     )
+    p.add_argument(
+        "--weight-decay",
+        type=float,
+        default=0.0,
+        help="AdamW's decoupled weight decay (0: plain Adam, as the committed models)",
+    )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
@@ -167,7 +173,11 @@ def main():
         if a.model == "gnn"
         else LspLocal(width=a.width)
     )
-    opt = torch.optim.Adam(model.parameters(), lr=1e-3)
+    opt = (
+        torch.optim.AdamW(model.parameters(), lr=1e-3, weight_decay=a.weight_decay)
+        if a.weight_decay
+        else torch.optim.Adam(model.parameters(), lr=1e-3)
+    )
     # The paper: ×0.6 every 10k of 50k steps; scaled to the run's length.
     sched = torch.optim.lr_scheduler.StepLR(opt, step_size=max(1, a.steps // 5), gamma=0.6)
     step, start, log = 0, time.time(), []
