@@ -504,35 +504,27 @@ fn trace(a: TraceArgs) -> Result<()> {
         Ok((kind, steps, trial))
     };
     let (kind, steps, trial) = run(a.planner)?;
-    let mut shown: Box<dyn Fn(u32) -> bool> = Box::new(|_| true);
+    // The steps printed: all, or those within `--around` of where the two planners part.
+    let mut window = 0..=u32::MAX;
     let mut traces = vec![(kind, steps)];
     if let Some(other) = a.against {
         let (other_kind, other_steps, other_trial) = run(other)?;
         let parted = lsp_gnn::trace::first_divergence(&traces[0].1, &other_steps);
-        let (s, o) = (trial.stats(), other_trial.stats());
-        match parted {
-            Some(k) => eprintln!(
-                "{} and {} part at step {k} (costs {:.2} and {:.2} cells)",
-                kind.name(),
-                other_kind.name(),
-                s.cost_cells,
-                o.cost_cells
-            ),
-            None => eprintln!(
-                "{} and {} never part (costs {:.2} and {:.2} cells)",
-                kind.name(),
-                other_kind.name(),
-                s.cost_cells,
-                o.cost_cells
-            ),
-        }
+        let how = parted.map_or("never part".to_string(), |k| format!("part at step {k}"));
+        eprintln!(
+            "{} and {} {how} (costs {:.2} and {:.2} cells)",
+            kind.name(),
+            other_kind.name(),
+            trial.stats().cost_cells,
+            other_trial.stats().cost_cells
+        );
         if let (Some(r), Some(k)) = (a.around, parted) {
-            shown = Box::new(move |step| step + r >= k && step <= k + r);
+            window = k.saturating_sub(r)..=k.saturating_add(r);
         }
         traces.push((other_kind, other_steps));
     }
     for (kind, steps) in &traces {
-        for step in steps.iter().filter(|s| shown(s.step)) {
+        for step in steps.iter().filter(|s| window.contains(&s.step)) {
             let mut line = serde_json::to_value(step)?;
             line["planner"] = serde_json::Value::from(kind.name());
             println!("{line}");
