@@ -12,7 +12,7 @@ import unittest
 
 try:
     import torch
-    from train import rank_loss
+    from train import ps_loss, rank_loss
 
     from models import (
         ExportGnnEnsemble,
@@ -122,6 +122,31 @@ class RankLoss(unittest.TestCase):
         pos = torch.tensor([True, False])
         loss = rank_loss(torch.tensor([2.0, 5.0]), pos, torch.tensor([0, 1]))
         self.assertEqual(loss.item(), 0.0)
+
+
+class PsLoss(unittest.TestCase):
+    # One subgoal of four leads to the goal; gen-data's class balance weighs it 2, the others 2/3.
+    PS = torch.tensor([1.0, 0.0, 0.0, 0.0])
+    WEIGHT = torch.tensor([2.0, 2 / 3, 2 / 3, 2 / 3])
+
+    def test_hand_computed_both_ways(self):
+        logit = torch.tensor([0.0, 2.0, 2.0, 2.0])
+        pos, neg = math.log(2.0), math.log1p(math.exp(2.0))
+        plain = ps_loss(logit, self.PS, self.WEIGHT, balanced=False)
+        self.assertAlmostEqual(plain.item(), (pos + 3 * neg) / 4, places=5)
+        balanced = ps_loss(logit, self.PS, self.WEIGHT)
+        self.assertAlmostEqual(balanced.item(), (2 * pos + 3 * (2 / 3) * neg) / 4, places=5)
+
+    def test_one_shared_logit_settles_on_the_frequency_only_unweighted(self):
+        # The loss's slope in a logit shared by the four is zero at the frequency it learns.
+        def slope(p, balanced):
+            logit = torch.full((4,), math.log(p / (1 - p)), requires_grad=True)
+            ps_loss(logit, self.PS, self.WEIGHT, balanced).backward()
+            return logit.grad.sum().item()
+
+        self.assertAlmostEqual(slope(0.25, balanced=False), 0.0, places=6)
+        self.assertAlmostEqual(slope(0.5, balanced=True), 0.0, places=6)
+        self.assertGreater(abs(slope(0.5, balanced=False)), 0.1)
 
 
 if __name__ == "__main__":

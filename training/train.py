@@ -45,14 +45,23 @@ def rank_loss(logit, pos, graph, re=None):
     return (loss * weight).sum() / weight.sum()
 
 
-def losses(model, kind, batch, rank_weight=0.0, rank_cost=False):
+def ps_loss(logit, ps, weight, balanced=True):
+    """The cross-entropy of ps: weighted by `weight` (gen-data's per-step class balance, the
+    paper's weighted cross-entropy) or, with `balanced=False`, plain, whose minimiser is the
+    frequency itself (balancing inflates a step's odds by its negatives / positives)."""
+    return nn.functional.binary_cross_entropy_with_logits(
+        logit, ps, weight=weight if balanced else None
+    )
+
+
+def losses(model, kind, batch, rank_weight=0.0, rank_cost=False, balanced=True):
     out = (
         model(batch.x, batch.edge_index, batch.edge_attr) if kind == "gnn" else model(batch.local_x)
     )
     m = batch.is_subgoal
     logit, rs, re = out[m, 0], out[m, 1], out[m, 2]
     ps, w = batch.ps[m], batch.weight[m]
-    l_ps = nn.functional.binary_cross_entropy_with_logits(logit, ps, weight=w)
+    l_ps = ps_loss(logit, ps, w, balanced)
     pos, neg = ps > 0.5, ps <= 0.5
     if rank_weight:
         re_pairs = batch.re[m] if rank_cost else None
@@ -66,14 +75,14 @@ def losses(model, kind, batch, rank_weight=0.0, rank_cost=False):
     return l_ps + l_rs + l_re, hits
 
 
-def evaluate(model, kind, loader):
+def evaluate(model, kind, loader, balanced=True):
     """Mean loss, ps accuracy and balanced ps accuracy (mean of the true positive and true
     negative rates: few subgoals have ps = 1, so plain accuracy flatters a model that says 0)."""
     model.eval()
     total, hits, n = 0.0, torch.zeros(4), 0
     with torch.no_grad():
         for batch in loader:
-            loss, h = losses(model, kind, batch)
+            loss, h = losses(model, kind, batch, balanced=balanced)
             total, hits, n = total + loss.item(), hits + h, n + 1
     model.train()
     tp, p, tn, q = hits.tolist()
@@ -149,6 +158,13 @@ def main():
         default=0.0,
         help="AdamW's decoupled weight decay (0: plain Adam, as the committed models)",
     )
+    p.add_argument(
+        "--ps-weights",
+        choices=["balanced", "none"],
+        default="balanced",
+        help="ps's cross-entropy weighted by each step's class balance (the paper's, as the "
+        "committed models) or unweighted (calibrated ps)",
+    )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
@@ -188,14 +204,16 @@ def main():
     )  # (val loss, step, weights): the exported model is the best on validation
     while step < a.steps:
         for batch in loader:
-            loss, _ = losses(model, a.model, batch, a.rank_weight, a.rank_cost)
+            loss, _ = losses(
+                model, a.model, batch, a.rank_weight, a.rank_cost, a.ps_weights == "balanced"
+            )
             opt.zero_grad()
             loss.backward()
             opt.step()
             sched.step()
             step += 1
             if step % max(1, a.steps // 20) == 0 or step == a.steps:
-                vl, va, vb = evaluate(model, a.model, val_loader)
+                vl, va, vb = evaluate(model, a.model, val_loader, a.ps_weights == "balanced")
                 log.append(
                     {
                         "step": step,
