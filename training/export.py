@@ -10,7 +10,7 @@ import torch
 from torch_geometric.data import Data
 from train import export
 
-from models import LspGnn, LspLocal, saved_inputs, saved_width
+from models import LspLocal, load_gnn, saved_inputs, saved_width
 
 
 def example_graph(node_features=6):
@@ -36,10 +36,10 @@ def main():
     a = p.parse_args()
     weights = torch.load(a.weights)
     if a.model == "gnn":
-        model = LspGnn(n_in=saved_inputs(weights), width=saved_width(weights))
+        model = load_gnn(weights)
     else:
         model = LspLocal(width=saved_width(weights))
-    model.load_state_dict(weights)
+        model.load_state_dict(weights)
     export(model, a.model, example_graph(saved_inputs(weights) if a.model == "gnn" else 6), a.out)
     print(f"{a.weights} -> {a.out}")
 

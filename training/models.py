@@ -17,10 +17,15 @@ def block(n_in, n_out):
 
 
 class LspGnn(nn.Module):
-    """3 per-node layers, 4 GATv2 layers with the 1-d edge feature, a per-node output layer."""
+    """3 per-node layers, 4 GATv2 layers with the 1-d edge feature, a per-node output layer.
+    With `residual`, each GATv2 layer's output is added to its input (a node keeps its own
+    features through the layers); the saved weights then hold a `residual` marker."""
 
-    def __init__(self, n_in=6, width=WIDTH):
+    def __init__(self, n_in=6, width=WIDTH, residual=False):
         super().__init__()
+        self.is_residual = residual
+        if residual:
+            self.register_buffer("residual", torch.ones(1))
         self.local = nn.Sequential(block(n_in, width), block(width, width), block(width, width))
         self.convs = nn.ModuleList(
             [GATv2Conv(width, width, edge_dim=1, fill_value="mean") for _ in range(4)]
@@ -31,7 +36,8 @@ class LspGnn(nn.Module):
     def forward(self, x, edge_index, edge_attr):
         h = self.local(x)
         for conv, norm in zip(self.convs, self.norms, strict=True):
-            h = nn.functional.leaky_relu(norm(conv(h, edge_index, edge_attr)), 0.1)
+            layer = nn.functional.leaky_relu(norm(conv(h, edge_index, edge_attr)), 0.1)
+            h = h + layer if self.is_residual else layer
         return self.out(h)
 
 
@@ -82,7 +88,7 @@ def load_gnn(saved):
     if "members" in saved:
         members = [load_gnn(weights) for weights in saved["members"]]
         return GnnEnsemble(members)
-    model = LspGnn(n_in=saved_inputs(saved), width=saved_width(saved))
+    model = LspGnn(n_in=saved_inputs(saved), width=saved_width(saved), residual="residual" in saved)
     model.load_state_dict(saved)
     return model
 
@@ -147,12 +153,14 @@ class ExportLspGnn(nn.Module):
         )
         self.norms = model.norms
         self.out = model.out
+        self.is_residual = model.is_residual
 
     def forward(self, x, g1, g2, g3):
         # (nbr, eattr, mask) or (src, dst, eattr)
         h = self.local(x)
         for conv, norm in zip(self.convs, self.norms, strict=True):
-            h = nn.functional.leaky_relu(norm(conv(h, g1, g2, g3)), 0.1)
+            layer = nn.functional.leaky_relu(norm(conv(h, g1, g2, g3)), 0.1)
+            h = h + layer if self.is_residual else layer
         return self.out(h)
 
 

@@ -18,7 +18,7 @@ import torch
 from export import example_graph
 from train import export, weights_path
 
-from models import LspGnn, LspLocal, saved_inputs, saved_width
+from models import LspLocal, load_gnn, saved_inputs, saved_width
 
 
 def planning_cost(cli, kind, onnx, env, seeds, threads, floor=None):
@@ -91,11 +91,10 @@ def main():
         if not os.path.exists(onnx):
             state = torch.load(path)
             if a.model == "gnn":
-                model = LspGnn(n_in=saved_inputs(state), width=saved_width(state))
-                example = example_graph(saved_inputs(state))
+                model, example = load_gnn(state), example_graph(saved_inputs(state))
             else:
                 model, example = LspLocal(width=saved_width(state)), example_graph()
-            model.load_state_dict(state)
+                model.load_state_dict(state)
             export(model, a.model, example, onnx)
         cells, metres = planning_cost(a.cli, a.model, onnx, a.env, a.seeds, a.threads, a.floor)
         results.append({"checkpoint": path, "avg_cost_cells": cells, "avg_cost_m": metres})

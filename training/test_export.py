@@ -40,25 +40,44 @@ def random_graph(n, e, generator):
 
 class ExportMatchesTraining(unittest.TestCase):
     def test_random_graphs(self):
-        generator = torch.Generator().manual_seed(7)
-        torch.manual_seed(7)
-        model = LspGnn().eval()
-        # Non-trivial BatchNorm statistics, so the copied layers are exercised.
-        for module in model.modules():
-            if isinstance(module, torch.nn.BatchNorm1d):
-                module.running_mean.uniform_(-0.5, 0.5)
-                module.running_var.uniform_(0.5, 2.0)
-        over_edges, over_table = ExportLspGnn(model).eval(), ExportLspGnn(model, edges=False).eval()
+        for residual in [False, True]:
+            generator = torch.Generator().manual_seed(7)
+            torch.manual_seed(7)
+            model = LspGnn(residual=residual).eval()
+            # Non-trivial BatchNorm statistics, so the copied layers are exercised.
+            for module in model.modules():
+                if isinstance(module, torch.nn.BatchNorm1d):
+                    module.running_mean.uniform_(-0.5, 0.5)
+                    module.running_var.uniform_(0.5, 2.0)
+            over_edges = ExportLspGnn(model).eval()
+            over_table = ExportLspGnn(model, edges=False).eval()
+            with torch.no_grad():
+                for n, e in [(2, 1), (9, 20), (60, 150), (200, 400)]:
+                    x, edge_index, edge_attr = random_graph(n, e, generator)
+                    expected = model(x, edge_index, edge_attr)
+                    for form, got in [
+                        ("edge list", over_edges(x, *edge_list(n, edge_index, edge_attr))),
+                        ("table", over_table(x, *neighbour_table(n, edge_index, edge_attr))),
+                    ]:
+                        self.assertEqual(got.shape, (n, 3))
+                        error = (got - expected).abs().max().item()
+                        self.assertLess(error, 1e-5, f"{form}, {n} nodes, residual {residual}")
+
+    def test_residual_weights_reload_residual(self):
+        generator = torch.Generator().manual_seed(5)
+        torch.manual_seed(5)
+        model = LspGnn(residual=True).eval()
+        reloaded = load_gnn(model.state_dict()).eval()
+        plain = LspGnn().eval()
+        plain.load_state_dict({k: v for k, v in model.state_dict().items() if k != "residual"})
         with torch.no_grad():
-            for n, e in [(2, 1), (9, 20), (60, 150), (200, 400)]:
-                x, edge_index, edge_attr = random_graph(n, e, generator)
-                expected = model(x, edge_index, edge_attr)
-                for form, got in [
-                    ("edge list", over_edges(x, *edge_list(n, edge_index, edge_attr))),
-                    ("neighbour table", over_table(x, *neighbour_table(n, edge_index, edge_attr))),
-                ]:
-                    self.assertEqual(got.shape, (n, 3))
-                    self.assertLess((got - expected).abs().max().item(), 1e-5, f"{form}, {n} nodes")
+            x, edge_index, edge_attr = random_graph(30, 80, generator)
+            expected = model(x, edge_index, edge_attr)
+            self.assertTrue(reloaded.is_residual)
+            self.assertEqual(reloaded(x, edge_index, edge_attr).tolist(), expected.tolist())
+            # The same weights without the skip give other outputs: the marker matters.
+            gap = (plain(x, edge_index, edge_attr) - expected).abs().max().item()
+            self.assertGreater(gap, 0.01)
 
     def test_an_ensemble_is_its_members_mean_in_both_forms(self):
         generator = torch.Generator().manual_seed(11)

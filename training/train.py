@@ -165,6 +165,11 @@ def main():
         help="ps's cross-entropy weighted by each step's class balance (the paper's, as the "
         "committed models) or unweighted (calibrated ps)",
     )
+    p.add_argument(
+        "--residual",
+        action="store_true",
+        help="the GNN's GATv2 layers add their output to their input (off: the paper's)",
+    )
     p.add_argument("--out", required=True)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
@@ -185,7 +190,7 @@ def main():
     loader = DataLoader(train, batch_size=a.batch, shuffle=True)
     val_loader = DataLoader(val, batch_size=256)
     model = (
-        LspGnn(n_in=NODE_FEATURES[a.node_features], width=a.width)
+        LspGnn(n_in=NODE_FEATURES[a.node_features], width=a.width, residual=a.residual)
         if a.model == "gnn"
         else LspLocal(width=a.width)
     )
