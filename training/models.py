@@ -17,20 +17,21 @@ def block(n_in, n_out):
 
 
 class LspGnn(nn.Module):
-    """3 per-node layers, 4 GATv2 layers with the 1-d edge feature, a per-node output layer.
-    With `residual`, each GATv2 layer's output is added to its input (a node keeps its own
-    features through the layers); the saved weights then hold a `residual` marker."""
+    """3 per-node layers, 4 GATv2 layers (the paper's; `layers` others) with the 1-d edge
+    feature, a per-node output layer. With `residual`, each GATv2 layer's output is added to its
+    input (a node keeps its own features through the layers); the saved weights then hold a
+    `residual` marker."""
 
-    def __init__(self, n_in=6, width=WIDTH, residual=False):
+    def __init__(self, n_in=6, width=WIDTH, residual=False, layers=4):
         super().__init__()
         self.is_residual = residual
         if residual:
             self.register_buffer("residual", torch.ones(1))
         self.local = nn.Sequential(block(n_in, width), block(width, width), block(width, width))
         self.convs = nn.ModuleList(
-            [GATv2Conv(width, width, edge_dim=1, fill_value="mean") for _ in range(4)]
+            [GATv2Conv(width, width, edge_dim=1, fill_value="mean") for _ in range(layers)]
         )
-        self.norms = nn.ModuleList([nn.BatchNorm1d(width) for _ in range(4)])
+        self.norms = nn.ModuleList([nn.BatchNorm1d(width) for _ in range(layers)])
         self.out = nn.Linear(width, 3)
 
     def forward(self, x, edge_index, edge_attr):
@@ -56,6 +57,11 @@ class LspLocal(nn.Module):
 def saved_width(state_dict):
     """The hidden width of saved LspGnn or LspLocal weights (the output layer's input size)."""
     return state_dict["out.weight"].shape[1]
+
+
+def saved_layers(state_dict):
+    """The GATv2 layer count of saved LspGnn weights."""
+    return sum(1 for key in state_dict if key.startswith("convs.") and key.endswith(".att"))
 
 
 def saved_inputs(state_dict):
@@ -88,7 +94,12 @@ def load_gnn(saved):
     if "members" in saved:
         members = [load_gnn(weights) for weights in saved["members"]]
         return GnnEnsemble(members)
-    model = LspGnn(n_in=saved_inputs(saved), width=saved_width(saved), residual="residual" in saved)
+    model = LspGnn(
+        n_in=saved_inputs(saved),
+        width=saved_width(saved),
+        residual="residual" in saved,
+        layers=saved_layers(saved),
+    )
     model.load_state_dict(saved)
     return model
 

@@ -40,10 +40,10 @@ def random_graph(n, e, generator):
 
 class ExportMatchesTraining(unittest.TestCase):
     def test_random_graphs(self):
-        for residual in [False, True]:
+        for residual, layers in [(False, 4), (True, 4), (False, 6)]:
             generator = torch.Generator().manual_seed(7)
             torch.manual_seed(7)
-            model = LspGnn(residual=residual).eval()
+            model = LspGnn(residual=residual, layers=layers).eval()
             # Non-trivial BatchNorm statistics, so the copied layers are exercised.
             for module in model.modules():
                 if isinstance(module, torch.nn.BatchNorm1d):
@@ -61,7 +61,18 @@ class ExportMatchesTraining(unittest.TestCase):
                     ]:
                         self.assertEqual(got.shape, (n, 3))
                         error = (got - expected).abs().max().item()
-                        self.assertLess(error, 1e-5, f"{form}, {n} nodes, residual {residual}")
+                        where = f"{form}, {n} nodes, residual {residual}, {layers} layers"
+                        self.assertLess(error, 1e-5, where)
+
+    def test_six_layers_reload_as_six(self):
+        torch.manual_seed(3)
+        model = LspGnn(layers=6).eval()
+        reloaded = load_gnn(model.state_dict()).eval()
+        self.assertEqual(len(reloaded.convs), 6)
+        x, edge_index, edge_attr = random_graph(20, 50, torch.Generator().manual_seed(3))
+        with torch.no_grad():
+            got, expected = reloaded(x, edge_index, edge_attr), model(x, edge_index, edge_attr)
+        self.assertEqual(got.tolist(), expected.tolist())
 
     def test_residual_weights_reload_residual(self):
         generator = torch.Generator().manual_seed(5)

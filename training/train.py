@@ -165,6 +165,7 @@ def main():
         help="ps's cross-entropy weighted by each step's class balance (the paper's, as the "
         "committed models) or unweighted (calibrated ps)",
     )
+    p.add_argument("--layers", type=int, default=4, help="the GNN's GATv2 layers (the paper: 4)")
     p.add_argument(
         "--residual",
         action="store_true",
@@ -190,7 +191,12 @@ def main():
     loader = DataLoader(train, batch_size=a.batch, shuffle=True)
     val_loader = DataLoader(val, batch_size=256)
     model = (
-        LspGnn(n_in=NODE_FEATURES[a.node_features], width=a.width, residual=a.residual)
+        LspGnn(
+            n_in=NODE_FEATURES[a.node_features],
+            width=a.width,
+            residual=a.residual,
+            layers=a.layers,
+        )
         if a.model == "gnn"
         else LspLocal(width=a.width)
     )
