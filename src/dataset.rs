@@ -54,6 +54,10 @@ pub struct Sample {
     /// ([`graph::goal_sight`]); absent from data written before it.
     #[serde(default)]
     pub goal_sight: Vec<[f32; 2]>,
+    /// `[num_nodes][3]`: what lies around each node ([`graph::openness`]); absent from data
+    /// written before it.
+    #[serde(default)]
+    pub openness: Vec<[f32; 3]>,
 }
 
 /// The planner that drives the data trial of `seed`: Known for even seeds, Optimistic for odd.
@@ -172,6 +176,7 @@ pub fn samples_driven_by(
                         .collect(),
                     // Always built with it (`KeptGraph::new`); training refuses a short list.
                     goal_sight: graph.goal_sights().unwrap_or_default(),
+                    openness: graph.opennesses().unwrap_or_default(),
                 });
             }
         }

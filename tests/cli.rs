@@ -436,10 +436,10 @@ fn gen_data_is_deterministic_and_shards_partition_the_seeds() {
     for line in &driven {
         let sample: serde_json::Value = serde_json::from_str(line).unwrap();
         assert_eq!(sample["planner"], "known", "{line}");
-        assert_eq!(
-            sample["goal_sight"].as_array().unwrap().len(),
-            sample["x"].as_array().unwrap().len()
-        );
+        let nodes = sample["x"].as_array().unwrap().len();
+        for field in ["goal_sight", "openness"] {
+            assert_eq!(sample[field].as_array().unwrap().len(), nodes, "{field}");
+        }
     }
     // --grouping connected: the same sampled steps (the trials and the coin do not depend on
     // how frontiers are grouped), only their graphs may differ.

@@ -36,6 +36,7 @@ def load(path):
                     pos=torch.tensor(s["pos"], dtype=torch.float32),
                     # Absent from data written before it (read as an empty tensor).
                     goal_sight=torch.tensor(s.get("goal_sight", []), dtype=torch.float32),
+                    openness=torch.tensor(s.get("openness", []), dtype=torch.float32),
                     seed=s["seed"],
                     step=s["step"],
                 )
@@ -44,8 +45,9 @@ def load(path):
 
 
 # The node features of the GNN input forms (src/graph/features.rs): the paper's 6, those and 3
-# about the goal ("goal"), or those 9 and the 2 of the straight line to the goal ("sight").
-NODE_FEATURES = {"paper": 6, "goal": 9, "sight": 11}
+# about the goal ("goal"), those 9 and the 2 of the straight line to the goal ("sight"), or those
+# 11 and the 3 of what lies around the node ("openness").
+NODE_FEATURES = {"paper": 6, "goal": 9, "sight": 11, "openness": 14}
 
 
 def with_goal_features(g):
@@ -72,9 +74,26 @@ def with_sight_features(g):
     return g
 
 
+def with_openness_features(g):
+    """`g` with the sight features and then the data's openness (3 per node) appended to x."""
+    if g.openness.shape != (g.num_nodes, 3):
+        raise ValueError(
+            f"seed {g.seed} step {g.step}: no openness per node in the data "
+            "(written before it: run gen-data again)"
+        )
+    g = with_sight_features(g)
+    g.x = torch.cat([g.x, g.openness], dim=1)
+    return g
+
+
 def with_node_features(graphs, form):
     """`graphs` with the node features of `form` (a key of NODE_FEATURES)."""
-    extend = {"paper": lambda g: g, "goal": with_goal_features, "sight": with_sight_features}[form]
+    extend = {
+        "paper": lambda g: g,
+        "goal": with_goal_features,
+        "sight": with_sight_features,
+        "openness": with_openness_features,
+    }[form]
     return [extend(g) for g in graphs]
 
 

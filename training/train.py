@@ -138,7 +138,8 @@ def main():
         choices=sorted(NODE_FEATURES),
         default="paper",
         help="the GNN's inputs: the paper's 6 node features, those and 3 about the goal (goal), "
-        "or those 9 and the 2 of the goal sight (sight)",
+        "those 9 and the 2 of the goal sight (sight), or those 11 and the 3 of the openness "
+        "(openness)",
     )
     p.add_argument(
         "--rank-weight",

@@ -124,10 +124,12 @@ impl LearnedEstimator {
             }
             (ModelKind::Gnn, Some(9)) => graph::NodeFeatures::Goal,
             (ModelKind::Gnn, Some(11)) => graph::NodeFeatures::Sight,
+            (ModelKind::Gnn, Some(14)) => graph::NodeFeatures::Openness,
             (_, Some(width)) => {
                 let needs = match kind {
                     ModelKind::Gnn => {
-                        "a GNN takes 6 (the paper's), 9 (with the goal features) or 11 (and the goal sight)"
+                        "a GNN takes 6 (the paper's), 9 (with the goal features), 11 (and the goal sight) \
+                         or 14 (and the openness)"
                     }
                     ModelKind::Local => "a Local model takes 7",
                 };
@@ -144,8 +146,11 @@ impl LearnedEstimator {
             times: StageTimes::default(),
             last: None,
             last_graph: None,
-            // Only the models that read the goal sight pay for its walk to the goal per node.
-            kept_graph: if node_features == graph::NodeFeatures::Sight {
+            // Only the models that read the goal sight and openness pay for their walks.
+            kept_graph: if matches!(
+                node_features,
+                graph::NodeFeatures::Sight | graph::NodeFeatures::Openness
+            ) {
                 graph::KeptGraph::new()
             } else {
                 graph::KeptGraph::without_goal_sight()

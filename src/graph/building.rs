@@ -1,7 +1,7 @@
 //! Steps 1–5 of the module documentation of [`super`]: the thinned skeleton of observed space,
 //! its structural nodes and edges, the subgoal nodes and the goal node.
 
-use super::features::goal_sight;
+use super::features::{goal_sight, openness};
 use super::skeleton::BitImage;
 use super::{Edge, Graph, Node, NodeKind, MARGIN};
 use crate::env::{Cell, SemanticClass};
@@ -55,6 +55,13 @@ pub(super) fn build_from_parts(
             to_cells(d) as f32
         };
         node.goal_sight = sight.then(|| goal_sight(partial, node.position, goal));
+        node.openness = sight.then(|| {
+            let frontier_cells = node
+                .subgoal_id
+                .and_then(|id| subgoals.iter().find(|s| s.id == id))
+                .map_or(0, |s| s.cells.len());
+            openness(partial, node.position, frontier_cells)
+        });
     }
     let goal_index = graph.nodes.len();
     let goal_class = goal_cell.and_then(|c| match partial[c] {
@@ -79,6 +86,7 @@ pub(super) fn build_from_parts(
         subgoal_id: None,
         goal_distance: 0.0,
         goal_sight: sight.then_some([1.0, 0.0]),
+        openness: sight.then(|| openness(partial, goal, 0)),
     });
     graph
 }
@@ -280,6 +288,7 @@ impl Builder<'_> {
             subgoal_id,
             goal_distance: 0.0,
             goal_sight: None,
+            openness: None,
         });
         self.nodes.len() - 1
     }

@@ -15,6 +15,8 @@ pub enum NodeFeatures {
     Goal,
     /// Those 9 and the 2 of [`goal_sight`].
     Sight,
+    /// Those 11 and the 3 of [`openness`].
+    Openness,
 }
 
 impl NodeFeatures {
@@ -24,6 +26,7 @@ impl NodeFeatures {
             Self::Paper => 6,
             Self::Goal => 9,
             Self::Sight => 11,
+            Self::Openness => 14,
         }
     }
 }
@@ -51,28 +54,31 @@ impl Graph {
     }
 
     /// The GNN's node features in `form`, row-major `[N][form.count()]`: the paper's 6, those
-    /// and [`Self::goal_features`], or those 9 and each node's [`goal_sight`] (an error for a
-    /// graph built without it).
+    /// and [`Self::goal_features`], those 9 and each node's [`goal_sight`], or those 11 and its
+    /// [`openness`] (an error for a graph built without them).
     pub fn gnn_features(&self, form: NodeFeatures) -> Result<Vec<f32>, String> {
         let paper = self.node_features();
         let goal = match form {
             NodeFeatures::Paper => return Ok(paper.into_iter().flatten().collect()),
-            NodeFeatures::Goal | NodeFeatures::Sight => self.goal_features(),
+            NodeFeatures::Goal | NodeFeatures::Sight | NodeFeatures::Openness => {
+                self.goal_features()
+            }
         };
-        let sight = form == NodeFeatures::Sight;
+        let walks = form != NodeFeatures::Goal;
+        let missing = || {
+            "the model reads each node's goal sight and openness, and this graph was built \
+             without them"
+                .to_string()
+        };
         let mut out = Vec::with_capacity(form.count() * self.nodes.len());
         for ((p, g), node) in paper.iter().zip(&goal).zip(&self.nodes) {
             out.extend_from_slice(p);
             out.extend_from_slice(g);
-            if sight {
-                let Some(s) = node.goal_sight else {
-                    return Err(
-                        "the model reads each node's goal sight, and this graph was \
-                                built without it"
-                            .into(),
-                    );
-                };
-                out.extend_from_slice(&s);
+            if walks {
+                out.extend_from_slice(&node.goal_sight.ok_or_else(missing)?);
+            }
+            if form == NodeFeatures::Openness {
+                out.extend_from_slice(&node.openness.ok_or_else(missing)?);
             }
         }
         Ok(out)
@@ -81,6 +87,11 @@ impl Graph {
     /// Every node's goal sight, or `None` for a graph built without it.
     pub fn goal_sights(&self) -> Option<Vec<[f32; 2]>> {
         self.nodes.iter().map(|n| n.goal_sight).collect()
+    }
+
+    /// Every node's [`openness`], or `None` for a graph built without it.
+    pub fn opennesses(&self) -> Option<Vec<[f32; 3]>> {
+        self.nodes.iter().map(|n| n.openness).collect()
     }
 
     /// Per node, what it has to do with the goal: its distance to the goal (as LSP-Local's
@@ -150,63 +161,30 @@ pub fn class_one_hot(class: Option<SemanticClass>) -> [f32; 3] {
 /// Known wall runs [`goal_sight`] counts at most.
 const MAX_WALL_RUNS: u32 = 5;
 
-/// The straight line from `from` to `goal` (cell units) against the known walls of `partial`:
-/// `[fraction of its length before its first known wall cell (1 when none), the runs of known
-/// wall cells it crosses (at most 5) / 10]`; `[1, 0]` for a point or a
-/// non-finite end. The segment is walked cell by cell (a grid traversal; through an exact corner
-/// by one of the two cells beside it), so no wall, one cell thick or diagonal, is stepped over.
-/// Tells a room whose door faces the goal from one whose walls stand between.
-pub fn goal_sight(partial: &Grid<Cell>, from: Vec2, goal: Vec2) -> [f32; 2] {
-    let length = from.distance(goal);
-    if !length.is_finite() || length <= 1e-6 {
-        return [1.0, 0.0];
-    }
-    let dir = (goal - from) / length;
+/// The cells a ray from `from` along the unit vector `dir` passes through, in order, each with
+/// the distance along the ray at which it is entered (0 for the first): a grid traversal, which
+/// through an exact corner takes one of the two cells beside it, so no wall, one cell thick or
+/// diagonal, is stepped over. Endless; the caller stops it.
+fn cells_along(from: Vec2, dir: Vec2) -> impl Iterator<Item = (i64, i64, f32)> {
     let (mut x, mut y) = (from.x.floor() as i64, from.y.floor() as i64);
-    let (gx, gy) = (goal.x.floor() as i64, goal.y.floor() as i64);
     let step_x: i64 = if dir.x > 0.0 { 1 } else { -1 };
     let step_y: i64 = if dir.y > 0.0 { 1 } else { -1 };
-    let next_boundary = |p: f32, cell: i64, step: i64| {
-        if step > 0 {
+    let first_crossing = |p: f32, cell: i64, step: i64, d: f32| {
+        if d == 0.0 {
+            return (f32::INFINITY, f32::INFINITY);
+        }
+        let to_boundary = if step > 0 {
             (cell + 1) as f32 - p
         } else {
             p - cell as f32
-        }
+        };
+        (to_boundary / d.abs(), 1.0 / d.abs())
     };
-    let t_delta_x = if dir.x != 0.0 {
-        1.0 / dir.x.abs()
-    } else {
-        f32::INFINITY
-    };
-    let t_delta_y = if dir.y != 0.0 {
-        1.0 / dir.y.abs()
-    } else {
-        f32::INFINITY
-    };
-    let mut t_max_x = if dir.x != 0.0 {
-        next_boundary(from.x, x, step_x) * t_delta_x
-    } else {
-        f32::INFINITY
-    };
-    let mut t_max_y = if dir.y != 0.0 {
-        next_boundary(from.y, y, step_y) * t_delta_y
-    } else {
-        f32::INFINITY
-    };
+    let (mut t_max_x, t_delta_x) = first_crossing(from.x, x, step_x, dir.x);
+    let (mut t_max_y, t_delta_y) = first_crossing(from.y, y, step_y, dir.y);
     let mut t = 0.0f32;
-    let mut first_wall: Option<f32> = None;
-    let mut runs = 0u32;
-    let mut in_wall = false;
-    loop {
-        let wall = matches!(partial.get(x, y), Some(Cell::Wall));
-        if wall && !in_wall {
-            runs += 1;
-            first_wall.get_or_insert(t);
-        }
-        in_wall = wall;
-        if (x, y) == (gx, gy) || t > length || runs == MAX_WALL_RUNS {
-            break;
-        }
+    std::iter::from_fn(move || {
+        let cell = (x, y, t);
         if t_max_x < t_max_y {
             t = t_max_x;
             t_max_x += t_delta_x;
@@ -216,11 +194,84 @@ pub fn goal_sight(partial: &Grid<Cell>, from: Vec2, goal: Vec2) -> [f32; 2] {
             t_max_y += t_delta_y;
             y += step_y;
         }
+        Some(cell)
+    })
+}
+
+/// The straight line from `from` to `goal` (cell units) against the known walls of `partial`:
+/// `[fraction of its length before its first known wall cell (1 when none), the runs of known
+/// wall cells it crosses (at most 5) / 10]`; `[1, 0]` for a point or a
+/// non-finite end. The segment is walked cell by cell ([`cells_along`]), so no wall, one cell
+/// thick or diagonal, is stepped over.
+/// Tells a room whose door faces the goal from one whose walls stand between.
+pub fn goal_sight(partial: &Grid<Cell>, from: Vec2, goal: Vec2) -> [f32; 2] {
+    let length = from.distance(goal);
+    if !length.is_finite() || length <= 1e-6 {
+        return [1.0, 0.0];
+    }
+    let goal_cell = (goal.x.floor() as i64, goal.y.floor() as i64);
+    let mut first_wall: Option<f32> = None;
+    let mut runs = 0u32;
+    let mut in_wall = false;
+    for (x, y, t) in cells_along(from, (goal - from) / length) {
+        let wall = matches!(partial.get(x, y), Some(Cell::Wall));
+        if wall && !in_wall {
+            runs += 1;
+            first_wall.get_or_insert(t);
+        }
+        in_wall = wall;
+        if (x, y) == goal_cell || t > length || runs == MAX_WALL_RUNS {
+            break;
+        }
     }
     [
         first_wall.map_or(1.0, |t| (t / length).min(1.0)),
         runs as f32 / 10.0,
     ]
+}
+
+/// Rays [`openness`] casts around a node.
+pub const OPENNESS_RAYS: usize = 16;
+/// How far (cells) each of [`openness`]'s rays reaches at most.
+pub const OPENNESS_REACH: f32 = 30.0;
+
+/// What lies around `at` (cell units) in `partial`, and behind a subgoal of `frontier_cells`
+/// cells (0 for other nodes): `[ln(1 + frontier_cells) / 5, the mean reach of 16 rays of at most
+/// 30 cells before a known wall or the grid's edge / 30, the share of the cells they walk that
+/// are unknown]` (`[.., 0, 0]` for a non-finite point). Tells a room's unseen corner, walled on
+/// most sides, from a doorway or a hallway's end that opens into unknown space.
+pub fn openness(partial: &Grid<Cell>, at: Vec2, frontier_cells: usize) -> [f32; 3] {
+    let size = (1.0 + frontier_cells as f32).ln() / 5.0;
+    if !at.is_finite() {
+        return [size, 0.0, 0.0];
+    }
+    let (mut reach, mut walked, mut unknown) = (0.0f32, 0u32, 0u32);
+    for k in 0..OPENNESS_RAYS {
+        let angle = std::f32::consts::TAU * k as f32 / OPENNESS_RAYS as f32;
+        let mut stop = OPENNESS_REACH;
+        for (x, y, t) in cells_along(at, Vec2::new(angle.cos(), angle.sin())) {
+            if t >= OPENNESS_REACH {
+                break;
+            }
+            match partial.get(x, y) {
+                None | Some(Cell::Wall) => {
+                    stop = t;
+                    break;
+                }
+                Some(cell) => {
+                    walked += 1;
+                    unknown += u32::from(*cell == Cell::Unknown);
+                }
+            }
+        }
+        reach += stop;
+    }
+    let share = if walked == 0 {
+        0.0
+    } else {
+        unknown as f32 / walked as f32
+    };
+    [size, reach / (OPENNESS_RAYS as f32 * OPENNESS_REACH), share]
 }
 
 #[cfg(test)]
@@ -272,6 +323,83 @@ mod tests {
         // From the goal's side: the third column comes first.
         let back = goal_sight(&grid_with_walls(12, 5, &two), goal, from);
         assert_eq!(back, [0.0625, 0.2]); // column 8 is entered at x = 9, 0.5 along
+    }
+
+    #[test]
+    fn openness_measures_the_reach_and_the_unknown_around_a_point() {
+        let close = |a: f32, b: f32| (a - b).abs() < 1e-5;
+        // Unknown everywhere within reach: every ray walks its 30 cells, all unknown.
+        let open = grid_with_walls(80, 80, &[]);
+        let centre = Vec2::new(40.5, 40.5);
+        assert_eq!(openness(&open, centre, 0), [0.0, 1.0, 1.0]);
+        // The frontier's size: ln(1 + cells) / 5.
+        assert!(close(openness(&open, centre, 19)[0], 20f32.ln() / 5.0));
+        // The same point seen free: reach 1, nothing unknown.
+        let mut seen = open.clone();
+        seen.cells_mut().fill(Cell::Free(SemanticClass::Hallway));
+        assert_eq!(openness(&seen, centre, 0), [0.0, 1.0, 0.0]);
+        // Inside a closed 5 x 5 box of walls (cells 38..=42 free, walls at 37 and 43), a ray
+        // reaches the wall it meets first: 2.5 cells along the axes, 2.5 / |cos| or / |sin| on
+        // the others (the nearer of the two walls), each well under 30.
+        let mut boxed = seen.clone();
+        for i in 37..=43 {
+            for (x, y) in [(i, 37), (i, 43), (37, i), (43, i)] {
+                boxed[y * 80 + x] = Cell::Wall;
+            }
+        }
+        let [_, reach, unknown] = openness(&boxed, centre, 0);
+        let expected: f32 = (0..OPENNESS_RAYS)
+            .map(|k| {
+                let a = std::f32::consts::TAU * k as f32 / OPENNESS_RAYS as f32;
+                2.5 / a.cos().abs().max(a.sin().abs())
+            })
+            .sum::<f32>()
+            / (OPENNESS_RAYS as f32 * OPENNESS_REACH);
+        assert!(close(reach, expected), "{reach} vs {expected}");
+        assert_eq!(unknown, 0.0);
+        // A box with one doorway in its right wall: the ray through it goes on into the unknown.
+        let mut door = boxed.clone();
+        door[40 * 80 + 43] = Cell::Unknown;
+        let [_, wider, some_unknown] = openness(&door, centre, 0);
+        let through = (30.0 - 2.5) / (OPENNESS_RAYS as f32 * OPENNESS_REACH);
+        assert!(close(wider, expected + through), "{wider}");
+        assert!(some_unknown > 0.0 && some_unknown < 1.0, "{some_unknown}");
+        // The grid's edge stops a ray as a wall does; a non-finite point gives only the size.
+        let corner = openness(&seen, Vec2::new(0.5, 0.5), 0)[1];
+        assert!(corner < 0.5, "{corner}");
+        assert_eq!(openness(&open, Vec2::NAN, 4)[1..], [0.0, 0.0]);
+    }
+
+    #[test]
+    fn no_openness_ray_passes_a_one_cell_diagonal_wall() {
+        // A diagonal wall x = y, seen; everything else unknown. From below it (x > y), the cells
+        // the rays walk are all below it, so the share unknown is 1 and no ray's reach exceeds
+        // its distance to the wall along the ray.
+        let n = 80;
+        let walls: Vec<_> = (0..n).map(|i| (i, i)).collect();
+        let g = grid_with_walls(n, n, &walls);
+        let at = Vec2::new(50.5, 30.5);
+        let [_, reach, unknown] = openness(&g, at, 0);
+        assert_eq!(unknown, 1.0);
+        // Rays pointing up-left (toward the wall) stop within sqrt(2) · 20 cells; the rest may
+        // run 30: an upper bound that a leak through the diagonal would exceed.
+        assert!(reach < 1.0, "{reach}");
+        let mut inside_walls = 0;
+        for k in 0..OPENNESS_RAYS {
+            let a = std::f32::consts::TAU * k as f32 / OPENNESS_RAYS as f32;
+            let dir = Vec2::new(a.cos(), a.sin());
+            for (x, y, t) in cells_along(at, dir) {
+                if t >= OPENNESS_REACH || g.get(x, y).is_none() {
+                    break;
+                }
+                if x <= y {
+                    assert_eq!(x, y, "ray {k} stepped over the wall to ({x}, {y})");
+                    inside_walls += 1;
+                    break;
+                }
+            }
+        }
+        assert!(inside_walls >= 4, "{inside_walls}");
     }
 
     #[test]

@@ -23,8 +23,9 @@
 //! generated environments, room (first channel) or hallway (`other`) on university floors;
 //! degree counts graph neighbours other than the goal node. Edge feature: length / [`EDGE_SCALE`]. LSP-Local's inputs add the distance to the
 //! goal / [`EDGE_SCALE`]. A GNN may take 3 goal features more ([`NodeFeatures::Goal`],
-//! [`Graph::goal_features`]), and 2 more on the straight line to the goal ([`NodeFeatures::Sight`],
-//! [`goal_sight`]).
+//! [`Graph::goal_features`]), 2 more on the straight line to the goal ([`NodeFeatures::Sight`],
+//! [`goal_sight`]) and 3 more on what lies around the node ([`NodeFeatures::Openness`],
+//! [`openness`]).
 
 mod building;
 mod features;
@@ -32,7 +33,7 @@ mod pruning;
 pub mod skeleton;
 
 use building::PixelScratch;
-pub use features::{class_one_hot, goal_sight, NodeFeatures};
+pub use features::{class_one_hot, goal_sight, openness, NodeFeatures};
 
 use crate::env::{Cell, SemanticClass};
 use crate::frontier::{frontier_cells, Grouping, Subgoal};
@@ -80,6 +81,9 @@ pub struct Node {
     /// graph built without it ([`KeptGraph::without_goal_sight`]).
     #[serde(default)]
     pub goal_sight: Option<[f32; 2]>,
+    /// What lies around the node ([`openness`]); `None` exactly when `goal_sight` is.
+    #[serde(default)]
+    pub openness: Option<[f32; 3]>,
 }
 
 /// An undirected edge.
@@ -177,7 +181,7 @@ pub struct KeptGraph {
     goal_field: IncrementalField,
     /// Per-cell scratch of the skeleton's nodes and branches, cleared after each build.
     scratch: PixelScratch,
-    /// Whether the graphs get each node's [`goal_sight`].
+    /// Whether the graphs get each node's [`goal_sight`] and [`openness`].
     sight: bool,
 }
 
@@ -197,8 +201,8 @@ impl KeptGraph {
         }
     }
 
-    /// As [`new`](Self::new), for a model that does not read the goal sight: the graphs leave
-    /// it out (`None` on every node), which saves a walk to the goal per node.
+    /// As [`new`](Self::new), for a model that reads neither the goal sight nor the openness:
+    /// the graphs leave them out (`None` on every node), which saves their walks per node.
     pub fn without_goal_sight() -> Self {
         Self {
             sight: false,
@@ -542,12 +546,35 @@ mod tests {
         let without = build_reusing(&partial, &subgoals, goal_position, &frontier, &mut kept);
         assert!(without.nodes.iter().all(|n| n.goal_sight.is_none()));
         let mut stripped = graph.clone();
-        stripped.nodes.iter_mut().for_each(|n| n.goal_sight = None);
+        stripped.nodes.iter_mut().for_each(|n| {
+            n.goal_sight = None;
+            n.openness = None;
+        });
         assert_eq!(without, stripped);
         assert_eq!(without.gnn_features(NodeFeatures::Goal).unwrap(), with_goal);
-        let refused = without.gnn_features(NodeFeatures::Sight).unwrap_err();
-        assert!(refused.contains("goal sight"), "{refused}");
+        for form in [NodeFeatures::Sight, NodeFeatures::Openness] {
+            let refused = without.gnn_features(form).unwrap_err();
+            assert!(refused.contains("goal sight"), "{refused}");
+        }
         assert_eq!(without.goal_sights(), None);
+        assert_eq!(without.opennesses(), None);
+        // The openness form: those 11, then each node's openness, a subgoal's with the size of
+        // its own frontier group and every other node's with none.
+        let with_openness = graph.gnn_features(NodeFeatures::Openness).unwrap();
+        assert_eq!(with_openness.len(), 14 * graph.nodes.len());
+        for ((row, sight_row), node) in with_openness
+            .chunks(14)
+            .zip(with_sight.chunks(11))
+            .zip(&graph.nodes)
+        {
+            assert_eq!(row[..11], *sight_row);
+            let cells = subgoals
+                .iter()
+                .find(|s| Some(s.id) == node.subgoal_id)
+                .map_or(0, |s| s.cells.len());
+            assert_eq!(node.kind == NodeKind::Subgoal, cells > 0);
+            assert_eq!(row[11..], openness(&partial, node.position, cells));
+        }
         assert_eq!(
             graph.goal_sights().map(|s| s.len()),
             Some(graph.nodes.len())
