@@ -1,7 +1,8 @@
 """The export forms of LSP-GNN (plain-torch GATv2 over an edge list, what train.py exports and
 the Rust runtime runs, and over a padded neighbour table, the form of older models) and of an
 ensemble of them equal the training form (PyG's GATv2Conv) on random graphs with random weights;
-and train.py's within-graph ranking loss on hand-computed cases.
+and train.py's within-graph ranking loss on hand-computed cases; the node-feature forms of
+load_data.py.
 
 python3 training/test_export.py — prints SKIPPED (and exits 0) when torch or torch-geometric is
 not installed, so the README test command can run it everywhere without installing torch."""
@@ -12,6 +13,8 @@ import unittest
 
 try:
     import torch
+    from load_data import NODE_FEATURES, with_node_features
+    from torch_geometric.data import Data
     from train import ps_loss, rank_loss
 
     from models import (
@@ -177,6 +180,46 @@ class PsLoss(unittest.TestCase):
         self.assertAlmostEqual(slope(0.25, balanced=False), 0.0, places=6)
         self.assertAlmostEqual(slope(0.5, balanced=True), 0.0, places=6)
         self.assertGreater(abs(slope(0.5, balanced=False)), 0.1)
+
+
+class NodeFeatureForms(unittest.TestCase):
+    def graph(self, openness=True):
+        g = torch.Generator().manual_seed(3)
+        n = 4
+        local_x = torch.rand(n, 7, generator=g)
+        return Data(
+            x=local_x[:, :6].clone(),
+            local_x=local_x,
+            pos=torch.tensor([[0.0, 0.0], [30.0, 40.0], [60.0, 80.0], [0.0, 100.0]]),
+            is_subgoal=torch.tensor([False, True, True, False]),
+            goal_sight=torch.rand(n, 2, generator=g),
+            openness=torch.rand(n, 3, generator=g) if openness else torch.empty(0),
+            seed=0,
+            step=0,
+        )
+
+    def test_each_form_appends_its_columns_in_order(self):
+        base = self.graph()
+        for form, width in NODE_FEATURES.items():
+            x = with_node_features([base.clone()], form)[0].x
+            self.assertEqual(x.shape, (4, width), form)
+            self.assertTrue(torch.equal(x[:, :6], base.x), form)
+        x = with_node_features([base.clone()], "openness")[0].x
+        d = base.local_x[:, 6]
+        # Goal distance, its excess over the nearest subgoal's (nodes 1 and 2), the straight line
+        # to the last node (at 0, 100: 100, 67.1, 63.2, 0 cells) / 100.
+        self.assertTrue(torch.equal(x[:, 6], d))
+        self.assertTrue(torch.allclose(x[:, 7], d - d[1:3].min()))
+        straight = torch.tensor([100.0, (30**2 + 60**2) ** 0.5, (60**2 + 20**2) ** 0.5, 0.0])
+        self.assertTrue(torch.allclose(x[:, 8], straight / 100))
+        self.assertTrue(torch.equal(x[:, 9:11], base.goal_sight))
+        self.assertTrue(torch.equal(x[:, 11:], base.openness))
+
+    def test_data_without_openness_is_refused_by_its_form_only(self):
+        old = self.graph(openness=False)
+        self.assertEqual(with_node_features([old.clone()], "sight")[0].x.shape, (4, 11))
+        with self.assertRaisesRegex(ValueError, "no openness per node"):
+            with_node_features([old], "openness")
 
 
 if __name__ == "__main__":
