@@ -146,15 +146,8 @@ impl LearnedEstimator {
             times: StageTimes::default(),
             last: None,
             last_graph: None,
-            // Only the models that read the goal sight and openness pay for their walks.
-            kept_graph: if matches!(
-                node_features,
-                graph::NodeFeatures::Sight | graph::NodeFeatures::Openness
-            ) {
-                graph::KeptGraph::new()
-            } else {
-                graph::KeptGraph::without_goal_sight()
-            },
+            // Each model pays only for the per-node walks it reads.
+            kept_graph: graph::KeptGraph::for_form(node_features),
             platt: [1.0, 0.0],
             fallback: [0.0, 0.0],
         })

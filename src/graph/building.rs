@@ -1,7 +1,7 @@
 //! Steps 1–5 of the module documentation of [`super`]: the thinned skeleton of observed space,
 //! its structural nodes and edges, the subgoal nodes and the goal node.
 
-use super::features::{goal_sight, openness};
+use super::features::{goal_sight, openness, NodeFeatures};
 use super::skeleton::BitImage;
 use super::{Edge, Graph, Node, NodeKind, MARGIN};
 use crate::env::{Cell, SemanticClass};
@@ -12,14 +12,15 @@ use glam::Vec2;
 
 /// The graph, with `goal_distances(goal cell, node cells)` giving the exact distance from the
 /// goal to each node cell through everything not known to be a wall, and `scratch` (all marks
-/// clear) kept from the last call or new; each node's goal sight only with `sight`.
+/// clear) kept from the last call or new; each node's goal sight and openness only where the
+/// input form `walks` reads them.
 pub(super) fn build_from_parts(
     partial: &Grid<Cell>,
     subgoals: &[Subgoal],
     goal: Vec2,
     frontier: &[usize],
     scratch: &mut PixelScratch,
-    sight: bool,
+    walks: NodeFeatures,
     goal_distances: impl FnOnce(usize, &[usize]) -> Vec<u32>,
 ) -> Graph {
     let w = partial.width();
@@ -54,8 +55,10 @@ pub(super) fn build_from_parts(
         } else {
             to_cells(d) as f32
         };
-        node.goal_sight = sight.then(|| goal_sight(partial, node.position, goal));
-        node.openness = sight.then(|| {
+        node.goal_sight = walks
+            .reads_sight()
+            .then(|| goal_sight(partial, node.position, goal));
+        node.openness = walks.reads_openness().then(|| {
             let frontier_cells = node
                 .subgoal_id
                 .and_then(|id| subgoals.iter().find(|s| s.id == id))
@@ -85,8 +88,8 @@ pub(super) fn build_from_parts(
         class: goal_class,
         subgoal_id: None,
         goal_distance: 0.0,
-        goal_sight: sight.then_some([1.0, 0.0]),
-        openness: sight.then(|| openness(partial, goal, 0)),
+        goal_sight: walks.reads_sight().then_some([1.0, 0.0]),
+        openness: walks.reads_openness().then(|| openness(partial, goal, 0)),
     });
     graph
 }

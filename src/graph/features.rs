@@ -29,6 +29,16 @@ impl NodeFeatures {
             Self::Openness => 14,
         }
     }
+
+    /// Whether the form reads each node's [`goal_sight`].
+    pub fn reads_sight(self) -> bool {
+        matches!(self, Self::Sight | Self::Openness)
+    }
+
+    /// Whether the form reads each node's [`openness`].
+    pub fn reads_openness(self) -> bool {
+        self == Self::Openness
+    }
 }
 
 impl Graph {
@@ -64,21 +74,18 @@ impl Graph {
                 self.goal_features()
             }
         };
-        let walks = form != NodeFeatures::Goal;
-        let missing = || {
-            "the model reads each node's goal sight and openness, and this graph was built \
-             without them"
-                .to_string()
+        let missing = |what: &str| {
+            format!("the model reads each node's {what}, and this graph was built without it")
         };
         let mut out = Vec::with_capacity(form.count() * self.nodes.len());
         for ((p, g), node) in paper.iter().zip(&goal).zip(&self.nodes) {
             out.extend_from_slice(p);
             out.extend_from_slice(g);
-            if walks {
-                out.extend_from_slice(&node.goal_sight.ok_or_else(missing)?);
+            if form.reads_sight() {
+                out.extend_from_slice(&node.goal_sight.ok_or_else(|| missing("goal sight"))?);
             }
-            if form == NodeFeatures::Openness {
-                out.extend_from_slice(&node.openness.ok_or_else(missing)?);
+            if form.reads_openness() {
+                out.extend_from_slice(&node.openness.ok_or_else(|| missing("openness"))?);
             }
         }
         Ok(out)

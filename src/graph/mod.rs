@@ -81,7 +81,8 @@ pub struct Node {
     /// graph built without it ([`KeptGraph::without_goal_sight`]).
     #[serde(default)]
     pub goal_sight: Option<[f32; 2]>,
-    /// What lies around the node ([`openness`]); `None` exactly when `goal_sight` is.
+    /// What lies around the node ([`openness`]); `None` in a graph built without it
+    /// ([`KeptGraph::for_form`]).
     #[serde(default)]
     pub openness: Option<[f32; 3]>,
 }
@@ -159,7 +160,7 @@ pub fn build_with_frontier(
         goal,
         frontier,
         &mut PixelScratch::default(),
-        true,
+        NodeFeatures::Openness,
         |goal_cell, targets| {
             let mut mapper = DistanceMapper::new();
             let field = mapper.distance_field_until(
@@ -181,8 +182,8 @@ pub struct KeptGraph {
     goal_field: IncrementalField,
     /// Per-cell scratch of the skeleton's nodes and branches, cleared after each build.
     scratch: PixelScratch,
-    /// Whether the graphs get each node's [`goal_sight`] and [`openness`].
-    sight: bool,
+    /// The input form whose per-node walks ([`goal_sight`], [`openness`]) the graphs get.
+    walks: NodeFeatures,
 }
 
 impl Default for KeptGraph {
@@ -197,15 +198,21 @@ impl KeptGraph {
         Self {
             goal_field: IncrementalField::default(),
             scratch: PixelScratch::default(),
-            sight: true,
+            walks: NodeFeatures::Openness,
         }
     }
 
     /// As [`new`](Self::new), for a model that reads neither the goal sight nor the openness:
     /// the graphs leave them out (`None` on every node), which saves their walks per node.
     pub fn without_goal_sight() -> Self {
+        Self::for_form(NodeFeatures::Paper)
+    }
+
+    /// As [`new`](Self::new), for a model of input form `form`: the graphs get only the walks
+    /// it reads (the rest `None` on every node).
+    pub fn for_form(form: NodeFeatures) -> Self {
         Self {
-            sight: false,
+            walks: form,
             ..Self::new()
         }
     }
@@ -223,7 +230,7 @@ pub fn build_reusing(
     let KeptGraph {
         goal_field,
         scratch,
-        sight,
+        walks,
     } = kept;
     building::build_from_parts(
         partial,
@@ -231,7 +238,7 @@ pub fn build_reusing(
         goal,
         frontier,
         scratch,
-        *sight,
+        *walks,
         |goal_cell, targets| {
             let field = goal_field.field_over(
                 partial.width(),
@@ -558,6 +565,17 @@ mod tests {
         }
         assert_eq!(without.goal_sights(), None);
         assert_eq!(without.opennesses(), None);
+        // For a model that reads the sight only, the graph has the sight and no openness.
+        let mut kept = KeptGraph::for_form(NodeFeatures::Sight);
+        let sight_only = build_reusing(&partial, &subgoals, goal_position, &frontier, &mut kept);
+        assert_eq!(sight_only.goal_sights(), graph.goal_sights());
+        assert_eq!(sight_only.opennesses(), None);
+        assert_eq!(
+            sight_only.gnn_features(NodeFeatures::Sight).unwrap(),
+            with_sight
+        );
+        let refused = sight_only.gnn_features(NodeFeatures::Openness).unwrap_err();
+        assert!(refused.contains("openness"), "{refused}");
         // The openness form: those 11, then each node's openness, a subgoal's with the size of
         // its own frontier group and every other node's with none.
         let with_openness = graph.gnn_features(NodeFeatures::Openness).unwrap();
