@@ -715,6 +715,34 @@ fn a_seed_that_cannot_be_built_is_its_failure_and_the_batch_carries_on() {
 }
 
 #[test]
+fn an_openness_model_plans_every_trial_to_the_goal() {
+    // Random weights (tests/fixtures/make_openness_fixture.py): the estimates are poor, the
+    // guarantee holds, and each step's graph carries the 14 features the model reads.
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/gnn-openness.onnx"
+    );
+    let out = cli_json(&[
+        "eval",
+        "--env",
+        "university",
+        "--floor",
+        "mit-validation",
+        "--planners",
+        "lsp-gnn",
+        "--gnn-model",
+        model,
+        "--seeds",
+        "0..3",
+        "--json",
+    ]);
+    let gnn = &out["planners"]["lsp-gnn"];
+    assert_eq!(gnn["trials"], 3);
+    assert_eq!(gnn["successes"], 3, "{gnn}");
+    assert_eq!(gnn["estimate_failures"], 0, "{gnn}");
+}
+
+#[test]
 fn eval_by_floor_splits_the_summary_by_floor() {
     let out = cli(&[
         "eval",

@@ -27,6 +27,21 @@ fn a_neighbour_table_model_still_matches_pytorch() {
     assert!(support::check_model(EnvKind::JIntersection, ModelKind::Gnn, old_form, fixture) > 50);
 }
 
+/// A GNN of the 14-feature form (goal sight and openness; random weights, width 8,
+/// `tests/fixtures/make_openness_fixture.py`) is read as that form and gives PyTorch's outputs
+/// on graphs of `gen-data`.
+#[test]
+fn an_openness_model_matches_pytorch() {
+    let model = include_bytes!("fixtures/gnn-openness.onnx");
+    let fixture = include_str!("fixtures/model_parity-openness.json");
+    let estimator = LearnedEstimator::from_bytes(ModelKind::Gnn, model).unwrap();
+    assert_eq!(
+        estimator.node_features(),
+        lsp_gnn::graph::NodeFeatures::Openness
+    );
+    assert!(support::check_model(EnvKind::University, ModelKind::Gnn, model, fixture) > 100);
+}
+
 #[test]
 fn a_mismatched_model_is_a_clear_error() {
     let gnn = embedded(EnvKind::JIntersection, ModelKind::Gnn).unwrap();
