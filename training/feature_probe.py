@@ -1,9 +1,9 @@
 """How well does a GNN rank subgoals by ps? Trains LspGnn on gen-data graphs with the paper's 6
-node features, with the 3 goal features added (load_data.with_goal_features) or with the goal
-sight too (with_sight_features), and prints the
-validation loss, the ps AUC overall and on room-side and other subgoals (by the node's class)
-and each side's mean ps against the share that leads to the goal, every tenth of the run; or
-scores saved weights. No model is written.
+node features, with the 3 goal features added (load_data.with_goal_features), with the goal
+sight too (with_sight_features) or with the openness as well (with_openness_features), and
+prints the validation loss, the ps AUC overall and on room-side and other subgoals (by the
+node's class) and each side's mean ps against the share that leads to the goal, every tenth of
+the run; or scores saved weights. No model is written.
 
     python3 training/feature_probe.py --node-features goal --train T.jsonl.gz --val V.jsonl.gz
     python3 training/feature_probe.py --node-features paper --train - --val V.jsonl.gz \

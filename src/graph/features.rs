@@ -208,7 +208,7 @@ fn cells_along(from: Vec2, dir: Vec2) -> impl Iterator<Item = (i64, i64, f32)> {
 /// The straight line from `from` to `goal` (cell units) against the known walls of `partial`:
 /// `[fraction of its length before its first known wall cell (1 when none), the runs of known
 /// wall cells it crosses (at most 5) / 10]`; `[1, 0]` for a point or a
-/// non-finite end. The segment is walked cell by cell ([`cells_along`]), so no wall, one cell
+/// non-finite end. The segment is walked cell by cell (a grid traversal), so no wall, one cell
 /// thick or diagonal, is stepped over.
 /// Tells a room whose door faces the goal from one whose walls stand between.
 pub fn goal_sight(partial: &Grid<Cell>, from: Vec2, goal: Vec2) -> [f32; 2] {
