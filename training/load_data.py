@@ -62,28 +62,27 @@ def with_goal_features(g):
     return g
 
 
-def with_sight_features(g):
-    """`g` with the goal features and then the data's goal_sight (2 per node) appended to x."""
-    if g.goal_sight.shape != (g.num_nodes, 2):
+def with_data_columns(g, field, width):
+    """`g` with the data's per-node `field` (`width` per node) appended to x; an error naming the
+    sample when the data have none (written before the field)."""
+    columns = getattr(g, field)
+    if columns.shape != (g.num_nodes, width):
         raise ValueError(
-            f"seed {g.seed} step {g.step}: no goal_sight per node in the data "
+            f"seed {g.seed} step {g.step}: no {field} per node in the data "
             "(written before it: run gen-data again)"
         )
-    g = with_goal_features(g)
-    g.x = torch.cat([g.x, g.goal_sight], dim=1)
+    g.x = torch.cat([g.x, columns], dim=1)
     return g
+
+
+def with_sight_features(g):
+    """`g` with the goal features and then the data's goal_sight (2 per node) appended to x."""
+    return with_data_columns(with_goal_features(g), "goal_sight", 2)
 
 
 def with_openness_features(g):
     """`g` with the sight features and then the data's openness (3 per node) appended to x."""
-    if g.openness.shape != (g.num_nodes, 3):
-        raise ValueError(
-            f"seed {g.seed} step {g.step}: no openness per node in the data "
-            "(written before it: run gen-data again)"
-        )
-    g = with_sight_features(g)
-    g.x = torch.cat([g.x, g.openness], dim=1)
-    return g
+    return with_data_columns(with_sight_features(g), "openness", 3)
 
 
 def with_node_features(graphs, form):
