@@ -78,7 +78,7 @@ pub struct Node {
     /// Distance to the goal through known-free and unknown space, cells.
     pub goal_distance: f32,
     /// The straight line to the goal against the known walls ([`goal_sight`]); `None` in a
-    /// graph built without it ([`KeptGraph::without_goal_sight`]).
+    /// graph built without it ([`KeptGraph::for_form`]).
     #[serde(default)]
     pub goal_sight: Option<[f32; 2]>,
     /// What lies around the node ([`openness`]); `None` in a graph built without it
@@ -200,12 +200,6 @@ impl KeptGraph {
             scratch: PixelScratch::default(),
             walks: NodeFeatures::Openness,
         }
-    }
-
-    /// As [`new`](Self::new), for a model that reads neither the goal sight nor the openness:
-    /// the graphs leave them out (`None` on every node), which saves their walks per node.
-    pub fn without_goal_sight() -> Self {
-        Self::for_form(NodeFeatures::Paper)
     }
 
     /// As [`new`](Self::new), for a model of input form `form`: the graphs get only the walks
@@ -548,7 +542,7 @@ mod tests {
         }
         // Built without the sight, the graph is the same but for it, and the form that reads it
         // is refused rather than fed a stand-in.
-        let mut kept = KeptGraph::without_goal_sight();
+        let mut kept = KeptGraph::for_form(NodeFeatures::Goal);
         let frontier = frontier_cells(&partial);
         let without = build_reusing(&partial, &subgoals, goal_position, &frontier, &mut kept);
         assert!(without.nodes.iter().all(|n| n.goal_sight.is_none()));
