@@ -15,7 +15,7 @@ try:
     import torch
     from load_data import NODE_FEATURES, with_node_features
     from torch_geometric.data import Data
-    from train import ps_loss, rank_loss
+    from train import drop_edges, ps_loss, rank_loss
 
     from models import (
         ExportGnnEnsemble,
@@ -180,6 +180,34 @@ class PsLoss(unittest.TestCase):
         self.assertAlmostEqual(slope(0.25, balanced=False), 0.0, places=6)
         self.assertAlmostEqual(slope(0.5, balanced=True), 0.0, places=6)
         self.assertGreater(abs(slope(0.5, balanced=False)), 0.1)
+
+
+class DropEdges(unittest.TestCase):
+    # A path 0-1-2-3 both ways, and node 3 the goal joined to 0 and 1.
+    EDGES = torch.tensor([[0, 1, 1, 2, 2, 3, 3, 0, 3, 1], [1, 0, 2, 1, 3, 2, 0, 3, 1, 3]])
+    GOAL = torch.tensor([False, False, False, True])
+
+    def test_an_edge_goes_both_ways_together_and_the_goals_stay(self):
+        attr = torch.arange(10.0)[:, None]
+        dropped = 0
+        for seed in range(20):
+            g = torch.Generator().manual_seed(seed)
+            edges, kept_attr = drop_edges(self.EDGES, attr, self.GOAL, 0.5, g)
+            pairs = {tuple(e) for e in edges.t().tolist()}
+            self.assertTrue({(2, 3), (3, 2), (3, 0), (0, 3), (3, 1), (1, 3)} <= pairs)
+            self.assertEqual((0, 1) in pairs, (1, 0) in pairs)
+            self.assertEqual((1, 2) in pairs, (2, 1) in pairs)
+            kept = [i for i, e in enumerate(self.EDGES.t().tolist()) if tuple(e) in pairs]
+            self.assertEqual(kept_attr[:, 0].tolist(), [float(i) for i in kept])
+            dropped += 10 - len(kept)
+        self.assertGreater(dropped, 0)
+
+    def test_probability_zero_and_one(self):
+        attr = torch.ones(10, 1)
+        same, _ = drop_edges(self.EDGES, attr, self.GOAL, 0.0)
+        self.assertTrue(torch.equal(same, self.EDGES))
+        goal_only, _ = drop_edges(self.EDGES, attr, self.GOAL, 1.0)
+        self.assertEqual(goal_only.shape[1], 6)
 
 
 class NodeFeatureForms(unittest.TestCase):

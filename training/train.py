@@ -24,6 +24,8 @@ from models import (
     edge_list,
 )
 
+GOAL_FLAG = 5  # the column of the paper's node features that marks the goal node
+
 
 def rank_loss(logit, pos, graph, re=None):
     """Mean logistic loss over every (leads to the goal, does not) pair of subgoals of one graph:
@@ -45,6 +47,21 @@ def rank_loss(logit, pos, graph, re=None):
     return (loss * weight).sum() / weight.sum()
 
 
+def drop_edges(edge_index, edge_attr, goal_node, p, generator=None):
+    """DropEdge: each undirected edge (both directions together) not touching a goal node is
+    dropped with probability `p`; the goal node's edges, which carry every node's distance to the
+    goal, are kept. `goal_node` is a bool per node."""
+    if p <= 0:
+        return edge_index, edge_attr
+    a, b = edge_index
+    n = int(goal_node.numel())
+    key = torch.minimum(a, b) * n + torch.maximum(a, b)
+    unique, inverse = torch.unique(key, return_inverse=True)
+    kept = torch.rand(unique.numel(), generator=generator) >= p
+    keep = kept[inverse] | goal_node[a] | goal_node[b]
+    return edge_index[:, keep], edge_attr[keep]
+
+
 def ps_loss(logit, ps, weight, balanced=True):
     """The cross-entropy of ps: weighted by `weight` (gen-data's per-step class balance, the
     paper's weighted cross-entropy) or, with `balanced=False`, plain, whose minimiser is the
@@ -54,10 +71,14 @@ def ps_loss(logit, ps, weight, balanced=True):
     )
 
 
-def losses(model, kind, batch, rank_weight=0.0, rank_cost=False, balanced=True):
-    out = (
-        model(batch.x, batch.edge_index, batch.edge_attr) if kind == "gnn" else model(batch.local_x)
-    )
+def losses(model, kind, batch, rank_weight=0.0, rank_cost=False, balanced=True, drop_edge=0.0):
+    if kind == "gnn":
+        edge_index, edge_attr = drop_edges(
+            batch.edge_index, batch.edge_attr, batch.x[:, GOAL_FLAG] > 0.5, drop_edge
+        )
+        out = model(batch.x, edge_index, edge_attr)
+    else:
+        out = model(batch.local_x)
     m = batch.is_subgoal
     logit, rs, re = out[m, 0], out[m, 1], out[m, 2]
     ps, w = batch.ps[m], batch.weight[m]
@@ -166,6 +187,13 @@ def main():
         help="ps's cross-entropy weighted by each step's class balance (the paper's, as the "
         "committed models) or unweighted (calibrated ps)",
     )
+    p.add_argument(
+        "--drop-edge",
+        type=float,
+        default=0.0,
+        help="DropEdge while training: each skeleton edge (not the goal node's) dropped with this "
+        "probability per batch (0: off, as the committed models)",
+    )
     p.add_argument("--layers", type=int, default=4, help="the GNN's GATv2 layers (the paper: 4)")
     p.add_argument(
         "--residual",
@@ -217,7 +245,13 @@ def main():
     while step < a.steps:
         for batch in loader:
             loss, _ = losses(
-                model, a.model, batch, a.rank_weight, a.rank_cost, a.ps_weights == "balanced"
+                model,
+                a.model,
+                batch,
+                a.rank_weight,
+                a.rank_cost,
+                a.ps_weights == "balanced",
+                a.drop_edge,
             )
             opt.zero_grad()
             loss.backward()
