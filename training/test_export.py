@@ -15,7 +15,7 @@ try:
     import torch
     from load_data import NODE_FEATURES, with_node_features
     from torch_geometric.data import Data
-    from train import drop_edges, ps_loss, rank_loss
+    from train import drop_edges, losses, ps_loss, rank_loss
 
     from models import (
         ExportGnnEnsemble,
@@ -208,6 +208,25 @@ class DropEdges(unittest.TestCase):
         self.assertTrue(torch.equal(same, self.EDGES))
         goal_only, _ = drop_edges(self.EDGES, attr, self.GOAL, 1.0)
         self.assertEqual(goal_only.shape[1], 6)
+
+
+class CostWeight(unittest.TestCase):
+    def test_scales_the_cost_terms_only(self):
+        out = torch.tensor([[0.0, 0.5, 0.2], [2.0, 0.1, 0.9], [1.0, 0.3, 0.3]])
+        batch = Data(
+            local_x=torch.zeros(3, 7),
+            is_subgoal=torch.tensor([True, True, False]),
+            ps=torch.tensor([1.0, 0.0, 0.0]),
+            weight=torch.tensor([1.0, 1.0, 1.0]),
+            rs=torch.tensor([70.0, 0.0, 0.0]),
+            re=torch.tensor([0.0, 40.0, 0.0]),
+        )
+        model = lambda x: out  # noqa: E731
+        ps_part = ps_loss(out[:2, 0], batch.ps[:2], batch.weight[:2]).item()
+        # |0.5 - 0.7| for the subgoal that leads to the goal, |0.9 - 0.4| for the dead end.
+        for w in (0.0, 0.5, 1.0, 2.0):
+            loss, _ = losses(model, "local", batch, cost_weight=w)
+            self.assertAlmostEqual(loss.item(), ps_part + w * (0.2 + 0.5), places=5)
 
 
 class NodeFeatureForms(unittest.TestCase):

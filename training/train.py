@@ -71,7 +71,16 @@ def ps_loss(logit, ps, weight, balanced=True):
     )
 
 
-def losses(model, kind, batch, rank_weight=0.0, rank_cost=False, balanced=True, drop_edge=0.0):
+def losses(
+    model,
+    kind,
+    batch,
+    rank_weight=0.0,
+    rank_cost=False,
+    balanced=True,
+    drop_edge=0.0,
+    cost_weight=1.0,
+):
     if kind == "gnn":
         edge_index, edge_attr = drop_edges(
             batch.edge_index, batch.edge_attr, batch.x[:, GOAL_FLAG] > 0.5, drop_edge
@@ -93,7 +102,7 @@ def losses(model, kind, batch, rank_weight=0.0, rank_cost=False, balanced=True, 
     hits = torch.stack(
         [((logit > 0) & pos).sum(), pos.sum(), ((logit <= 0) & neg).sum(), neg.sum()]
     )
-    return l_ps + l_rs + l_re, hits
+    return l_ps + cost_weight * (l_rs + l_re), hits
 
 
 def evaluate(model, kind, loader, balanced=True):
@@ -194,6 +203,13 @@ def main():
         help="DropEdge while training: each skeleton edge (not the goal node's) dropped with this "
         "probability per batch (0: off, as the committed models)",
     )
+    p.add_argument(
+        "--cost-weight",
+        type=float,
+        default=1.0,
+        help="weight of the rs and re L1 losses beside ps's (1: the paper's plain sum, as the "
+        "committed models; the validation loss keeps the plain sum)",
+    )
     p.add_argument("--layers", type=int, default=4, help="the GNN's GATv2 layers (the paper: 4)")
     p.add_argument(
         "--residual",
@@ -252,6 +268,7 @@ def main():
                 a.rank_cost,
                 a.ps_weights == "balanced",
                 a.drop_edge,
+                a.cost_weight,
             )
             opt.zero_grad()
             loss.backward()
