@@ -102,7 +102,8 @@ def losses(
     hits = torch.stack(
         [((logit > 0) & pos).sum(), pos.sum(), ((logit <= 0) & neg).sum(), neg.sum()]
     )
-    return l_ps + cost_weight * (l_rs + l_re), hits
+    # Summed in the committed order, so that cost_weight 1 trains bit for bit as before.
+    return l_ps + cost_weight * l_rs + cost_weight * l_re, hits
 
 
 def evaluate(model, kind, loader, balanced=True):
