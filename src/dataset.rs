@@ -58,6 +58,10 @@ pub struct Sample {
     /// written before it.
     #[serde(default)]
     pub openness: Vec<[f32; 3]>,
+    /// `[num_nodes][2]`: where the unknown around each node lies against the goal
+    /// ([`graph::facing`]); absent from data written before it.
+    #[serde(default)]
+    pub facing: Vec<[f32; 2]>,
 }
 
 /// The planner that drives the data trial of `seed`: Known for even seeds, Optimistic for odd.
@@ -177,6 +181,7 @@ pub fn samples_driven_by(
                     // Always built with it (`KeptGraph::new`); training refuses a short list.
                     goal_sight: graph.goal_sights().unwrap_or_default(),
                     openness: graph.opennesses().unwrap_or_default(),
+                    facing: graph.facings().unwrap_or_default(),
                 });
             }
         }

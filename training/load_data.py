@@ -37,6 +37,7 @@ def load(path):
                     # Absent from data written before it (read as an empty tensor).
                     goal_sight=torch.tensor(s.get("goal_sight", []), dtype=torch.float32),
                     openness=torch.tensor(s.get("openness", []), dtype=torch.float32),
+                    facing=torch.tensor(s.get("facing", []), dtype=torch.float32),
                     seed=s["seed"],
                     step=s["step"],
                 )
@@ -45,9 +46,10 @@ def load(path):
 
 
 # The node features of the GNN input forms (src/graph/features.rs): the paper's 6, those and 3
-# about the goal ("goal"), those 9 and the 2 of the straight line to the goal ("sight"), or those
-# 11 and the 3 of what lies around the node ("openness").
-NODE_FEATURES = {"paper": 6, "goal": 9, "sight": 11, "openness": 14}
+# about the goal ("goal"), those 9 and the 2 of the straight line to the goal ("sight"), those
+# 11 and the 3 of what lies around the node ("openness"), or those 14 and the 2 of where the
+# unknown around it lies against the goal ("facing").
+NODE_FEATURES = {"paper": 6, "goal": 9, "sight": 11, "openness": 14, "facing": 16}
 
 
 def with_goal_features(g):
@@ -85,6 +87,11 @@ def with_openness_features(g):
     return with_data_columns(with_sight_features(g), "openness", 3)
 
 
+def with_facing_features(g):
+    """`g` with the openness features and then the data's facing (2 per node) appended to x."""
+    return with_data_columns(with_openness_features(g), "facing", 2)
+
+
 def with_node_features(graphs, form):
     """`graphs` with the node features of `form` (a key of NODE_FEATURES)."""
     extend = {
@@ -92,6 +99,7 @@ def with_node_features(graphs, form):
         "goal": with_goal_features,
         "sight": with_sight_features,
         "openness": with_openness_features,
+        "facing": with_facing_features,
     }[form]
     return [extend(g) for g in graphs]
 

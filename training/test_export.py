@@ -230,7 +230,7 @@ class CostWeight(unittest.TestCase):
 
 
 class NodeFeatureForms(unittest.TestCase):
-    def graph(self, openness=True):
+    def graph(self, openness=True, facing=True):
         g = torch.Generator().manual_seed(3)
         n = 4
         local_x = torch.rand(n, 7, generator=g)
@@ -241,6 +241,7 @@ class NodeFeatureForms(unittest.TestCase):
             is_subgoal=torch.tensor([False, True, True, False]),
             goal_sight=torch.rand(n, 2, generator=g),
             openness=torch.rand(n, 3, generator=g) if openness else torch.empty(0),
+            facing=torch.rand(n, 2, generator=g) if facing else torch.empty(0),
             seed=0,
             step=0,
         )
@@ -261,12 +262,21 @@ class NodeFeatureForms(unittest.TestCase):
         self.assertTrue(torch.allclose(x[:, 8], straight / 100))
         self.assertTrue(torch.equal(x[:, 9:11], base.goal_sight))
         self.assertTrue(torch.equal(x[:, 11:], base.openness))
+        x = with_node_features([base.clone()], "facing")[0].x
+        self.assertTrue(torch.equal(x[:, 11:14], base.openness))
+        self.assertTrue(torch.equal(x[:, 14:], base.facing))
 
     def test_data_without_openness_is_refused_by_its_form_only(self):
         old = self.graph(openness=False)
         self.assertEqual(with_node_features([old.clone()], "sight")[0].x.shape, (4, 11))
         with self.assertRaisesRegex(ValueError, "no openness per node"):
             with_node_features([old], "openness")
+
+    def test_data_without_facing_is_refused_by_its_form_only(self):
+        old = self.graph(facing=False)
+        self.assertEqual(with_node_features([old.clone()], "openness")[0].x.shape, (4, 14))
+        with self.assertRaisesRegex(ValueError, "no facing per node"):
+            with_node_features([old], "facing")
 
 
 if __name__ == "__main__":

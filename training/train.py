@@ -169,8 +169,8 @@ def main():
         choices=sorted(NODE_FEATURES),
         default="paper",
         help="the GNN's inputs: the paper's 6 node features, those and 3 about the goal (goal), "
-        "those 9 and the 2 of the goal sight (sight), or those 11 and the 3 of the openness "
-        "(openness)",
+        "those 9 and the 2 of the goal sight (sight), those 11 and the 3 of the openness "
+        "(openness), or those 14 and the 2 of the facing (facing)",
     )
     p.add_argument(
         "--rank-weight",

@@ -125,11 +125,12 @@ impl LearnedEstimator {
             (ModelKind::Gnn, Some(9)) => graph::NodeFeatures::Goal,
             (ModelKind::Gnn, Some(11)) => graph::NodeFeatures::Sight,
             (ModelKind::Gnn, Some(14)) => graph::NodeFeatures::Openness,
+            (ModelKind::Gnn, Some(16)) => graph::NodeFeatures::Facing,
             (_, Some(width)) => {
                 let needs = match kind {
                     ModelKind::Gnn => {
-                        "a GNN takes 6 (the paper's), 9 (with the goal features), 11 (and the goal sight) \
-                         or 14 (and the openness)"
+                        "a GNN takes 6 (the paper's), 9 (with the goal features), 11 (and the goal sight), \
+                         14 (and the openness) or 16 (and the facing)"
                     }
                     ModelKind::Local => "a Local model takes 7",
                 };

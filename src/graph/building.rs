@@ -1,7 +1,7 @@
 //! Steps 1–5 of the module documentation of [`super`]: the thinned skeleton of observed space,
 //! its structural nodes and edges, the subgoal nodes and the goal node.
 
-use super::features::{goal_sight, openness, NodeFeatures};
+use super::features::{facing, goal_sight, openness, NodeFeatures};
 use super::skeleton::BitImage;
 use super::{Edge, Graph, Node, NodeKind, MARGIN};
 use crate::env::{Cell, SemanticClass};
@@ -65,6 +65,9 @@ pub(super) fn build_from_parts(
                 .map_or(0, |s| s.cells.len());
             openness(partial, node.position, frontier_cells)
         });
+        node.facing = walks
+            .reads_facing()
+            .then(|| facing(partial, node.position, goal));
     }
     let goal_index = graph.nodes.len();
     let goal_class = goal_cell.and_then(|c| match partial[c] {
@@ -90,6 +93,7 @@ pub(super) fn build_from_parts(
         goal_distance: 0.0,
         goal_sight: walks.reads_sight().then_some([1.0, 0.0]),
         openness: walks.reads_openness().then(|| openness(partial, goal, 0)),
+        facing: walks.reads_facing().then(|| facing(partial, goal, goal)),
     });
     graph
 }
@@ -292,6 +296,7 @@ impl Builder<'_> {
             goal_distance: 0.0,
             goal_sight: None,
             openness: None,
+            facing: None,
         });
         self.nodes.len() - 1
     }

@@ -17,6 +17,8 @@ pub enum NodeFeatures {
     Sight,
     /// Those 11 and the 3 of [`openness`].
     Openness,
+    /// Those 14 and the 2 of [`facing`].
+    Facing,
 }
 
 impl NodeFeatures {
@@ -27,17 +29,23 @@ impl NodeFeatures {
             Self::Goal => 9,
             Self::Sight => 11,
             Self::Openness => 14,
+            Self::Facing => 16,
         }
     }
 
     /// Whether the form reads each node's [`goal_sight`].
     pub fn reads_sight(self) -> bool {
-        matches!(self, Self::Sight | Self::Openness)
+        matches!(self, Self::Sight | Self::Openness | Self::Facing)
     }
 
     /// Whether the form reads each node's [`openness`].
     pub fn reads_openness(self) -> bool {
-        self == Self::Openness
+        matches!(self, Self::Openness | Self::Facing)
+    }
+
+    /// Whether the form reads each node's [`facing`].
+    pub fn reads_facing(self) -> bool {
+        self == Self::Facing
     }
 }
 
@@ -64,15 +72,16 @@ impl Graph {
     }
 
     /// The GNN's node features in `form`, row-major `[N][form.count()]`: the paper's 6, those
-    /// and [`Self::goal_features`], those 9 and each node's [`goal_sight`], or those 11 and its
-    /// [`openness`] (an error for a graph built without them).
+    /// and [`Self::goal_features`], those 9 and each node's [`goal_sight`], those 11 and its
+    /// [`openness`], or those 14 and its [`facing`] (an error for a graph built without them).
     pub fn gnn_features(&self, form: NodeFeatures) -> Result<Vec<f32>, String> {
         let paper = self.node_features();
         let goal = match form {
             NodeFeatures::Paper => return Ok(paper.into_iter().flatten().collect()),
-            NodeFeatures::Goal | NodeFeatures::Sight | NodeFeatures::Openness => {
-                self.goal_features()
-            }
+            NodeFeatures::Goal
+            | NodeFeatures::Sight
+            | NodeFeatures::Openness
+            | NodeFeatures::Facing => self.goal_features(),
         };
         let missing = |what: &str| {
             format!("the model reads each node's {what}, and this graph was built without it")
@@ -87,6 +96,9 @@ impl Graph {
             if form.reads_openness() {
                 out.extend_from_slice(&node.openness.ok_or_else(|| missing("openness"))?);
             }
+            if form.reads_facing() {
+                out.extend_from_slice(&node.facing.ok_or_else(|| missing("facing"))?);
+            }
         }
         Ok(out)
     }
@@ -99,6 +111,11 @@ impl Graph {
     /// Every node's [`openness`], or `None` for a graph built without it.
     pub fn opennesses(&self) -> Option<Vec<[f32; 3]>> {
         self.nodes.iter().map(|n| n.openness).collect()
+    }
+
+    /// Every node's [`facing`], or `None` for a graph built without it.
+    pub fn facings(&self) -> Option<Vec<[f32; 2]>> {
+        self.nodes.iter().map(|n| n.facing).collect()
     }
 
     /// Per node, what it has to do with the goal: its distance to the goal (as LSP-Local's
@@ -253,25 +270,10 @@ pub fn openness(partial: &Grid<Cell>, at: Vec2, frontier_cells: usize) -> [f32; 
         return [size, 0.0, 0.0];
     }
     let (mut reach, mut walked, mut unknown) = (0.0f32, 0u32, 0u32);
-    for k in 0..OPENNESS_RAYS {
-        let angle = std::f32::consts::TAU * k as f32 / OPENNESS_RAYS as f32;
-        let mut stop = OPENNESS_REACH;
-        for (x, y, t) in cells_along(at, Vec2::new(angle.cos(), angle.sin())) {
-            if t >= OPENNESS_REACH {
-                break;
-            }
-            match partial.get(x, y) {
-                None | Some(Cell::Wall) => {
-                    stop = t;
-                    break;
-                }
-                Some(cell) => {
-                    walked += 1;
-                    unknown += u32::from(*cell == Cell::Unknown);
-                }
-            }
-        }
-        reach += stop;
+    for (_, ray) in rays_around(partial, at) {
+        reach += ray.reach;
+        walked += ray.walked;
+        unknown += ray.unknown;
     }
     let share = if walked == 0 {
         0.0
@@ -279,6 +281,66 @@ pub fn openness(partial: &Grid<Cell>, at: Vec2, frontier_cells: usize) -> [f32; 
         unknown as f32 / walked as f32
     };
     [size, reach / (OPENNESS_RAYS as f32 * OPENNESS_REACH), share]
+}
+
+/// Where the unknown space around `at` lies against the direction to `goal` (cell units): with U
+/// the sum over [`openness`]'s 16 rays of each ray's direction times the unknown cells it walks
+/// before a known wall or the grid's edge, and T those cells of all rays, `[U · (unit vector to
+/// the goal) / T, |U| / T]`; `[0, 0]` when no ray walks an unknown cell, `at` is the goal or a
+/// point is not finite. Tells a hallway's end or a doorway opening towards the goal from one
+/// opening away from it.
+pub fn facing(partial: &Grid<Cell>, at: Vec2, goal: Vec2) -> [f32; 2] {
+    let to_goal = goal - at;
+    if !to_goal.is_finite() || to_goal.length() <= 1e-6 {
+        return [0.0, 0.0];
+    }
+    let (mut sum, mut total) = (Vec2::ZERO, 0u32);
+    for (dir, ray) in rays_around(partial, at) {
+        sum += dir * ray.unknown as f32;
+        total += ray.unknown;
+    }
+    if total == 0 {
+        return [0.0, 0.0];
+    }
+    let total = total as f32;
+    [sum.dot(to_goal.normalize()) / total, sum.length() / total]
+}
+
+/// One ray of [`rays_around`]: how far it reaches (cells) and the cells it walks, of them unknown.
+struct Ray {
+    reach: f32,
+    walked: u32,
+    unknown: u32,
+}
+
+/// [`OPENNESS_RAYS`] rays from `at`, evenly spaced from the +x axis, each with its unit direction,
+/// walked cell by cell to [`OPENNESS_REACH`] or a known wall or the grid's edge.
+fn rays_around(partial: &Grid<Cell>, at: Vec2) -> impl Iterator<Item = (Vec2, Ray)> + '_ {
+    (0..OPENNESS_RAYS).map(move |k| {
+        let angle = std::f32::consts::TAU * k as f32 / OPENNESS_RAYS as f32;
+        let dir = Vec2::new(angle.cos(), angle.sin());
+        let mut ray = Ray {
+            reach: OPENNESS_REACH,
+            walked: 0,
+            unknown: 0,
+        };
+        for (x, y, t) in cells_along(at, dir) {
+            if t >= OPENNESS_REACH {
+                break;
+            }
+            match partial.get(x, y) {
+                None | Some(Cell::Wall) => {
+                    ray.reach = t;
+                    break;
+                }
+                Some(cell) => {
+                    ray.walked += 1;
+                    ray.unknown += u32::from(*cell == Cell::Unknown);
+                }
+            }
+        }
+        (dir, ray)
+    })
 }
 
 #[cfg(test)]
@@ -375,6 +437,74 @@ mod tests {
         let corner = openness(&seen, Vec2::new(0.5, 0.5), 0)[1];
         assert!(corner < 0.5, "{corner}");
         assert_eq!(openness(&open, Vec2::NAN, 4)[1..], [0.0, 0.0]);
+    }
+
+    #[test]
+    fn facing_points_from_a_node_to_the_unknown_against_the_goal() {
+        let close =
+            |a: [f32; 2], b: [f32; 2]| (a[0] - b[0]).abs() < 1e-5 && (a[1] - b[1]).abs() < 1e-5;
+        let centre = Vec2::new(40.5, 40.5);
+        let east = Vec2::new(70.5, 40.5);
+        // Seen free all round: no unknown, nothing faced.
+        let mut seen = grid_with_walls(80, 80, &[]);
+        seen.cells_mut().fill(Cell::Free(SemanticClass::Hallway));
+        assert_eq!(facing(&seen, centre, east), [0.0, 0.0]);
+        // Unknown all round: every ray walks as many unknown cells as the opposite one.
+        let open = grid_with_walls(80, 80, &[]);
+        let [toward, strength] = facing(&open, centre, east);
+        assert!(
+            toward.abs() < 1e-5 && strength < 1e-5,
+            "{toward} {strength}"
+        );
+        // A closed 5 x 5 box (cells 38..=42 free) whose one doorway, cell (43, 40), is unknown
+        // and seen free beyond: only the ray along +x walks an unknown cell, one, so U = (1, 0)
+        // and T = 1.
+        let mut door = seen.clone();
+        for i in 37..=43 {
+            for (x, y) in [(i, 37), (i, 43), (37, i), (43, i)] {
+                door[y * 80 + x] = Cell::Wall;
+            }
+        }
+        door[40 * 80 + 43] = Cell::Unknown;
+        assert!(close(facing(&door, centre, east), [1.0, 1.0]));
+        assert!(close(
+            facing(&door, centre, Vec2::new(10.5, 40.5)),
+            [-1.0, 1.0]
+        ));
+        assert!(close(
+            facing(&door, centre, Vec2::new(40.5, 75.5)),
+            [0.0, 1.0]
+        ));
+        let half = std::f32::consts::FRAC_1_SQRT_2;
+        assert!(close(
+            facing(&door, centre, Vec2::new(60.5, 60.5)),
+            [half, 1.0]
+        ));
+        // The unknown beyond a wall is not walked: the doorway walled, nothing is faced.
+        door[40 * 80 + 43] = Cell::Wall;
+        assert_eq!(facing(&door, centre, east), [0.0, 0.0]);
+        // Unknown on the +x side only (x >= 41): U along +x, so towards the goal in the east it
+        // is all of |U| / T, in the west minus it, to the north none of it.
+        let mut half_plane = seen.clone();
+        for y in 0..80 {
+            for x in 41..80 {
+                half_plane[y * 80 + x] = Cell::Unknown;
+            }
+        }
+        let [toward, strength] = facing(&half_plane, centre, east);
+        assert!(
+            strength > 0.5 && (toward - strength).abs() < 1e-5,
+            "{toward} {strength}"
+        );
+        let [west, _] = facing(&half_plane, centre, Vec2::new(10.5, 40.5));
+        assert!((west + strength).abs() < 1e-5, "{west}");
+        // (Mirrored rays may differ by a cell where they pass exact corners: hence 0.01.)
+        let [north, _] = facing(&half_plane, centre, Vec2::new(40.5, 79.5));
+        assert!(north.abs() < 0.01, "{north}");
+        // At the goal, or at a point not finite: nothing faced.
+        assert_eq!(facing(&half_plane, east, east), [0.0, 0.0]);
+        assert_eq!(facing(&half_plane, Vec2::NAN, east), [0.0, 0.0]);
+        assert_eq!(facing(&half_plane, centre, Vec2::INFINITY), [0.0, 0.0]);
     }
 
     #[test]

@@ -24,8 +24,9 @@
 //! degree counts graph neighbours other than the goal node. Edge feature: length / [`EDGE_SCALE`]. LSP-Local's inputs add the distance to the
 //! goal / [`EDGE_SCALE`]. A GNN may take 3 goal features more ([`NodeFeatures::Goal`],
 //! [`Graph::goal_features`]), 2 more on the straight line to the goal ([`NodeFeatures::Sight`],
-//! [`goal_sight`]) and 3 more on what lies around the node ([`NodeFeatures::Openness`],
-//! [`openness`]).
+//! [`goal_sight`]), 3 more on what lies around the node ([`NodeFeatures::Openness`],
+//! [`openness`]) and 2 more on where the unknown around it lies against the goal
+//! ([`NodeFeatures::Facing`], [`facing`]).
 
 mod building;
 mod features;
@@ -33,7 +34,7 @@ mod pruning;
 pub mod skeleton;
 
 use building::PixelScratch;
-pub use features::{class_one_hot, goal_sight, openness, NodeFeatures};
+pub use features::{class_one_hot, facing, goal_sight, openness, NodeFeatures};
 
 use crate::env::{Cell, SemanticClass};
 use crate::frontier::{frontier_cells, Grouping, Subgoal};
@@ -85,6 +86,10 @@ pub struct Node {
     /// ([`KeptGraph::for_form`]).
     #[serde(default)]
     pub openness: Option<[f32; 3]>,
+    /// Where the unknown around the node lies against the goal ([`facing`]); `None` in a graph
+    /// built without it ([`KeptGraph::for_form`]).
+    #[serde(default)]
+    pub facing: Option<[f32; 2]>,
 }
 
 /// An undirected edge.
@@ -160,7 +165,7 @@ pub fn build_with_frontier(
         goal,
         frontier,
         &mut PixelScratch::default(),
-        NodeFeatures::Openness,
+        NodeFeatures::Facing,
         |goal_cell, targets| {
             let mut mapper = DistanceMapper::new();
             let field = mapper.distance_field_until(
@@ -198,7 +203,7 @@ impl KeptGraph {
         Self {
             goal_field: IncrementalField::default(),
             scratch: PixelScratch::default(),
-            walks: NodeFeatures::Openness,
+            walks: NodeFeatures::Facing,
         }
     }
 
@@ -550,20 +555,27 @@ mod tests {
         stripped.nodes.iter_mut().for_each(|n| {
             n.goal_sight = None;
             n.openness = None;
+            n.facing = None;
         });
         assert_eq!(without, stripped);
         assert_eq!(without.gnn_features(NodeFeatures::Goal).unwrap(), with_goal);
-        for form in [NodeFeatures::Sight, NodeFeatures::Openness] {
+        for form in [
+            NodeFeatures::Sight,
+            NodeFeatures::Openness,
+            NodeFeatures::Facing,
+        ] {
             let refused = without.gnn_features(form).unwrap_err();
             assert!(refused.contains("goal sight"), "{refused}");
         }
         assert_eq!(without.goal_sights(), None);
         assert_eq!(without.opennesses(), None);
+        assert_eq!(without.facings(), None);
         // For a model that reads the sight only, the graph has the sight and no openness.
         let mut kept = KeptGraph::for_form(NodeFeatures::Sight);
         let sight_only = build_reusing(&partial, &subgoals, goal_position, &frontier, &mut kept);
         assert_eq!(sight_only.goal_sights(), graph.goal_sights());
         assert_eq!(sight_only.opennesses(), None);
+        assert_eq!(sight_only.facings(), None);
         assert_eq!(
             sight_only.gnn_features(NodeFeatures::Sight).unwrap(),
             with_sight
@@ -586,6 +598,25 @@ mod tests {
                 .map_or(0, |s| s.cells.len());
             assert_eq!(node.kind == NodeKind::Subgoal, cells > 0);
             assert_eq!(row[11..], openness(&partial, node.position, cells));
+        }
+        // For an openness model, no facing; the facing form: those 14, then each node's facing.
+        let mut kept = KeptGraph::for_form(NodeFeatures::Openness);
+        let openness_only = build_reusing(&partial, &subgoals, goal_position, &frontier, &mut kept);
+        assert_eq!(openness_only.opennesses(), graph.opennesses());
+        assert_eq!(openness_only.facings(), None);
+        let refused = openness_only
+            .gnn_features(NodeFeatures::Facing)
+            .unwrap_err();
+        assert!(refused.contains("facing"), "{refused}");
+        let with_facing = graph.gnn_features(NodeFeatures::Facing).unwrap();
+        assert_eq!(with_facing.len(), 16 * graph.nodes.len());
+        for ((row, openness_row), node) in with_facing
+            .chunks(16)
+            .zip(with_openness.chunks(14))
+            .zip(&graph.nodes)
+        {
+            assert_eq!(row[..14], *openness_row);
+            assert_eq!(row[14..], facing(&partial, node.position, goal_position));
         }
         assert_eq!(
             graph.goal_sights().map(|s| s.len()),
