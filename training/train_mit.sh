@@ -23,8 +23,9 @@ cat "$data/mit-train.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train.jsonl.g
 cat "$data/mit-train.jsonl.gz" "$data/mit-train-more.jsonl.gz" "$data/amrl-train.jsonl.gz" >"$data/train-gnn.jsonl.gz"
 
 # The GNN: an ensemble of four training runs with the within-graph ranking loss beside the
-# cross-entropy (--rank-weight 1, since 2026-12-24 15 UTC), each run's cheapest of its last 4
-# checkpoints when committed (run 0 step 12,600, run 1 step 11,900, run 2 step 12,600, run 3
+# cross-entropy (--rank-weight 1, since 2026-12-24 15 UTC) and each node's openness and facing as
+# input (--node-features facing, since 2026-12-25 03:33 UTC), each run's cheapest of its last 4
+# checkpoints when committed (run 0 step 11,900, run 1 step 12,600, run 2 step 14,000, run 3
 # step 13,300).
 # The runs are single-threaded and deterministic; two at a time use both cores.
 # If one run fails the script stops; the trap stops the other run with it.
@@ -34,7 +35,7 @@ for pair in "0 1" "2 3"; do
   pids=()
   for seed in $pair; do
     python3 training/train.py --model gnn --train "$data/train-gnn.jsonl.gz" --val "$data/mit-val.jsonl.gz" \
-      --steps 14000 --batch 48 --width 32 --node-features sight --rank-weight 1 --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" \
+      --steps 14000 --batch 48 --width 32 --node-features facing --rank-weight 1 --threads 1 --seed $seed --checkpoints "$data/gnn-s$seed" \
       --out "$data/gnn-s$seed.onnx" >"$data/gnn-s$seed.log" 2>&1 &
     pids+=($!)
   done
@@ -45,7 +46,7 @@ done
 # under today's planner in gnn-s*-choice.onnx), but the committed checkpoints are installed by name
 # (training is deterministic, so they are the committed weights): a later planner change must not
 # swap a member silently (docs/results.md).
-pinned_gnn=(s0/step-012600 s1/step-011900 s2/step-012600 s3/step-013300)
+pinned_gnn=(s0/step-011900 s1/step-012600 s2/step-014000 s3/step-013300)
 for seed in 0 1 2 3; do
   python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
     --floor mit-validation --seeds 20000..20100 --last 4 --cli "$cli" --out "$data/gnn-s$seed-choice.onnx"

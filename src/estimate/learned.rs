@@ -584,10 +584,11 @@ mod tests {
             gnn(EnvKind::ParallelHallway).unwrap().node_features(),
             graph::NodeFeatures::Paper
         );
-        // The university GNN takes the goal features and the goal sight (models/README.md).
+        // The university GNN takes the goal features, the goal sight, the openness and the
+        // facing around each node (models/README.md).
         assert_eq!(
             gnn(EnvKind::University).unwrap().node_features(),
-            graph::NodeFeatures::Sight
+            graph::NodeFeatures::Facing
         );
         // A Local model whose x has 3 features per node (the affine test model).
         let affine = include_bytes!("../../tests/fixtures/affine.onnx");
