@@ -44,8 +44,9 @@ for pair in "0 1" "2 3"; do
 done
 # Each run's planning cost on the MIT validation seeds is reported (select_by_cost.py, its choice
 # under today's planner in gnn-s*-choice.onnx), but the committed checkpoints are installed by name
-# (training is deterministic, so they are the committed weights): a later planner change must not
-# swap a member silently (docs/results.md).
+# (training is deterministic on one machine, so there they are the committed weights; another
+# machine may give other weights, models/README.md): a later planner change must not swap a
+# member silently (docs/results.md).
 pinned_gnn=(s0/step-011900 s1/step-012600 s2/step-014000 s3/step-013300)
 for seed in 0 1 2 3; do
   python3 training/select_by_cost.py --model gnn --checkpoints "$data/gnn-s$seed" --env university \
