@@ -3,7 +3,9 @@
 //! Each step: distances from the robot through known space; if the goal is in known space and
 //! reachable, drive Optimistic's route when it keeps to known space, and when it crosses unknown
 //! space make the known route one more choice, a sure one, beside the subgoals. Otherwise find the
-//! subgoals, ask the estimator for `ps, rs, re`, keep the best `max_subgoals` (the two nearest,
+//! subgoals, ask the estimator for `ps, rs, re`, impose what the partial map proves (no `rs`
+//! below Optimistic's distance on from the frontier, `ps` 0 where that distance is infinite:
+//! [`impose_known_bounds`]), keep the best `max_subgoals` (the two nearest,
 //! then the most promising by `ps`, never `ps = 0` unless nothing else is left), compute
 //! subgoal-to-subgoal distances through known space, find the order of least expected cost (exact
 //! branch and bound) and drive towards its first subgoal.
@@ -31,7 +33,7 @@ use crate::estimate::{
     validate, EstimateError, EstimatorInput, SubgoalEstimator, SubgoalProperties,
 };
 use crate::frontier::{FrontierSet, Subgoal, SubgoalTracker};
-use crate::grid::distance::{to_cells, DistanceMapper, STRAIGHT, UNREACHABLE};
+use crate::grid::distance::{to_cells, DistanceMapper, DIAGONAL, STRAIGHT, UNREACHABLE};
 use crate::grid::inflate::Inflation;
 use crate::grid::Grid;
 use crate::sim::SimConfig;
@@ -321,6 +323,13 @@ impl Planner for LspPlanner {
         } else {
             self.optimistic_route(observation, robot)
         };
+        let mut properties = properties;
+        impose_known_bounds(
+            &mut properties,
+            &subgoals,
+            self.optimistic.goal_distances(),
+            self.width,
+        );
         let optimistic = optimistic_path.and_then(|path| {
             let k = exit_subgoal(&observation.partial.grid, &subgoals, &path)?;
             Some((k, path))
@@ -900,6 +909,59 @@ fn exit_subgoal(partial: &Grid<Cell>, subgoals: &[Subgoal], path: &[usize]) -> O
     subgoals.iter().position(|s| s.cells.contains(exit))
 }
 
+/// What the partial map proves about each subgoal, imposed on its estimate. `goal_field` is
+/// Optimistic's distance to the goal through every cell the inflated known walls leave open
+/// (`width` cells a row). A way to the goal beyond a frontier leaves one of its cells for a
+/// neighbour and then runs through such cells only, so its true `rs` is never below the least
+/// step to a neighbour plus the field there; when no frontier cell has a neighbour the field
+/// reaches, the subgoal cannot lead to the goal (`ps` 0). Nothing changes before the first field.
+pub fn impose_known_bounds(
+    properties: &mut [SubgoalProperties],
+    subgoals: &[Subgoal],
+    goal_field: &[u32],
+    width: usize,
+) {
+    if goal_field.is_empty() || width == 0 {
+        return;
+    }
+    let height = goal_field.len() / width;
+    let least_way_on = |c: usize| -> Option<u32> {
+        let (x, y) = ((c % width) as isize, (c / width) as isize);
+        let mut least = (goal_field.get(c) == Some(&0)).then_some(0);
+        for (dx, dy) in [
+            (-1, -1),
+            (0, -1),
+            (1, -1),
+            (-1, 0),
+            (1, 0),
+            (-1, 1),
+            (0, 1),
+            (1, 1),
+        ] {
+            let (nx, ny) = (x + dx, y + dy);
+            if nx < 0 || ny < 0 || nx >= width as isize || ny >= height as isize {
+                continue;
+            }
+            let d = goal_field[ny as usize * width + nx as usize];
+            if d != UNREACHABLE {
+                let step = if dx != 0 && dy != 0 {
+                    DIAGONAL
+                } else {
+                    STRAIGHT
+                };
+                least = Some(least.map_or(d + step, |l: u32| l.min(d + step)));
+            }
+        }
+        least
+    };
+    for (p, s) in properties.iter_mut().zip(subgoals) {
+        match s.cells.iter().filter_map(|&c| least_way_on(c)).min() {
+            Some(least) => p.rs = p.rs.max(to_cells(least) as f32),
+            None => p.ps = 0.0,
+        }
+    }
+}
+
 fn hopeful(mut properties: Vec<SubgoalProperties>) -> Vec<SubgoalProperties> {
     if properties.iter().all(|p| p.ps <= 0.0) {
         for p in &mut properties {
@@ -1410,6 +1472,82 @@ mod tests {
         // No way on to the goal from any cell, or fields of another grid: none.
         assert_eq!(crossing(&cells, &robot_field, &[u; 15], 5), None);
         assert_eq!(crossing(&cells, &robot_field, &goal_field[..10], 5), None);
+    }
+
+    #[test]
+    fn known_bounds_raise_rs_and_rule_out_frontiers_the_goal_field_never_reaches() {
+        let u = UNREACHABLE;
+        // One row: cell 3 is the goal, cells 1 and 2 lie 2 and 1 steps from it, cell 0 is
+        // open only to cell 1; in the row below nothing reaches the goal.
+        let field = [u, 2 * STRAIGHT, STRAIGHT, 0, u, u, u, u];
+        let subgoal = |cells: Vec<usize>| Subgoal {
+            id: 0,
+            cell: cells[0],
+            point: glam::Vec2::ZERO,
+            cells,
+            robot_distance: 0,
+        };
+        let subgoals = [
+            subgoal(vec![0]),
+            subgoal(vec![0]),
+            subgoal(vec![3]),
+            subgoal(vec![4]),
+            subgoal(vec![7]),
+        ];
+        let mut p = vec![
+            SubgoalProperties {
+                ps: 0.5,
+                rs: 1.0,
+                re: 4.0,
+            },
+            SubgoalProperties {
+                ps: 0.5,
+                rs: 9.0,
+                re: 4.0,
+            },
+            SubgoalProperties {
+                ps: 0.5,
+                rs: 1.0,
+                re: 4.0,
+            },
+            SubgoalProperties {
+                ps: 0.5,
+                rs: 1.0,
+                re: 4.0,
+            },
+            SubgoalProperties {
+                ps: 0.5,
+                rs: 0.5,
+                re: 4.0,
+            },
+        ];
+        impose_known_bounds(&mut p, &subgoals, &field, 4);
+        // Cell 0: a step to cell 1 and two more to the goal, 3 in all; 9 is above it already.
+        assert_eq!((p[0].ps, p[0].rs, p[0].re), (0.5, 3.0, 4.0));
+        assert_eq!((p[1].ps, p[1].rs), (0.5, 9.0));
+        // The goal's own cell bounds nothing.
+        assert_eq!((p[2].ps, p[2].rs), (0.5, 1.0));
+        // Cell 4 neighbours cell 1 diagonally: one diagonal step and two straight ones.
+        let diagonal = to_cells(DIAGONAL + 2 * STRAIGHT) as f32;
+        assert_eq!((p[3].ps, p[3].rs), (0.5, diagonal));
+        // Cell 7 lies a straight step below the goal.
+        assert_eq!((p[4].ps, p[4].rs), (0.5, 1.0));
+        // Where no neighbour is reached, the subgoal cannot lead to the goal.
+        let mut q = vec![SubgoalProperties {
+            ps: 0.7,
+            rs: 1.0,
+            re: 4.0,
+        }];
+        impose_known_bounds(&mut q, &subgoals[..1], &[u, u, u, 0, u, u, u, u], 4);
+        assert_eq!((q[0].ps, q[0].rs), (0.0, 1.0));
+        // Before the first field nothing is known.
+        let mut r = vec![SubgoalProperties {
+            ps: 0.7,
+            rs: 1.0,
+            re: 4.0,
+        }];
+        impose_known_bounds(&mut r, &subgoals[..1], &[], 4);
+        assert_eq!((r[0].ps, r[0].rs), (0.7, 1.0));
     }
 
     #[test]
