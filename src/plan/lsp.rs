@@ -1494,32 +1494,13 @@ mod tests {
             subgoal(vec![4]),
             subgoal(vec![7]),
         ];
+        let with = |ps, rs| SubgoalProperties { ps, rs, re: 4.0 };
         let mut p = vec![
-            SubgoalProperties {
-                ps: 0.5,
-                rs: 1.0,
-                re: 4.0,
-            },
-            SubgoalProperties {
-                ps: 0.5,
-                rs: 9.0,
-                re: 4.0,
-            },
-            SubgoalProperties {
-                ps: 0.5,
-                rs: 1.0,
-                re: 4.0,
-            },
-            SubgoalProperties {
-                ps: 0.5,
-                rs: 1.0,
-                re: 4.0,
-            },
-            SubgoalProperties {
-                ps: 0.5,
-                rs: 0.5,
-                re: 4.0,
-            },
+            with(0.5, 1.0),
+            with(0.5, 9.0),
+            with(0.5, 1.0),
+            with(0.5, 1.0),
+            with(0.5, 0.5),
         ];
         impose_known_bounds(&mut p, &subgoals, &field, 4);
         // Cell 0: a step to cell 1 and two more to the goal, 3 in all; 9 is above it already.
@@ -1533,19 +1514,11 @@ mod tests {
         // Cell 7 lies a straight step below the goal.
         assert_eq!((p[4].ps, p[4].rs), (0.5, 1.0));
         // Where no neighbour is reached, the subgoal cannot lead to the goal.
-        let mut q = vec![SubgoalProperties {
-            ps: 0.7,
-            rs: 1.0,
-            re: 4.0,
-        }];
+        let mut q = vec![with(0.7, 1.0)];
         impose_known_bounds(&mut q, &subgoals[..1], &[u, u, u, 0, u, u, u, u], 4);
         assert_eq!((q[0].ps, q[0].rs), (0.0, 1.0));
         // Before the first field nothing is known.
-        let mut r = vec![SubgoalProperties {
-            ps: 0.7,
-            rs: 1.0,
-            re: 4.0,
-        }];
+        let mut r = vec![with(0.7, 1.0)];
         impose_known_bounds(&mut r, &subgoals[..1], &[], 4);
         assert_eq!((r[0].ps, r[0].rs), (0.7, 1.0));
     }
