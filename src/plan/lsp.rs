@@ -312,7 +312,7 @@ impl Planner for LspPlanner {
             Err(e) => return to_goal.map(|(path, _)| Plan { path }).ok_or(e),
         };
         clock.lap_into(&mut self.times, Stage::Frontiers);
-        let properties = self.estimate(observation, &subgoals);
+        let mut properties = self.estimate(observation, &subgoals);
         let estimated = self.estimator.stage_times();
         self.times.merge(&estimated);
         self.times
@@ -323,7 +323,6 @@ impl Planner for LspPlanner {
         } else {
             self.optimistic_route(observation, robot)
         };
-        let mut properties = properties;
         impose_known_bounds(
             &mut properties,
             &subgoals,
